@@ -2,9 +2,11 @@
 
 Classic fourth-order Runge–Kutta with ``dt = T / N`` (T the fundamental period): the
 excitation Eq. (9) is then periodic in the step index, so it is tabulated once on the
-half-step grid and no cosine is evaluated inside the loop. The steady-state kernel keeps
-a running DFT of x1 at the harmonics instead of the time history, so its memory does not
-grow with the simulated duration. Everything here is private; :mod:`ndva_study.simulate`
+half-step grid and no cosine is evaluated inside the loop. The steady-state kernel takes
+the DFT of x1 at the harmonics over the last period of each analysis window instead of
+keeping the time history, so its memory does not grow with the simulated duration; the
+rule that turns windows into a verdict (:func:`window_change`, :func:`return_residual`,
+:func:`window_status`) is shared with the reference path of :mod:`ndva_study.spectrum`. Everything here is private; :mod:`ndva_study.simulate`
 is the public face and the reference path on ``solve_ivp`` is its independent check.
 """
 
@@ -21,8 +23,11 @@ NOT_CONVERGED = 1
 DIVERGED = 2
 NEGATIVE_STIFFNESS = 3
 UNDER_RESOLVED = 4
+NOT_PERIODIC = 5
 
-# RK4 resolves a mode accurately to ~1e-5 per period only while omega*dt stays small.
+# Largest omega*dt of any linearised mode that a run accepts. Undamped, RK4 multiplies an
+# oscillation's amplitude per step by |R(i w dt)| = sqrt(1 - (w dt)^6/72 + (w dt)^8/576):
+# at w dt = 0.35 that is 1.3e-5 per step, 2.3e-4 per period of the mode (18 steps).
 OMEGA_DT_LIMIT = 0.35
 
 
@@ -60,24 +65,106 @@ def _rk4_step(x1, v1, x2, v2, Fa, Fm, Fb, dt, m1, c1, k1, m2, cz, a1, a3, a5, ha
     )
 
 
+# -- the steady-state rule, shared by the fast and the reference paths ----------------------
+
+@njit(cache=True)
+def window_change(re, im, prev_re, prev_im, rtol, atol):
+    """Largest change of a harmonic between two windows, in units of its tolerance.
+
+    ``re + i im`` and ``prev_re + i prev_im`` are the complex x1 coefficients (m) of one
+    rotor period at each harmonic, in the phase of Eq. (9), at the ends of two successive
+    windows. Returns ``max_h |X_h - X'_h| / (rtol |X_h| + atol)``: at most 1 means every
+    harmonic changed by less than its tolerance; ``inf`` without a previous window.
+    """
+    worst = 0.0
+    for h in range(re.shape[0]):
+        d = math.hypot(re[h] - prev_re[h], im[h] - prev_im[h])
+        if math.isnan(d):
+            return math.inf
+        e = d / (rtol * math.hypot(re[h], im[h]) + atol)
+        if e > worst:
+            worst = e
+    return worst
+
+
+@njit(cache=True)
+def return_residual(ya, yb, ymax):
+    """How far the state misses its own value one rotor period later (-).
+
+    ``ya`` and ``yb`` are ``(x1, ẋ1, x2, ẋ2)`` at the start and the end of one period,
+    ``ymax`` the largest ``|x1|, |ẋ1|, |x2|, |ẋ2|`` over it: positions are scaled by the
+    larger position range, velocities by the larger velocity range. A T-periodic response
+    returns to its state (residual 0); a period-doubled one misses it by the size of its
+    subharmonic.
+    """
+    sx = max(ymax[0], ymax[2], 1e-300)
+    sv = max(ymax[1], ymax[3], 1e-300)
+    return max(abs(yb[0] - ya[0]) / sx, abs(yb[2] - ya[2]) / sx,
+               abs(yb[1] - ya[1]) / sv, abs(yb[3] - ya[3]) / sv)
+
+
+@njit(cache=True)
+def window_status(w, change, change_prev, residual, residual_first, periodic_tol,
+                  max_windows):
+    """Verdict after analysis window ``w`` (0-based), or -1 to integrate another window.
+
+    * ``OK``: the harmonics have converged — the latest change is within tolerance
+      (``change <= 1``, see :func:`window_change`) and so is the geometric tail
+      ``change q / (1 - q)`` with the contraction ``q = change / change_prev`` estimated
+      from three windows — and the state returns after one period within
+      ``periodic_tol`` (:func:`return_residual`).
+    * ``NOT_PERIODIC``: converged harmonics but a state that does not return after one
+      period (a subharmonic: a transient large enough to miss the return would still
+      move the harmonics); or, at the last window, a miss of the return that has not
+      shrunk to half its size at the first window, as a decaying transient's would
+      (period-doubled, quasi-periodic or chaotic motion).
+    * ``NOT_CONVERGED``: the last window was reached while the response still approaches.
+    """
+    if w >= 2 and change <= 1.0:
+        if change == 0.0:
+            q = 0.0
+        elif change_prev > 0.0:
+            q = change / change_prev
+        else:
+            q = math.inf
+        if q < 1.0 and change * q <= 1.0 - q:
+            return OK if residual <= periodic_tol else NOT_PERIODIC
+    if w >= max_windows - 1:
+        if residual > periodic_tol and residual > 0.5 * residual_first:
+            return NOT_PERIODIC
+        return NOT_CONVERGED
+    return -1
+
+
 @njit(cache=True)
 def _steady_one(m1, c1, k1, m2, zeta2, a1, a3, a5, has_abs, Fh, N, dt, n_settle, M,
-                max_windows, rtol, harm, cos_t, sin_t, xmax, amps):
-    """One absorber: settle, then windows of M periods until two successive agree.
+                max_windows, rtol, atol, periodic_tol, harm, cos_t, sin_t, xmax, amps):
+    """One absorber: settle, then windows of M periods until :func:`window_status` decides.
 
-    Returns (status, windows used, largest |x_rel| in the last window, largest omega*dt).
-    ``amps`` receives the x1 amplitude at each harmonic of the last window.
+    Each window ends with one period over which the complex DFT of x1 at the harmonics,
+    the state at both ends and the range of every state variable are taken.
+    Returns (status, windows used, largest |x_rel| in the last window, largest omega*dt,
+    return residual of the last window, change of the last window); ``amps`` receives
+    the x1 amplitude at each harmonic of the last window's last period.
     """
     nh = harm.shape[0]
     cz = 2.0 * zeta2 * math.sqrt(m2) if has_abs else 0.0
     wmax2 = k1 / m1
     x1 = v1 = x2 = v2 = 0.0
     ke_max = a1
-    prev = np.full(nh, np.nan)
     re = np.zeros(nh)
     im = np.zeros(nh)
+    prev_re = np.full(nh, np.nan)
+    prev_im = np.full(nh, np.nan)
+    ya = np.zeros(4)
+    yb = np.zeros(4)
+    ymax = np.zeros(4)
     two_n = 2 * N
     stroke = 0.0
+    residual = math.inf
+    change = math.inf
+    change_prev = math.inf
+    residual_first = math.inf
     # Past this tangent stiffness the fastest linearised mode is under-resolved by dt:
     # stop at once, the caller reruns the row with a finer step.
     ke_lim = ((OMEGA_DT_LIMIT / dt) ** 2 - k1 / m1) / (1.0 / m1 + 1.0 / m2) if has_abs else math.inf
@@ -89,21 +176,31 @@ def _steady_one(m1, c1, k1, m2, zeta2, a1, a3, a5, has_abs, Fh, N, dt, n_settle,
             ke_max = ke
             if ke > ke_lim:
                 wd = math.sqrt(ke * (1.0 / m1 + 1.0 / m2) + k1 / m1) * dt
-                return UNDER_RESOLVED, 0, stroke, wd
+                return UNDER_RESOLVED, 0, stroke, wd, residual, change
         if ke <= 0.0:
-            return NEGATIVE_STIFFNESS, 0, stroke, 0.0
+            return NEGATIVE_STIFFNESS, 0, stroke, 0.0, residual, change
         if not (abs(x1) < xmax and abs(x2) < xmax):
-            return DIVERGED, 0, stroke, 0.0
+            return DIVERGED, 0, stroke, 0.0, residual, change
+    last = (M - 1) * N
     for w in range(max_windows):
         re[:] = 0.0
         im[:] = 0.0
+        ymax[:] = 0.0
         stroke = 0.0
         for p in range(M * N):
             k = p % N
-            for h in range(nh):
-                idx = (harm[h] * k) % N
-                re[h] += x1 * cos_t[idx]
-                im[h] -= x1 * sin_t[idx]
+            if p >= last:
+                # The window's last period: the DFT of x1 and the one-period return map.
+                if p == last:
+                    ya[0], ya[1], ya[2], ya[3] = x1, v1, x2, v2
+                for h in range(nh):
+                    idx = (harm[h] * k) % N
+                    re[h] += x1 * cos_t[idx]
+                    im[h] -= x1 * sin_t[idx]
+                ymax[0] = max(ymax[0], abs(x1))
+                ymax[1] = max(ymax[1], abs(v1))
+                ymax[2] = max(ymax[2], abs(x2))
+                ymax[3] = max(ymax[3], abs(v2))
             xr = abs(x2 - x1)
             if xr > stroke:
                 stroke = xr
@@ -115,47 +212,45 @@ def _steady_one(m1, c1, k1, m2, zeta2, a1, a3, a5, has_abs, Fh, N, dt, n_settle,
                 ke_max = ke
                 if ke > ke_lim:
                     return (UNDER_RESOLVED, w + 1, stroke,
-                            math.sqrt(ke * (1.0 / m1 + 1.0 / m2) + k1 / m1) * dt)
+                            math.sqrt(ke * (1.0 / m1 + 1.0 / m2) + k1 / m1) * dt,
+                            residual, change)
             if ke <= 0.0:
-                return NEGATIVE_STIFFNESS, w + 1, stroke, 0.0
+                return NEGATIVE_STIFFNESS, w + 1, stroke, 0.0, residual, change
             if not (abs(x1) < xmax and abs(x2) < xmax):
-                return DIVERGED, w + 1, stroke, 0.0
-        scale = 2.0 / (M * N)
-        big = 0.0
+                return DIVERGED, w + 1, stroke, 0.0, residual, change
+        yb[0], yb[1], yb[2], yb[3] = x1, v1, x2, v2
+        scale = 2.0 / N
         for h in range(nh):
-            amps[h] = scale * math.sqrt(re[h] * re[h] + im[h] * im[h])
-            if amps[h] > big:
-                big = amps[h]
-        change = 0.0
-        for h in range(nh):
-            d = abs(amps[h] - prev[h])
-            if math.isnan(d):  # the first window has nothing to agree with
-                change = math.inf
-            elif d > change:
-                change = d
-            prev[h] = amps[h]
-        if has_abs:
-            wmax2 = ke_max * (1.0 / m1 + 1.0 / m2) + k1 / m1
-        wdt = math.sqrt(wmax2) * dt
-        if change <= rtol * big:
+            re[h] *= scale
+            im[h] *= scale
+            amps[h] = math.hypot(re[h], im[h])
+        residual = return_residual(ya, yb, ymax)
+        change_prev = change
+        change = window_change(re, im, prev_re, prev_im, rtol, atol)
+        if w == 0:
+            residual_first = residual
+        prev_re[:] = re
+        prev_im[:] = im
+        verdict = window_status(w, change, change_prev, residual, residual_first,
+                                periodic_tol, max_windows)
+        if verdict >= 0:
+            if has_abs:
+                wmax2 = ke_max * (1.0 / m1 + 1.0 / m2) + k1 / m1
+            wdt = math.sqrt(wmax2) * dt
             if wdt > OMEGA_DT_LIMIT:
-                return UNDER_RESOLVED, w + 1, stroke, wdt
-            return OK, w + 1, stroke, wdt
-    if has_abs:
-        wmax2 = ke_max * (1.0 / m1 + 1.0 / m2) + k1 / m1
-    wdt = math.sqrt(wmax2) * dt
-    if wdt > OMEGA_DT_LIMIT:
-        return UNDER_RESOLVED, max_windows, stroke, wdt
-    return NOT_CONVERGED, max_windows, stroke, wdt
+                return UNDER_RESOLVED, w + 1, stroke, wdt, residual, change
+            return verdict, w + 1, stroke, wdt, residual, change
+    return NOT_CONVERGED, max_windows, stroke, math.sqrt(wmax2) * dt, residual, change
 
 
 @njit(cache=True, parallel=True)
-def steady_batch(m1, c1, k1, P, has_abs, Fh, N, dt, n_settle, M, max_windows, rtol, harm,
-                 xmax):
+def steady_batch(m1, c1, k1, P, has_abs, Fh, N, dt, n_settle, M, max_windows, rtol, atol,
+                 periodic_tol, harm, xmax):
     """Steady-state x1 amplitudes for a batch of absorbers.
 
     ``P`` has rows ``(m2, zeta2, a1, a3, a5)``; ``n_settle`` the settling periods per row.
-    Returns amplitudes (n, n_harm), status (n,), windows (n,), stroke (n,), omega*dt (n,).
+    Returns amplitudes (n, n_harm), status (n,), windows (n,), stroke (n,), omega*dt (n,),
+    return residual (n,), last window change (n,).
     """
     n = P.shape[0]
     nh = harm.shape[0]
@@ -167,15 +262,20 @@ def steady_batch(m1, c1, k1, P, has_abs, Fh, N, dt, n_settle, M, max_windows, rt
     windows = np.empty(n, dtype=np.int64)
     stroke = np.empty(n)
     wdt = np.empty(n)
+    residual = np.empty(n)
+    change = np.empty(n)
     for i in prange(n):
-        s, w, st, wd = _steady_one(m1, c1, k1, P[i, 0], P[i, 1], P[i, 2], P[i, 3], P[i, 4],
-                                   has_abs, Fh, N, dt, n_settle[i], M, max_windows, rtol,
-                                   harm, cos_t, sin_t, xmax, amps[i])
+        s, w, st, wd, r, c = _steady_one(m1, c1, k1, P[i, 0], P[i, 1], P[i, 2], P[i, 3],
+                                         P[i, 4], has_abs, Fh, N, dt, n_settle[i], M,
+                                         max_windows, rtol, atol, periodic_tol, harm, cos_t,
+                                         sin_t, xmax, amps[i])
         status[i] = s
         windows[i] = w
         stroke[i] = st
         wdt[i] = wd
-    return amps, status, windows, stroke, wdt
+        residual[i] = r
+        change[i] = c
+    return amps, status, windows, stroke, wdt, residual, change
 
 
 @njit(cache=True, parallel=True)

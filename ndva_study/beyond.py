@@ -120,7 +120,7 @@ OPTIMISERS = ("GA", "DE", "CMA-ES")
 
 _RESULTS = Path(__file__).resolve().parent.parent / "data" / "results"
 _PERIODIC = (K.OK,)
-_MEASURED = (K.OK, K.NOT_CONVERGED)
+_MEASURED = (K.OK, K.NOT_CONVERGED, K.NOT_PERIODIC)
 
 
 # -- the absorbers ---------------------------------------------------------------------------
@@ -555,7 +555,8 @@ def _design_table(scenario: Scenario, X: NDArray, A0: NDArray, bounds: GABounds 
                   not_converged: str = "reject") -> pd.DataFrame:
     """Objectives of design rows X: attenuation at the BPF and over the other harmonics."""
     k_margin = 0.0 if bounds is None else bounds.k_eff_margin
-    ev = evaluate(X, scenario, not_converged=not_converged, k_eff_margin=k_margin)
+    ev = evaluate(X, scenario, not_converged=not_converged, not_periodic=not_converged,
+                  k_eff_margin=k_margin)
     att = attenuation_ratio(ev.amplitudes, A0)
     b = scenario.bpf_index
     genes = design_to_genes(X, scenario)

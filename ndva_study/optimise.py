@@ -99,11 +99,11 @@ _UNITS = {"m2": "kg", "a1": "N/m", "a3": "N/m^3", "a5": "N/m^5"}
 TABLE1 = {"a1": 2.21e5, "a3": -8.1e9, "a5": 2.45e14}
 
 #: Status of a candidate whose parameters are not a physical absorber (NaN, m2 <= 0, ...).
-INVALID = 5
+INVALID = 6
 EVAL_STATUS = {**STATUS, INVALID: "invalid parameters"}
 
 _MEASUREMENTS = ("steady", "record")
-_NOT_CONVERGED = ("reject", "keep")
+_POLICIES = ("reject", "keep")
 _A3_SIGNS = ("negative", "positive")
 _K_EFF_RATIO_LIMIT = 20.0 / 9.0  # (x5/x3)^4 below which k_eff > 0 for every stroke
 
@@ -406,7 +406,8 @@ class Evaluation:
 
 def evaluate(X: ArrayLike, scenario: Scenario, weights: ArrayLike | None = None,
              measurement: str = "steady", *, not_converged: str = "reject",
-             k_eff_margin: float = 0.0, chunk: int = 256) -> Evaluation:
+             not_periodic: str = "reject", k_eff_margin: float = 0.0,
+             chunk: int = 256) -> Evaluation:
     """Eq. (12) for candidate rows ``X = (m2, a1, a3, a5)``, with status and amplitudes.
 
     Parameters
@@ -420,14 +421,18 @@ def evaluate(X: ArrayLike, scenario: Scenario, weights: ArrayLike | None = None,
     measurement : {"steady", "record"}
         ``"steady"``: periodic steady state on the fast batched path
         (:func:`ndva_study.simulate.steady_state_batch`); ``"record"``: the paper's FFT of
-        the whole record from rest (:func:`ndva_study.spectrum.record_amplitudes_batch`).
+        the whole record from rest (:func:`ndva_study.spectrum.record_amplitudes_batch`),
+        with the steady state run as well for its status, so that a candidate without a
+        T-periodic steady state is rejected whichever the measurement.
     not_converged : {"reject", "keep"}
-        What to do with a steady state whose successive windows never agreed. Such
-        responses of the NDVA are not periodic (their harmonic amplitudes change by
-        10-100 % from one window to the next and energy spreads between the ``f_i``):
-        "reject" (default) counts them as invalid, since Eq. (12) of one window would
-        reward a lucky window and vibration hidden between the harmonics; "keep" uses
-        the last window's amplitudes.
+        A steady state still approaching after ``scenario.max_windows`` windows:
+        "reject" (default) counts it as invalid; "keep" uses the last period's amplitudes.
+    not_periodic : {"reject", "keep"}
+        A response that is not T-periodic (subharmonic, quasi-periodic or chaotic): its
+        harmonic amplitudes miss the vibration between the harmonics that Eq. (12) never
+        sees, so "reject" (default, and always in the optimisers) counts it as invalid;
+        "keep" uses the last period's amplitudes, for comparisons that show what a
+        design does (the status flags it).
     k_eff_margin : float
         Required reserve of tangent stiffness in the constraint (see
         :func:`k_eff_constraint`); rows that violate it are not simulated.
@@ -443,9 +448,9 @@ def evaluate(X: ArrayLike, scenario: Scenario, weights: ArrayLike | None = None,
     if measurement not in _MEASUREMENTS:
         raise ValueError(f"measurement: expected one of {list(_MEASUREMENTS)}, got "
                          f"{measurement!r}")
-    if not_converged not in _NOT_CONVERGED:
-        raise ValueError(f"not_converged: expected one of {list(_NOT_CONVERGED)}, got "
-                         f"{not_converged!r}")
+    for key, value in (("not_converged", not_converged), ("not_periodic", not_periodic)):
+        if value not in _POLICIES:
+            raise ValueError(f"{key}: expected one of {list(_POLICIES)}, got {value!r}")
     if int(chunk) < 1:
         raise ValueError(f"chunk: expected a positive number of rows, got {chunk!r}")
     if not (isinstance(k_eff_margin, (int, float)) and 0 <= k_eff_margin < 1):
@@ -461,15 +466,17 @@ def evaluate(X: ArrayLike, scenario: Scenario, weights: ArrayLike | None = None,
     for start in range(0, run.size, int(chunk)):
         rows = run[start:start + int(chunk)]
         P = candidate_params(X[rows], scenario.zeta2)
-        if measurement == "steady":
-            b = steady_state_batch(scenario, P, chunk=int(chunk))
-            amps[rows], status[rows], stroke[rows] = b.amplitudes, b.status, b.stroke
-        else:
+        b = steady_state_batch(scenario, P, chunk=int(chunk))
+        amps[rows], status[rows], stroke[rows] = b.amplitudes, b.status, b.stroke
+        if measurement == "record":
             a, s = record_amplitudes_batch(scenario, P, chunk=min(int(chunk), 64))
-            amps[rows], status[rows] = a, s
+            amps[rows] = a
+            status[rows] = np.where(s == K.OK, b.status, s)
     ok = status == K.OK
     if not_converged == "keep":
         ok |= status == K.NOT_CONVERGED
+    if not_periodic == "keep":
+        ok |= status == K.NOT_PERIODIC
     ok &= np.all(np.isfinite(amps), axis=1)
     I = np.full(n, np.inf)
     # An explicit per-row sum, not a BLAS product: its value must not depend on how many
@@ -492,7 +499,8 @@ def fitness(X: ArrayLike, scenario: Scenario, weights: ArrayLike | None = None,
     measurement : {"steady", "record"}
         Steady-state amplitudes (fast batched path) or the paper's whole-record FFT.
     **kwargs
-        ``not_converged``, ``k_eff_margin``, ``chunk`` of :func:`evaluate`.
+        ``not_converged``, ``not_periodic``, ``k_eff_margin``, ``chunk`` of
+        :func:`evaluate`.
 
     Returns
     -------
@@ -772,7 +780,7 @@ def run_ga(scenario: Scenario, seed: int, pop_size: int = 50, n_gen: int = 50, *
 def _scenario_record(s: Scenario) -> dict[str, Any]:
     keys = ("m1", "k1", "zeta1", "m2", "k2", "zeta2", "a1", "a3", "a5", "f", "F0", "n_blades",
             "steps_per_period", "settle_time_constants", "window_periods", "max_windows",
-            "steady_rtol", "t_end")
+            "steady_rtol", "steady_atol", "periodic_tol", "t_end")
     return {k: getattr(s, k) for k in keys}
 
 
@@ -814,12 +822,13 @@ def compare_designs(scenario: Scenario, designs: Mapping[str, ArrayLike],
                     measurement: str = "steady") -> DesignComparison:
     """Attenuation per harmonic and Eq. (12) of named designs ``(m2, a1, a3, a5)``.
 
-    Not-converged steady states are kept here (and flagged in ``summary.status``): a
-    comparison shows what a design does, a GA must not be rewarded for it.
+    Not-converged and not-periodic responses are kept here, with the last period's
+    amplitudes (and flagged in ``summary.status``): a comparison shows what a design does,
+    a GA must not be rewarded for it.
     """
     names = list(designs)
     X = np.vstack([_as_design(designs[k]) for k in names])
-    ev = evaluate(X, scenario, weights, measurement, not_converged="keep")
+    ev = evaluate(X, scenario, weights, measurement, not_converged="keep", not_periodic="keep")
     P0 = candidate_params(X[:1], scenario.zeta2)
     if measurement == "steady":
         A0 = steady_state_batch(scenario, P0, has_absorber=False).amplitudes[0]
@@ -963,7 +972,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--n-gen", type=int, default=50)
     p.add_argument("--bounds", default=None, help="GA bounds TOML (default data/ga_bounds.toml)")
     p.add_argument("--measurement", choices=_MEASUREMENTS, default="steady")
-    p.add_argument("--not-converged", choices=_NOT_CONVERGED, default="reject")
+    p.add_argument("--not-converged", choices=_POLICIES, default="reject")
     p.add_argument("--weights", type=float, nargs="+", default=None,
                    help="w_i of Eq. (12), one per harmonic (default 1/n, Eq. (13))")
     p.add_argument("--tag", default="", help="inserted in file names: ga_<scenario><tag>_...")

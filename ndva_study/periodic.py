@@ -37,7 +37,7 @@ from . import _periodic_kernels as PK
 from ._kernels import OMEGA_DT_LIMIT
 from .frf import receptance_2dof
 from .model import Absorber, absorber_for
-from .scenario import Scenario
+from .scenario import Scenario, min_steps_per_period
 from .simulate import _force_table, divergence_limit, settle_periods
 
 __all__ = [
@@ -208,12 +208,13 @@ def _system(scenario: Scenario, ab: Absorber, N: int) -> _System:
 def _steps(scenario: Scenario, steps_per_period: int | None) -> int:
     if steps_per_period is None:
         return scenario.steps_per_period
-    need = 8 * int(scenario.harmonics.max())
+    need = min_steps_per_period(scenario)
     if (isinstance(steps_per_period, bool) or not isinstance(steps_per_period, int | np.integer)
             or steps_per_period < need):
         raise ValueError(
-            f"steps_per_period: expected a whole number >= {need} (8 steps on the highest "
-            f"harmonic), got {steps_per_period!r}"
+            f"steps_per_period: expected a whole number >= {need} (omega*dt <= "
+            f"{OMEGA_DT_LIMIT} on the highest harmonic and the linear modes), got "
+            f"{steps_per_period!r}"
         )
     return int(steps_per_period)
 

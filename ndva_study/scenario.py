@@ -24,6 +24,7 @@ from typing import Any
 
 import numpy as np
 
+from ._kernels import OMEGA_DT_LIMIT
 from .results import read_toml
 
 __all__ = [
@@ -84,10 +85,17 @@ class Scenario:
     window_periods : int
         Fundamental periods in one steady-state analysis window.
     max_windows : int
-        Windows tried before a steady state is declared not converged.
-    steady_rtol : float
-        Two successive windows agree when every harmonic amplitude differs by less than
-        this fraction of the largest amplitude.
+        Windows tried before a steady state is declared not converged (at least 3: the
+        convergence test needs two successive changes).
+    steady_rtol, steady_atol : float
+        Per-harmonic convergence tolerances (-, m): two successive windows agree when the
+        complex x1 coefficient of every harmonic changes by at most
+        ``steady_rtol |X_i| + steady_atol``, and the geometric tail estimated from three
+        windows is within the same bound.
+    periodic_tol : float
+        A converged response is T-periodic when its state returns after one rotor period
+        within this fraction of its range (positions and velocities scaled separately);
+        otherwise it is "not periodic" (subharmonic, quasi-periodic or chaotic).
     name : str
         A label for tables and plots.
     provenance : dict
@@ -112,6 +120,8 @@ class Scenario:
     window_periods: int = 8
     max_windows: int = 20
     steady_rtol: float = 1e-4
+    steady_atol: float = 1e-10
+    periodic_tol: float = 1e-3
     name: str = "scenario"
     provenance: dict[str, dict[str, Any]] = field(default_factory=dict, repr=False)
 
@@ -227,17 +237,19 @@ _VALUE_FIELDS = tuple(
 )
 _FLOAT_FIELDS = (
     "m1", "k1", "zeta1", "m2", "k2", "zeta2", "a1", "a3", "a5", "t_end",
-    "settle_time_constants", "steady_rtol",
+    "settle_time_constants", "steady_rtol", "steady_atol", "periodic_tol",
 )
 _INT_FIELDS = ("n_blades", "steps_per_period", "window_periods", "max_windows")
-_POSITIVE = ("m1", "k1", "m2", "k2", "a1", "t_end", "settle_time_constants", "steady_rtol")
+_POSITIVE = ("m1", "k1", "m2", "k2", "a1", "t_end", "settle_time_constants", "steady_rtol",
+             "steady_atol", "periodic_tol")
 _NONNEGATIVE = ("zeta1", "zeta2", "a5")
 _REQUIRED = ("m1", "k1", "zeta1", "m2", "k2", "zeta2", "a1", "a3", "a5", "f", "F0")
 _UNITS = {
     "m1": "kg", "k1": "N/m", "zeta1": "-", "m2": "kg", "k2": "N/m", "zeta2": "-",
     "a1": "N/m", "a3": "N/m^3", "a5": "N/m^5", "f": "Hz", "F0": "N", "n_blades": "-",
     "t_end": "s", "steps_per_period": "-", "settle_time_constants": "-",
-    "window_periods": "-", "max_windows": "-", "steady_rtol": "-",
+    "window_periods": "-", "max_windows": "-", "steady_rtol": "-", "steady_atol": "m",
+    "periodic_tol": "-",
 }
 
 
@@ -332,12 +344,33 @@ def _validate(s: Scenario) -> None:
     if np.any(s.F0 < 0):
         raise ScenarioError(f"F0: expected non-negative amplitudes (N), got {s.F0.tolist()}")
     check_spring(s.a1, s.a3, s.a5)
-    need = 8 * int(np.rint(s.f.max() / _fundamental(s.f)))
+    if s.max_windows < 3:
+        raise ScenarioError(
+            f"max_windows: expected at least 3 (the convergence test compares two successive "
+            f"changes between windows), got {s.max_windows!r}"
+        )
+    need = min_steps_per_period(s)
     if s.steps_per_period < need:
         raise ScenarioError(
-            f"steps_per_period: {s.steps_per_period} resolves the highest harmonic with "
-            f"fewer than 8 steps; expected at least {need}"
+            f"steps_per_period: {s.steps_per_period} puts omega*dt above {OMEGA_DT_LIMIT} for "
+            f"the highest harmonic or a linear mode of the primary with the DVA; expected at "
+            f"least {need}"
         )
+
+
+def min_steps_per_period(s: Scenario) -> int:
+    """Fewest RK4 steps per rotor period with ``ω dt <= OMEGA_DT_LIMIT`` (-).
+
+    ω is the larger of the highest excitation harmonic and the fastest undamped mode of
+    the primary carrying the linear DVA (Eq. (2)–(4)); the fast integrator applies the
+    same limit to the NDVA's stiffest tangent stiffness as it runs.
+    """
+    w_harm = 2.0 * math.pi * float(s.f.max())
+    # Undamped 2-DOF modes: the larger root of m1 m2 w^4 - (m1 k2 + m2 (k1 + k2)) w^2 + k1 k2.
+    b = s.m1 * s.k2 + s.m2 * (s.k1 + s.k2)
+    w_mode = math.sqrt((b + math.sqrt(b * b - 4.0 * s.m1 * s.m2 * s.k1 * s.k2))
+                       / (2.0 * s.m1 * s.m2))
+    return math.ceil(max(w_harm, w_mode) / (s.f_rot * OMEGA_DT_LIMIT) - 1e-9)
 
 
 # -- file reading ---------------------------------------------------------------

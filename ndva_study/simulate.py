@@ -42,6 +42,7 @@ STATUS = {
     K.DIVERGED: "diverged",
     K.NEGATIVE_STIFFNESS: "k_eff <= 0",
     K.UNDER_RESOLVED: "under-resolved",
+    K.NOT_PERIODIC: "not periodic",
 }
 _MAX_SETTLE_PERIODS = 4000
 _REFINEMENTS = 2
@@ -196,10 +197,11 @@ class BatchSteadyState:
     Attributes
     ----------
     amplitudes : ndarray, shape (n, n_harmonics)
-        x1 amplitude (m) at each excitation frequency ``f_i``, last window.
+        x1 amplitude (m) at each excitation frequency ``f_i``, over the last period of
+        the last window; NaN where no measurement exists (status 2, 3, 4).
     status : ndarray of int, shape (n,)
-        Codes of :data:`STATUS`: 0 ok, 1 not converged, 2 diverged, 3 k_eff <= 0,
-        4 under-resolved.
+        Codes of :data:`STATUS`: 0 ok (a T-periodic steady state), 1 not converged,
+        2 diverged, 3 k_eff <= 0, 4 under-resolved, 5 not periodic.
     windows : ndarray of int
         Analysis windows integrated after the transient.
     settle_periods : ndarray of int
@@ -208,6 +210,12 @@ class BatchSteadyState:
         Largest ``|x2 - x1|`` (m) in the last window.
     steps_per_period : ndarray of int
         Time steps per period used (refined where the first try was under-resolved).
+    return_residual : ndarray
+        How far the state missed its own value one rotor period later, over the last
+        period, scaled by its range (-); at most ``scenario.periodic_tol`` for status 0.
+    change : ndarray
+        Change of the harmonics between the last two windows in units of their
+        tolerance (-); at most 1 for status 0.
     """
 
     amplitudes: NDArray
@@ -216,15 +224,25 @@ class BatchSteadyState:
     settle_periods: NDArray
     stroke: NDArray
     steps_per_period: NDArray
+    return_residual: NDArray
+    change: NDArray
 
     @property
     def converged(self) -> NDArray:
+        """Rows with a T-periodic steady state (status ok)."""
         return self.status == K.OK
 
     @property
     def valid(self) -> NDArray:
-        """Rows whose amplitudes are a measurement (converged or merely slow to converge)."""
-        return (self.status == K.OK) | (self.status == K.NOT_CONVERGED)
+        """Rows whose amplitudes are a measurement: ok, not converged or not periodic.
+
+        Only status ok is a steady state; the other two are the last period's
+        amplitudes of a response that is still changing or not T-periodic.
+        """
+        return np.isin(self.status, _MEASURED)
+
+
+_MEASURED = (K.OK, K.NOT_CONVERGED, K.NOT_PERIODIC)
 
 
 def steady_state_batch(scenario: Scenario, P: ArrayLike, *, has_absorber: bool = True,
@@ -233,12 +251,22 @@ def steady_state_batch(scenario: Scenario, P: ArrayLike, *, has_absorber: bool =
 
     Each row is integrated from rest with fixed-step RK4, the transient of
     :func:`settle_periods` is discarded, then windows of ``window_periods`` whole
-    fundamental periods are analysed (every ``f_i`` on a DFT bin, no window function)
-    until two successive windows agree to ``steady_rtol`` of the largest amplitude, or
-    ``max_windows`` is reached. A row whose fastest linearised mode is under-resolved by
-    the time step, or whose run diverged (for a passive spring with k_eff > 0 that can
-    only be the explicit integrator's instability), is rerun with twice the steps per
-    period, up to twice.
+    fundamental periods follow until the rule of :func:`ndva_study._kernels.window_status`
+    decides, or ``max_windows`` is reached. At the end of each window the complex x1
+    coefficient of every harmonic is taken over its last period (every ``f_i`` on a DFT
+    bin, no window function), with the state at both ends of that period.
+
+    What status 0 ("ok") guarantees: the response is T-periodic, T the rotor period —
+    its state returns after one period within ``periodic_tol`` of its range — and its
+    harmonics have converged, each to ``steady_rtol |X_i| + steady_atol``, with the
+    geometric tail estimated from the last three windows within the same bound. A
+    response whose harmonics settle but whose state does not return (a period doubling),
+    or that never settles and never returns (quasi-periodic, chaotic), is status 5 "not
+    periodic"; one still approaching at ``max_windows`` is status 1 "not converged".
+
+    A row whose fastest linearised mode is under-resolved by the time step, or whose run
+    diverged (for a passive spring with k_eff > 0 that can only be the explicit
+    integrator's instability), is rerun with twice the steps per period, up to twice.
 
     Parameters
     ----------
@@ -265,6 +293,8 @@ def steady_state_batch(scenario: Scenario, P: ArrayLike, *, has_absorber: bool =
     status = np.full(n, K.DIVERGED, dtype=np.int64)
     windows = np.zeros(n, dtype=np.int64)
     stroke = np.full(n, np.nan)
+    residual = np.full(n, np.nan)
+    change = np.full(n, np.nan)
     spp = np.zeros(n, dtype=np.int64)
     xmax = divergence_limit(scenario)
     todo = np.arange(n)
@@ -274,20 +304,21 @@ def steady_state_batch(scenario: Scenario, P: ArrayLike, *, has_absorber: bool =
         dt = 1.0 / (scenario.f_rot * N)
         for start in range(0, todo.size, chunk):
             rows = todo[start:start + chunk]
-            a, s, w, st, _ = K.steady_batch(
+            a, s, w, st, _, r, c = K.steady_batch(
                 scenario.m1, scenario.c1, scenario.k1, np.ascontiguousarray(P[rows]),
                 has_absorber, Fh, N, dt, np.ascontiguousarray(settle[rows]),
-                scenario.window_periods, scenario.max_windows, scenario.steady_rtol, harm, xmax,
+                scenario.window_periods, scenario.max_windows, scenario.steady_rtol,
+                scenario.steady_atol, scenario.periodic_tol, harm, xmax,
             )
             amps[rows], status[rows], windows[rows], stroke[rows] = a, s, w, st
+            residual[rows], change[rows] = r, c
             spp[rows] = N
         todo = np.flatnonzero((status == K.UNDER_RESOLVED) | (status == K.DIVERGED))
         if todo.size == 0 or attempt == _REFINEMENTS:
             break
         N *= 2
-    bad = (status != K.OK) & (status != K.NOT_CONVERGED)
-    amps[bad] = np.nan
-    return BatchSteadyState(amps, status, windows, settle, stroke, spp)
+    amps[~np.isin(status, _MEASURED)] = np.nan
+    return BatchSteadyState(amps, status, windows, settle, stroke, spp, residual, change)
 
 
 def record_batch(scenario: Scenario, P: ArrayLike, t_end: float | None = None, *,

@@ -3,7 +3,7 @@
 1. :func:`steady_state_amplitudes` — the periodic steady state: the transient is
    discarded (scaled with the slowest decay of the scenario at hand), whole fundamental
    periods are analysed so every ``f_i`` lies on a DFT bin (no window function needed),
-   and two successive windows must agree.
+   every harmonic must converge and the state must return after one rotor period.
 2. :func:`record_amplitudes` — the paper's measurement (Fig. 6): the FFT of the whole
    record simulated from rest, start-up transient included, with an explicit window and
    record length. Its numbers depend on both choices; the steady state's do not.
@@ -50,7 +50,7 @@ __all__ = [
 
 
 class SteadyStateWarning(UserWarning):
-    """Two successive analysis windows did not agree: the amplitudes are not a steady state."""
+    """The response is not a T-periodic steady state: not periodic, or not converged."""
 
 
 def harmonic_amplitudes(x: ArrayLike, dt: float, f: ArrayLike) -> NDArray:
@@ -158,17 +158,24 @@ class SteadyState:
     Attributes
     ----------
     amplitudes : ndarray
-        x1 amplitude (m) at each ``f_i``.
+        x1 amplitude (m) at each ``f_i``, over the last period analysed.
     converged : bool
-        Whether two successive windows agreed to ``scenario.steady_rtol``.
+        Whether the response is a T-periodic steady state (status "ok"; see
+        :func:`ndva_study.simulate.steady_state_batch` for what that guarantees).
     status : str
-        "ok", "not converged", "under-resolved", ...
+        "ok", "not converged", "not periodic", "under-resolved", ...
     t_settle : float
         Transient discarded (s).
     windows : int
         Windows of ``scenario.window_periods`` periods analysed.
     stroke : float
         Largest ``|x2 - x1|`` (m) in the last window (NaN without absorber).
+    return_residual : float
+        How far the state missed its value one rotor period later, scaled by its range
+        (-); at most ``scenario.periodic_tol`` when converged.
+    change : float
+        Change of the harmonics between the last two windows in units of their
+        tolerance (-).
     """
 
     amplitudes: NDArray
@@ -177,27 +184,42 @@ class SteadyState:
     t_settle: float
     windows: int
     stroke: float
+    return_residual: float = float("nan")
+    change: float = float("nan")
 
 
 def steady_state(scenario: Scenario, absorber: str | Absorber | None, *, method: str = "fast",
                  solver: str = "RK45", rtol: float = 1e-9, atol: float = 1e-13) -> SteadyState:
     """Periodic steady state of x1 for one configuration (see module docstring).
 
+    Both methods run the same procedure: the transient of
+    :func:`ndva_study.simulate.settle_periods` is discarded, then windows of
+    ``scenario.window_periods`` rotor periods are integrated until the shared rule of
+    :func:`ndva_study._kernels.window_status` decides. "ok" guarantees a T-periodic
+    response (its state returns after one rotor period within ``periodic_tol``) whose
+    harmonics have converged per harmonic to ``steady_rtol |X_i| + steady_atol``.
+
     Parameters
     ----------
+    scenario : Scenario
+    absorber : {"none", "linear", "nonlinear"} or Absorber
     method : {"fast", "reference"}
         Compiled RK4 (:func:`ndva_study.simulate.steady_state_batch`), or ``solve_ivp``
-        with ``solver``/``rtol``/``atol`` and the same settle-and-window procedure.
+        with ``solver``/``rtol``/``atol``.
+    solver, rtol, atol
+        Of the reference path's ``solve_ivp``.
 
     Warns
     -----
     SteadyStateWarning
-        When the windows did not agree within ``scenario.max_windows``.
+        When the response is "not periodic" (its state does not return after one rotor
+        period: subharmonic, quasi-periodic or chaotic) or "not converged" within
+        ``scenario.max_windows``.
 
     Raises
     ------
     SimulationError
-        When the run diverged or met a non-positive stiffness.
+        When the run diverged, met a non-positive stiffness or stayed under-resolved.
     """
     ab = absorber_for(scenario, absorber)
     P, has = _params_of(ab)
@@ -206,19 +228,29 @@ def steady_state(scenario: Scenario, absorber: str | Absorber | None, *, method:
         code = int(b.status[0])
         res = SteadyState(b.amplitudes[0], code == K.OK, STATUS[code],
                           int(b.settle_periods[0]) / scenario.f_rot, int(b.windows[0]),
-                          float(b.stroke[0]) if has else float("nan"))
-        if code not in (K.OK, K.NOT_CONVERGED):
+                          float(b.stroke[0]) if has else float("nan"),
+                          float(b.return_residual[0]), float(b.change[0]))
+        if code not in (K.OK, K.NOT_CONVERGED, K.NOT_PERIODIC):
             raise SimulationError(_failure(scenario, ab, STATUS[code]))
     elif method == "reference":
         res = _steady_reference(scenario, ab, int(settle_periods(scenario, P, has)[0]),
                                 solver, rtol, atol)
     else:
         raise ValueError(f"method: expected 'fast' or 'reference', got {method!r}")
-    if not res.converged:
+    if res.status == "not periodic":
+        warnings.warn(
+            f"steady state of scenario {scenario.name!r} not periodic: after {res.windows} "
+            f"windows of {scenario.window_periods} periods the state misses its value one "
+            f"rotor period later by {res.return_residual:.3g} of its range (periodic_tol "
+            f"{scenario.periodic_tol:g}): a subharmonic, quasi-periodic or chaotic response; "
+            f"the amplitudes are the last period's",
+            SteadyStateWarning, stacklevel=2,
+        )
+    elif not res.converged:
         warnings.warn(
             f"steady state of scenario {scenario.name!r} not converged after {res.windows} "
             f"windows of {scenario.window_periods} periods ({res.status}); the amplitudes "
-            f"are the last window's",
+            f"are the last period's",
             SteadyStateWarning, stacklevel=2,
         )
     return res
@@ -226,22 +258,40 @@ def steady_state(scenario: Scenario, absorber: str | Absorber | None, *, method:
 
 def _steady_reference(scenario: Scenario, ab: Absorber | None, n_settle: int, solver: str,
                       rtol: float, atol: float) -> SteadyState:
-    T = 1.0 / scenario.f_rot
-    N, M = scenario.steps_per_period, scenario.window_periods
-    y = _solve_reference(scenario, ab, np.array([0.0, n_settle * T]), None, solver, rtol,
-                         atol)[:, -1]
+    """The procedure of the fast path on ``solve_ivp``, window by window."""
+    s = scenario
+    T = 1.0 / s.f_rot
+    N, M = s.steps_per_period, s.window_periods
+    harm = s.harmonics
+    y = _solve_reference(s, ab, np.array([0.0, n_settle * T]), None, solver, rtol, atol)[:, -1]
     t0 = n_settle * T
-    prev = None
-    for w in range(1, scenario.max_windows + 1):
+    prev = np.full(harm.size, np.nan + 0j)
+    change = change_prev = residual_first = np.inf
+    for w in range(s.max_windows):
         t = t0 + np.arange(M * N + 1) * (T / N)
-        Y = _solve_reference(scenario, ab, t, y, solver, rtol, atol)
-        amps = harmonic_amplitudes(Y[0, :-1], T / N, scenario.f)
+        Y = _solve_reference(s, ab, t, y, solver, rtol, atol)
+        last = Y[:, (M - 1) * N:]
+        X = np.fft.rfft(last[0, :-1])[harm] * (2.0 / N)
+        # The shared rule reads four state variables; the primary alone has x2 = ẋ2 = 0.
+        Y4 = last if ab is not None else np.vstack([last, np.zeros_like(last)])
+        ymax = np.ascontiguousarray(np.max(np.abs(Y4[:, :-1]), axis=1))
+        residual = K.return_residual(np.ascontiguousarray(Y4[:, 0]),
+                                     np.ascontiguousarray(Y4[:, -1]), ymax)
+        change_prev = change
+        change = K.window_change(np.ascontiguousarray(X.real), np.ascontiguousarray(X.imag),
+                                 np.ascontiguousarray(prev.real),
+                                 np.ascontiguousarray(prev.imag), s.steady_rtol, s.steady_atol)
+        if w == 0:
+            residual_first = residual
+        prev = X
+        verdict = K.window_status(w, change, change_prev, residual, residual_first,
+                                  s.periodic_tol, s.max_windows)
         stroke = float(np.max(np.abs(Y[2] - Y[0]))) if ab is not None else float("nan")
+        if verdict >= 0:
+            return SteadyState(np.abs(X), verdict == K.OK, STATUS[int(verdict)], n_settle * T,
+                               w + 1, stroke, float(residual), float(change))
         y, t0 = Y[:, -1], t[-1]
-        if prev is not None and np.max(np.abs(amps - prev)) <= scenario.steady_rtol * amps.max():
-            return SteadyState(amps, True, "ok", n_settle * T, w, stroke)
-        prev = amps
-    return SteadyState(amps, False, "not converged", n_settle * T, scenario.max_windows, stroke)
+    raise AssertionError("window_status decides at the last window")  # pragma: no cover
 
 
 def steady_state_amplitudes(scenario: Scenario, absorber: str | Absorber | None, *,

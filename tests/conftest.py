@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
 import json
 import math
 from pathlib import Path
@@ -18,18 +17,6 @@ from ndva_study.simulate import random_candidates
 def reference() -> Scenario:
     """The reference scenario, ``data/scenarios/reference.toml``."""
     return load_scenario(reference_scenario_path())
-
-
-def quick(scenario: Scenario, **changes: Any) -> Scenario:
-    """A cheaper steady-state procedure for path-against-path comparisons.
-
-    Both paths run the same settle-and-window procedure, so a short settle (the residual
-    transient is identical in both) and a short window still compare the integrators.
-    ``steady_rtol = 1`` makes both stop after exactly two windows.
-    """
-    opts = {"settle_time_constants": 1.0, "window_periods": 3, "steady_rtol": 1.0}
-    opts.update(changes)
-    return dataclasses.replace(scenario, **opts)
 
 
 def _toml_value(v: Any) -> str:
@@ -76,12 +63,6 @@ def write_scenario(tmp_path: Path):
         return path
 
     return write
-
-
-@pytest.fixture(name="quick")
-def _quick_fixture():
-    """:func:`quick` as a fixture."""
-    return quick
 
 
 @pytest.fixture(name="random_candidates")

@@ -37,9 +37,9 @@ def absorbers(ref):
 
 @pytest.fixture(scope="module")
 def cheap(ref):
-    """A cheaper steady-state procedure for optimiser runs (same physics, shorter windows)."""
-    return dataclasses.replace(ref, steps_per_period=128, settle_time_constants=4.0,
-                               window_periods=2, max_windows=4, steady_rtol=1e-3,
+    """A cheaper steady-state procedure for optimiser runs (same physics: a coarser step, shorter windows)."""
+    return dataclasses.replace(ref, steps_per_period=256,
+                               window_periods=4, max_windows=4, steady_rtol=1e-3,
                                name="cheap")
 
 

@@ -31,9 +31,9 @@ def ref(reference):
 
 @pytest.fixture(scope="module")
 def cheap(ref):
-    """A cheaper steady-state procedure for GA runs (same physics, shorter windows)."""
-    return dataclasses.replace(ref, steps_per_period=128, settle_time_constants=4.0,
-                               window_periods=2, max_windows=4, steady_rtol=1e-3,
+    """A cheaper steady-state procedure for GA runs (same physics: a coarser step, shorter windows)."""
+    return dataclasses.replace(ref, steps_per_period=256,
+                               window_periods=4, max_windows=4, steady_rtol=1e-3,
                                name="cheap")
 
 
@@ -131,7 +131,7 @@ def test_invalid_candidates_are_flagged_not_crashed_on(ref):
     ev = O.evaluate(X, ref)
     assert ev.valid.tolist() == [True] + [False] * 9
     assert np.isfinite(ev.fitness[0]) and np.all(np.isinf(ev.fitness[1:]))
-    assert ev.status[:-1].tolist() == [0, 3, 3, 5, 5, 5, 5, 5, 5]
+    assert ev.status[:-1].tolist() == [0, 3, 3, 6, 6, 6, 6, 6, 6]
     assert ev.status[-1] in (2, 4)  # diverged, or under-resolved at every refinement
     # The valid row is the same whatever shares its batch.
     assert ev.fitness[0] == O.fitness([valid], ref)[0]

@@ -99,23 +99,31 @@ def test_linear_guess_is_the_periodic_state_of_the_linear_dva(ref):
 # -- nonlinear: agreement with time integration ----------------------------------
 
 
+def _steady_dop853(scenario, absorber):
+    """The study's steady-state procedure on scipy's DOP853: the independent time route."""
+    res = steady_state(scenario, absorber, method="reference", solver="DOP853", rtol=1e-10,
+                       atol=1e-14)
+    assert res.converged
+    return res
+
+
 @pytest.mark.parametrize("force_scale", [1.0, 2.0])
 def test_ndva_periodic_solution_agrees_with_long_time_integration(ref, force_scale):
     s = ref.with_force_scale(force_scale)
-    long = steady_state(s, "nonlinear", method="fast")
-    assert long.converged
+    long = _steady_dop853(s, "nonlinear")
     sol = solve_periodic(s, "nonlinear")
     assert sol.converged and sol.residual < 1e-9
-    np.testing.assert_allclose(sol.amplitudes, long.amplitudes, rtol=5e-3)
-    assert sol.stroke == pytest.approx(long.stroke, rel=5e-3)
+    # RK4 at 512 steps per period against DOP853: 6e-5 on the 8/rev resonance.
+    np.testing.assert_allclose(sol.amplitudes, long.amplitudes, rtol=2e-4)
+    assert sol.stroke == pytest.approx(long.stroke, rel=2e-4)
 
 
 def test_hardening_absorber_periodic_solution_agrees_with_long_time_integration(ref):
     ab = Absorber(ref.m2, ref.zeta2, ref.a1, a3=2e9, a5=0.0)
-    long = steady_state(ref, ab, method="fast")
+    long = _steady_dop853(ref, ab)
     sol = solve_periodic(ref, ab, guess="linear")
     assert sol.converged
-    np.testing.assert_allclose(sol.amplitudes, long.amplitudes, rtol=5e-3)
+    np.testing.assert_allclose(sol.amplitudes, long.amplitudes, rtol=2e-4)
 
 
 def test_ndva_periodic_orbit_closes_under_an_independent_integrator(ref):
@@ -162,12 +170,13 @@ def test_harmonic_balance_of_the_linear_dva_is_the_exact_frf(ref):
 def test_harmonic_balance_of_the_ndva_agrees_with_time_integration_and_shooting(ref):
     hb = solve_harmonic_balance(ref, "nonlinear")
     assert hb.converged and hb.residual < 1e-9
-    long = steady_state(ref, "nonlinear", method="fast")
-    np.testing.assert_allclose(hb.amplitudes, long.amplitudes, rtol=5e-3)
+    # Two routes that share no code: frequency domain against DOP853 in time.
+    long = _steady_dop853(ref, "nonlinear")
+    np.testing.assert_allclose(hb.amplitudes, long.amplitudes, rtol=1e-7)
     shot = solve_periodic(ref, "nonlinear")
-    np.testing.assert_allclose(hb.amplitudes, shot.amplitudes, rtol=1e-3)
+    np.testing.assert_allclose(hb.amplitudes, shot.amplitudes, rtol=2e-4)
     assert hb.stable == shot.stable
-    np.testing.assert_allclose(np.abs(hb.floquet), np.abs(shot.floquet), rtol=1e-4)
+    np.testing.assert_allclose(np.abs(hb.floquet), np.abs(shot.floquet), rtol=1e-6)
 
 
 def test_harmonic_balance_confirms_the_large_stroke_coexisting_solution(coexisting):

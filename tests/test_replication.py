@@ -20,10 +20,19 @@ def test_dva_attenuation_at_the_bpf_from_a_direct_2x2_solve(reference):
     x1 = np.linalg.solve(Z, [1.0, 0.0])[0]
     x0 = 1.0 / (s.k1 - s.m1 * w**2 + 1j * w * s.c1)
     assert R.dva_bpf_attenuation_exact(s) == pytest.approx(100 * (1 - abs(x1) / abs(x0)), rel=1e-9)
-    # The notes' small-damping estimate 2 zeta (1 - r^2) / (mu r^2) of |X1| / |X1 alone|.
+    # At the tuned frequency (k2 = m2 w^2) the 2x2 solve reduces to a closed form: with
+    # Z = k1 - m1 w^2 + i w c1 (the primary alone) and i w c2 = 2 i zeta2 k2,
+    # |X1| / |X1 alone| = 2 zeta2 |Z| / |k2 + 2 i zeta2 (k2 - Z)|.
+    Z = s.k1 - s.m1 * w**2 + 1j * w * s.c1
+    closed = 2 * s.zeta2 * abs(Z) / abs(s.k2 + 2j * s.zeta2 * (s.k2 - Z))
+    # (to 1e-6: the scenario file rounds m2, so k2 - m2 w^2 is 1e-3 N/m, not 0)
+    assert R.dva_bpf_attenuation_exact(s) == pytest.approx(100 * (1 - closed), rel=1e-6)
+    # The notes' small-damping estimate 2 zeta (1 - r^2) / (mu r^2) drops the denominator's
+    # 2 i zeta2 (k2 - Z) term and the primary's damping: it misses by exactly that factor.
     r = s.omega_dva / s.omega_n
-    approx = 100 * (1 - 2 * s.zeta2 * (1 - r**2) / (s.mu * r**2))
-    assert R.dva_bpf_attenuation_exact(s) == pytest.approx(approx, abs=8.0)
+    approx = 2 * s.zeta2 * (1 - r**2) / (s.mu * r**2)
+    factor = abs(1 + 2j * s.zeta2 * (1 - Z / s.k2)) * (abs(Z.real) / abs(Z))
+    assert closed == pytest.approx(approx / factor, rel=1e-8)
 
 
 def test_damping_for_a_target_attenuation_round_trips(reference):

@@ -8,8 +8,11 @@ import math
 import numpy as np
 import pytest
 
+from scipy.integrate import solve_ivp
+
 from ndva_study import (
     Absorber,
+    ScenarioError,
     SimulationError,
     SteadyStateWarning,
     linear_amplitudes,
@@ -17,50 +20,63 @@ from ndva_study import (
     steady_state,
     steady_state_batch,
 )
-from ndva_study.model import k_eff
+from ndva_study import _kernels as K
+from ndva_study.model import absorber_for, equations_of_motion, k_eff
+from ndva_study.periodic import linear_guess
+from ndva_study.scenario import min_steps_per_period
 from ndva_study.simulate import candidate_params, record_batch, settle_periods
 
-OK, NOT_CONVERGED, DIVERGED, NEGATIVE_STIFFNESS, UNDER_RESOLVED = range(5)
+OK, NOT_CONVERGED, DIVERGED, NEGATIVE_STIFFNESS, UNDER_RESOLVED, NOT_PERIODIC = range(6)
 
 
 def _row(ab: Absorber) -> np.ndarray:
     return np.array([[ab.m2, ab.zeta2, ab.a1, ab.a3, ab.a5]])
 
 
-# -- fast path against the reference path (solve_ivp, rtol 1e-9) ------------------------
+# -- fast path against the reference path (DOP853, rtol 1e-10), real convergence checks --
 
 
 def _assert_paths_agree(scenario, absorber):
+    """The fast RK4 steady state against the same procedure on scipy's DOP853.
+
+    Both run the study's own settling, windows, per-harmonic convergence test and
+    one-period return test; only the integrator differs.
+    """
     fast = steady_state(scenario, absorber, method="fast")
-    ref = steady_state(scenario, absorber, method="reference", rtol=1e-9, atol=1e-13)
-    assert fast.converged and ref.converged
+    ref = steady_state(scenario, absorber, method="reference", solver="DOP853", rtol=1e-10,
+                       atol=1e-14)
+    assert fast.status == ref.status == "ok"
+    assert fast.return_residual <= scenario.periodic_tol
+    assert ref.return_residual <= scenario.periodic_tol
     assert fast.windows == ref.windows and fast.t_settle == pytest.approx(ref.t_settle)
-    np.testing.assert_allclose(fast.amplitudes, ref.amplitudes, rtol=1e-3)
+    np.testing.assert_allclose(fast.amplitudes, ref.amplitudes, rtol=2e-4)
     if not math.isnan(ref.stroke):
-        assert fast.stroke == pytest.approx(ref.stroke, rel=1e-3)
+        assert fast.stroke == pytest.approx(ref.stroke, rel=2e-4)
     return fast
 
 
 @pytest.mark.parametrize("configuration", ["linear", "nonlinear"])
-def test_fast_path_matches_reference_path_on_the_reference_scenario(reference, quick,
-                                                                   configuration):
-    fast = _assert_paths_agree(quick(reference), configuration)
+def test_fast_path_matches_reference_path_on_the_reference_scenario(reference, configuration):
+    fast = _assert_paths_agree(reference, configuration)
     if configuration == "nonlinear":
         assert fast.stroke > 1e-3  # through the softening region (k_eff minimum at 3.2 mm)
 
 
-def test_fast_path_matches_reference_path_on_a_changed_scenario(reference, quick):
+def test_fast_path_matches_reference_path_on_a_changed_scenario(reference):
     s = dataclasses.replace(reference.with_force_scale(0.7), k1=0.8 * reference.k1,
                             m1=1.1 * reference.m1, zeta2=0.01, a1=0.9 * reference.a1)
-    _assert_paths_agree(quick(s), "nonlinear")
+    _assert_paths_agree(s, "nonlinear")
 
 
 @pytest.mark.parametrize("i", range(3))
-def test_fast_path_matches_reference_path_on_random_ndvas(reference, quick,
-                                                         random_candidates, i):
-    P = random_candidates(reference, 3, seed=2026)
-    ab = Absorber(*P[i])
-    fast = _assert_paths_agree(quick(reference), ab)
+def test_fast_path_matches_reference_path_on_random_ndvas(reference, random_candidates, i):
+    # Three of the seeded candidates with a T-periodic response (the others of the set
+    # are period-doubled or chaotic: both paths must then say so, see below).
+    P = random_candidates(reference, 8, seed=2026)
+    rows = [j for j in range(8)
+            if steady_state_batch(reference, P[j:j + 1]).status[0] == OK][:3]
+    ab = Absorber(*P[rows[i]])
+    fast = _assert_paths_agree(reference, ab)
     # The candidates are driven into their nonlinear range: over the strokes reached,
     # the tangent stiffness k_eff (Eq. (8)) departs from a1 by more than 5 %.
     x = np.linspace(0.0, fast.stroke, 201)
@@ -101,12 +117,12 @@ def test_batched_result_equals_one_at_a_time(reference, random_candidates):
     np.testing.assert_array_equal(batch.status, small_chunks.status)
 
 
-def test_batch_of_the_primary_alone_is_the_none_configuration(reference):
+def test_batch_of_the_primary_alone_is_its_exact_frequency_response(reference):
     b = steady_state_batch(reference, np.zeros((3, 5)), has_absorber=False)
     assert np.all(b.converged)
-    expected = steady_state(reference, "none").amplitudes
+    exact = linear_amplitudes(reference, "none")
     for row in b.amplitudes:
-        np.testing.assert_array_equal(row, expected)
+        np.testing.assert_allclose(row, exact, rtol=1e-4)
 
 
 def test_candidate_params_orders_the_columns():
@@ -195,33 +211,141 @@ def test_settling_of_the_primary_alone_is_its_closed_form(reference):
     assert expected <= t_settle < expected + 1.0 / s.f_rot
 
 
-def test_settling_scales_with_the_requested_time_constants(reference):
-    P = _row(Absorber(reference.m2, reference.zeta2, reference.a1, reference.a3, reference.a5))
-    n12 = settle_periods(reference, P)[0]
-    n24 = settle_periods(dataclasses.replace(reference, settle_time_constants=24.0), P)[0]
-    assert abs(n24 - 2 * n12) <= 1
+def test_the_settled_transient_is_what_the_settling_promises(reference):
+    # Independent: DOP853 from rest over the settling the fast path discards, against the
+    # exact periodic state of the linear DVA (complex FRF, no time stepping). The slowest
+    # mode's share of the transient is left at e^-12 of its start, as the scenario says.
+    ab = absorber_for(reference, "linear")
+    n = settle_periods(reference, _row(ab))[0]
+    yp = linear_guess(reference, "linear")
+    sol = solve_ivp(equations_of_motion(reference, ab), (0.0, n / reference.f_rot), np.zeros(4),
+                    method="DOP853", rtol=1e-11, atol=1e-16)
+    sx, sv = max(abs(yp[0]), abs(yp[2])), max(abs(yp[1]), abs(yp[3]))
+    left = np.abs(sol.y[:, -1] - yp) / np.array([sx, sv, sx, sv])
+    bound = math.exp(-reference.settle_time_constants)
+    assert np.max(left) <= 2.0 * bound          # long enough
+    assert np.max(left) >= 0.2 * bound          # and not needlessly longer
 
 
-def test_the_softening_ndva_settles_as_long_as_its_softest_linearisation(reference):
-    nl = Absorber(reference.m2, reference.zeta2, reference.a1, reference.a3, reference.a5)
-    soft = Absorber(reference.m2, reference.zeta2, nl.k_eff_min)
-    stiff = Absorber(reference.m2, reference.zeta2, reference.a1)
-    n_nl, n_soft, n_stiff = (settle_periods(reference, _row(a))[0] for a in (nl, soft, stiff))
-    assert n_nl == n_soft and n_nl > n_stiff
-
-
-@pytest.mark.parametrize("configuration", ["none", "linear", "nonlinear"])
-def test_an_undamped_system_does_not_converge_and_says_so(reference, configuration):
+@pytest.mark.parametrize(("configuration", "expected"), [
+    ("none", ("not converged",)),          # resonance on 8/rev: the response grows forever
+    ("linear", ("not periodic",)),         # free modes between the harmonics never decay
+    ("nonlinear", ("not converged", "not periodic")),
+])
+def test_an_undamped_system_is_not_a_steady_state_and_says_so(reference, configuration,
+                                                              expected):
     s = dataclasses.replace(reference, zeta1=0.0, zeta2=0.0)
-    with pytest.warns(SteadyStateWarning, match="not converged"):
+    with pytest.warns(SteadyStateWarning, match="not (converged|periodic)"):
         res = steady_state(s, configuration)
-    assert res.status == "not converged" and not res.converged
+    assert res.status in expected and not res.converged
     assert res.windows == s.max_windows
     assert res.t_settle > 100.0  # no decay: the longest settling, not the shortest
 
 
-def test_too_few_windows_is_not_converged_but_valid(reference):
-    s = dataclasses.replace(reference, max_windows=1)
-    b = steady_state_batch(s, _row(Absorber(s.m2, s.zeta2, s.k2)))
+def test_too_few_windows_is_refused(reference):
+    with pytest.raises(ScenarioError, match="max_windows: expected at least 3"):
+        dataclasses.replace(reference, max_windows=2)
+
+
+@pytest.mark.parametrize("configuration", ["none", "linear", "nonlinear"])
+def test_a_run_stopped_while_approaching_is_not_converged_but_valid(reference, configuration):
+    # Half a time constant of settling and three windows: still approaching.
+    s = dataclasses.replace(reference, settle_time_constants=0.5, max_windows=3)
+    P = _row(absorber_for(s, configuration) or Absorber(1.0, 0.0, 1.0))
+    b = steady_state_batch(s, P, has_absorber=configuration != "none")
     assert b.status[0] == NOT_CONVERGED and b.valid[0] and not b.converged[0]
+    assert b.change[0] > 1.0
     assert np.all(np.isfinite(b.amplitudes))
+
+
+# -- the steady-state rule on sequences with known limits ----------------------------------
+
+
+def test_window_change_is_per_harmonic_relative_plus_absolute():
+    X = np.array([1e-3 + 0j, 1e-6 + 0j])
+    prev = X + np.array([1e-8, 1e-11])          # both moved by 1e-5 of their own size
+    e = K.window_change(X.real, X.imag, prev.real, prev.imag, 1e-4, 0.0)
+    assert e == pytest.approx(0.1)
+    # Relative to the largest amplitude the small harmonic's change would be invisible;
+    # per harmonic, a tenfold change of it counts tenfold.
+    prev[1] = 1.1e-6
+    e = K.window_change(X.real, X.imag, prev.real, prev.imag, 1e-4, 0.0)
+    assert e == pytest.approx(1e3)
+    assert K.window_change(X.real, X.imag, prev.real, prev.imag, 1e-4, 1e-3) < 1e-3
+    nan = np.full(2, np.nan)
+    assert K.window_change(X.real, X.imag, nan, nan, 1e-4, 0.0) == math.inf
+
+
+def test_return_residual_scales_positions_and_velocities_by_their_ranges():
+    ya = np.array([1e-3, 0.1, 2e-3, 0.2])
+    yb = ya + np.array([1e-6, 0.0, 0.0, 0.02])
+    ymax = np.array([1e-3, 0.1, 2e-3, 0.2])
+    assert K.return_residual(ya, yb, ymax) == pytest.approx(0.1)    # 0.02 of 0.2 m/s
+    assert K.return_residual(ya, ya, ymax) == 0.0
+
+
+@pytest.mark.parametrize("q", [0.3, 0.9, 0.99])
+def test_convergence_is_declared_when_the_true_error_is_within_tolerance(q):
+    # Exact geometric approach X_w = X_inf + a q^w: the rule's tail estimate is exact, so
+    # "ok" must come at the first window whose true error |X_w - X_inf| is within
+    # tolerance, never before.
+    tol, a, X_inf = 1e-4 * 1e-3, 1e-5, 1e-3
+    err = [a * q**w for w in range(2000)]
+    change = [math.inf] + [(err[w - 1] - err[w]) / tol for w in range(1, 2000)]
+    first_ok = None
+    for w in range(2, 2000):
+        v = K.window_status(w, change[w], change[w - 1], 0.0, 0.0, 1e-3, 10**6)
+        if v == K.OK:
+            first_ok = w
+            break
+        assert v == -1
+    assert first_ok is not None
+    assert err[first_ok] <= tol * (1 + 1e-9) and err[first_ok - 1] > tol * (1 - 1e-9) or (
+        change[first_ok - 1] > 1.0)
+    assert abs(X_inf) > 0
+
+
+def test_the_last_window_tells_a_slow_approach_from_a_persistent_miss():
+    # No convergence by the last window: a shrinking miss is a slow approach, a
+    # persistent one is not periodic.
+    assert K.window_status(9, 5.0, 6.0, 0.02, 0.1, 1e-3, 10) == K.NOT_CONVERGED
+    assert K.window_status(9, 5.0, 6.0, 0.09, 0.1, 1e-3, 10) == K.NOT_PERIODIC
+    assert K.window_status(9, 5.0, 6.0, 1e-4, 0.1, 1e-3, 10) == K.NOT_CONVERGED
+    # Converged harmonics with a state that does not return after one period: a subharmonic.
+    assert K.window_status(3, 0.01, 0.1, 0.05, 0.05, 1e-3, 10) == K.NOT_PERIODIC
+    assert K.window_status(3, 0.01, 0.1, 1e-5, 0.05, 1e-3, 10) == K.OK
+    # Two windows never suffice: the contraction needs two changes.
+    assert K.window_status(1, 0.0, math.inf, 0.0, 0.0, 1e-3, 10) == -1
+
+
+def test_rk4_loses_amplitude_as_its_stability_function_says():
+    # Undamped oscillator at omega dt = 0.35 (the kernel's limit): per step RK4 multiplies
+    # the energy by |R(i w dt)|^2 = 1 - (w dt)^6/72 + (w dt)^8/576, 2.3e-4 of amplitude
+    # per period of the mode, as the _kernels comment says.
+    theta = K.OMEGA_DT_LIMIT
+    m1, k1, dt = 2.0, 8.0, theta / 2.0   # omega = 2 rad/s
+    x, v = 1e-3, 0.0
+    n = 1000
+    for _ in range(n):
+        x, v, _, _, _ = K._rk4_step(x, v, 0.0, 0.0, 0.0, 0.0, 0.0, dt, m1, 0.0, k1, 1.0, 0.0,
+                                    1.0, 0.0, 0.0, False)
+    energy = (0.5 * m1 * v**2 + 0.5 * k1 * x**2) / (0.5 * k1 * 1e-6)
+    per_step = 1.0 - theta**6 / 72.0 + theta**8 / 576.0
+    assert energy == pytest.approx(per_step**n, rel=1e-10)
+    loss_per_period = 1.0 - per_step ** (0.5 * 2.0 * math.pi / theta)
+    assert loss_per_period == pytest.approx(2.3e-4, rel=0.03)
+
+
+def test_the_scenario_check_uses_the_integrators_step_limit(reference):
+    need = min_steps_per_period(reference)
+    # The highest harmonic (11/rev) sets it here: omega dt <= 0.35 at 2 pi 11 / N.
+    assert need == math.ceil(2.0 * math.pi * 11 / K.OMEGA_DT_LIMIT)
+    with pytest.raises(ScenarioError, match="steps_per_period"):
+        dataclasses.replace(reference, steps_per_period=need - 1)
+    dataclasses.replace(reference, steps_per_period=need)
+    # A stiff DVA's upper mode, not the harmonics, sets it then.
+    stiff = dataclasses.replace(reference, k2=400.0 * reference.k2, steps_per_period=4096)
+    w_mode = max(np.sqrt(np.linalg.eigvals(np.array(
+        [[(stiff.k1 + stiff.k2) / stiff.m1, -stiff.k2 / stiff.m1],
+         [-stiff.k2 / stiff.m2, stiff.k2 / stiff.m2]])).real))
+    assert min_steps_per_period(stiff) == math.ceil(w_mode / (stiff.f_rot * K.OMEGA_DT_LIMIT))

@@ -3,13 +3,18 @@
 from __future__ import annotations
 
 import dataclasses
+import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
+from scipy.integrate import solve_ivp
 
 from ndva_study import (
+    Absorber,
     SteadyStateWarning,
+    absorber_for,
     attenuation,
     attenuation_ratio,
     harmonic_amplitudes,
@@ -18,6 +23,8 @@ from ndva_study import (
     steady_state,
     steady_state_amplitudes,
 )
+from ndva_study.model import equations_of_motion
+from ndva_study.periodic import solve_periodic
 from ndva_study.spectrum import amplitude_spectrum, record_amplitudes_batch
 
 # -- FFT helpers on signals with known spectra --------------------------------------
@@ -101,11 +108,15 @@ def test_record_with_the_transient_skipped_converges_to_the_exact_steady_state(r
 
 
 def test_record_with_the_transient_skipped_converges_to_the_ndva_steady_state(reference):
+    # Fast RK4 record, transient skipped, against the steady state on scipy's DOP853.
     s = reference
     T = 1.0 / s.f_rot
     t0 = 200 * T
     A = record_amplitudes(s, "nonlinear", t_start=t0, t_end=t0 + 16 * T)
-    np.testing.assert_allclose(A, steady_state_amplitudes(s, "nonlinear"), rtol=5e-3)
+    ref = steady_state(s, "nonlinear", method="reference", solver="DOP853", rtol=1e-10,
+                       atol=1e-14)
+    assert ref.converged
+    np.testing.assert_allclose(A, ref.amplitudes, rtol=2e-4)
 
 
 @pytest.mark.parametrize("configuration", ["none", "linear", "nonlinear"])
@@ -160,7 +171,7 @@ def test_attenuation_by_record_uses_the_record(reference):
 
 
 def test_steady_state_reports_non_convergence(reference):
-    s = dataclasses.replace(reference, max_windows=1)
+    s = dataclasses.replace(reference, settle_time_constants=0.5, max_windows=3)
     with pytest.warns(SteadyStateWarning, match="not converged"):
         res = steady_state(s, "linear")
     assert not res.converged and res.status == "not converged"
@@ -172,3 +183,60 @@ def test_record_window_outside_the_record_is_named(reference):
 
     with pytest.raises(ValueError, match="t_start: expected 0 <= t_start < t_end"):
         record_amplitudes(reference, "linear", t_end=1.0, t_start=5.0)
+
+
+# -- "steady" means T-periodic: subharmonic responses are reported, not measured ----------
+
+DATA = Path(__file__).resolve().parent / "data"
+
+
+def _returns_dop853(scenario, absorber, periods=200, k_max=3):
+    """Independent truth: DOP853 from rest over ``periods`` rotor periods, then how far
+    the state misses itself after k = 1 .. k_max periods (scaled by its range)."""
+    T = 1.0 / scenario.f_rot
+    rhs = equations_of_motion(scenario, absorber)
+    y = solve_ivp(rhs, (0.0, periods * T), np.zeros(4), method="DOP853", rtol=1e-10,
+                  atol=1e-14).y[:, -1]
+    misses = []
+    for k in range(1, k_max + 1):
+        sol = solve_ivp(rhs, (0.0, k * T), y, method="DOP853", rtol=1e-12, atol=1e-16,
+                        dense_output=True)
+        span = np.ptp(sol.sol(np.linspace(0.0, k * T, 2001)), axis=1)
+        misses.append(float(np.max(np.abs(sol.y[:, -1] - y) / span)))
+    return misses
+
+
+def test_the_period_doubled_ga_optimum_is_not_periodic(reference):
+    # The seed-0 GA optimum that the old window test accepted (tests/data, provenance there).
+    d = json.loads((DATA / "period_doubled_ga_optimum.json").read_text())["design"]
+    ab = Absorber(d["m2"], reference.zeta2, d["a1"], d["a3"], d["a5"])
+    with pytest.warns(SteadyStateWarning, match="not periodic"):
+        res = steady_state(reference, ab)
+    assert res.status == "not periodic" and not res.converged
+    assert res.return_residual > 100 * reference.periodic_tol
+    one, two, _ = _returns_dop853(reference, ab)
+    assert one > 0.05 and two < 1e-7          # period 2T, by an independent integrator
+    shot = solve_periodic(reference, ab)      # its T-periodic orbit exists but flips
+    assert shot.converged and shot.instability == "flip" and shot.max_multiplier > 1.0
+
+
+def test_a_duffing_absorber_in_its_subharmonic_window_is_not_periodic(reference):
+    # Constructed: a stiffly hardening cubic absorber (a5 = 0) tuned to 0.6 BPF, driven at
+    # the BPF alone with 8 kN, answers with a 1/3 subharmonic of the rotor period.
+    F0 = np.where(reference.harmonics == reference.n_blades, 8000.0, 0.0)
+    s = dataclasses.replace(reference, F0=F0)
+    ab = Absorber(s.m2, 0.005, s.m2 * (2 * math.pi * 0.6 * s.BPF) ** 2, 1e13, 0.0)
+    with pytest.warns(SteadyStateWarning, match="not periodic"):
+        res = steady_state(s, ab)
+    assert res.status == "not periodic"
+    one, two, three = _returns_dop853(s, ab)
+    assert one > 0.05 and two > 0.05 and three < 1e-7
+
+
+def test_a_periodic_response_stays_ok_under_both_checks(reference):
+    # The Table 1 NDVA at the reference forces: T-periodic by DOP853, "ok" on the fast path.
+    res = steady_state(reference, "nonlinear")
+    assert res.status == "ok" and res.return_residual < reference.periodic_tol
+    (one,) = _returns_dop853(reference, absorber_for(reference, "nonlinear"), periods=120,
+                             k_max=1)
+    assert one < 1e-6
