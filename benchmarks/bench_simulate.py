@@ -10,9 +10,15 @@ For one seeded set of random candidate NDVAs on the reference scenario:
   a time, over the first candidates the fast path found converged (one it reports "not
   converged" has no periodic steady state to agree on).
 * **fast**: :func:`ndva_study.steady_state_batch` on all candidates in one call
-  (compiled fixed-step RK4, running DFT, parallel over the cores), timed after a warm-up
-  call so that numba's compilation is excluded; the compile time is measured separately
-  in a fresh process with an empty numba cache.
+  (compiled fixed-step RK4, the DFT of each window's last period, per-harmonic
+  convergence and the one-period return test, parallel over the cores), timed after a
+  warm-up call so that numba's compilation is excluded; the compile time is measured
+  separately in a fresh process with an empty numba cache.
+
+The cost of the steady-state checks is reported as where the fast path's integration
+goes: periods of settling, periods of analysis windows, and the share of the windows
+beyond the two that a bare window-agreement test needs (the third window the contraction
+estimate asks for, and the windows of responses that are not T-periodic).
 
 Reported: seconds per candidate of each, their ratio, the largest relative difference of
 any harmonic amplitude between the two over the shared candidates, and the peak memory of
@@ -149,8 +155,8 @@ def run(quick: bool = False) -> dict:
     t_fast = statistics.median(fast_times)
 
     periods = batch.settle_periods + batch.windows * s.window_periods
-    # Compare where a steady state exists: a row the fast path reports "not converged" has
-    # a non-periodic (here chaotic) response, whose last-window amplitudes no two
+    # Compare where a steady state exists: a row the fast path reports "not periodic" or
+    # "not converged" has no T-periodic response, whose last-window amplitudes no two
     # integrators share.
     shared = np.flatnonzero(batch.converged)[:n_loop]
     loop_times, loop_nfev, diffs = [], [], []
@@ -172,7 +178,8 @@ def run(quick: bool = False) -> dict:
                             "fast path's duration (settle + its windows), loop over candidates, "
                             "then harmonic_amplitudes (FFT) of the last window"),
         "fast": ("steady_state_batch on all candidates in one call (numba RK4, "
-                 f"{s.steps_per_period} steps/period, running DFT), after a warm-up call"),
+                 f"{s.steps_per_period} steps/period, DFT of each window's last period, "
+                 "per-harmonic convergence and one-period return test), after a warm-up call"),
         "n_straightforward": int(shared.size),
         "straightforward_rows": shared.tolist(),
         "n_fast": n_fast,
@@ -186,6 +193,11 @@ def run(quick: bool = False) -> dict:
         "max_rel_diff": float(np.max(diffs)),
         "rel_diff_each": [float(d) for d in diffs],
         "simulated_s_mean": float(np.mean(periods)) / s.f_rot,
+        "settle_periods_mean": float(np.mean(batch.settle_periods)),
+        "window_periods_mean": float(np.mean(batch.windows * s.window_periods)),
+        "windows_mean": float(np.mean(batch.windows)),
+        "check_share_of_periods": float(np.sum(np.maximum(batch.windows - 2, 0))
+                                        * s.window_periods / np.sum(periods)),
         "status_counts": {str(k): int(v) for k, v in
                           zip(*np.unique(batch.status, return_counts=True), strict=True)},
         "first_call_in_process_s": t_first,
@@ -196,9 +208,9 @@ def run(quick: bool = False) -> dict:
                    "tracemalloc_bytes_per_extra_candidate": (
                        (mem_10n["tracemalloc_peak_bytes"] - mem_n["tracemalloc_peak_bytes"])
                        / (9 * n_mem))},
-        "targets": {"speedup_min": 100.0, "speedup_aim": 300.0, "max_rel_diff": 1e-3},
+        "targets": {"speedup_min": 1000.0, "max_rel_diff": 1e-3},
     }
-    out["meets_target"] = bool(out["speedup"] >= 100.0 and out["max_rel_diff"] < 1e-3)
+    out["meets_target"] = bool(out["speedup"] >= 1000.0 and out["max_rel_diff"] < 1e-3)
     out["cold_compile"] = None if quick else cold_compile()
     return out
 
@@ -215,15 +227,19 @@ def report(r: dict) -> str:
         f"  straightforward: {r['straightforward']}",
         f"  fast:            {r['fast']}",
         f"  candidates: {r['n_fast']} in the batch (seed {r['seed']}), status counts "
-        f"{r['status_counts']} (0 ok, 1 not converged); the loop runs the first "
+        f"{r['status_counts']} (0 ok, 1 not converged, 5 not periodic); the loop runs the first "
         f"{r['n_straightforward']} converged ones; mean simulated duration "
         f"{r['simulated_s_mean']:.1f} s",
+        f"  where the fast path integrates: {r['settle_periods_mean']:.0f} periods of settling "
+        f"and {r['window_periods_mean']:.0f} of analysis windows per candidate (mean "
+        f"{r['windows_mean']:.2f} windows); windows beyond the two a bare agreement test "
+        f"needs (the checks' cost): {100 * r['check_share_of_periods']:.1f} % of all periods",
         f"  straightforward: {r['straightforward_s_per_candidate']:.3g} s per candidate "
         f"({r['straightforward_nfev_mean']:.0f} rhs evaluations)",
         f"  fast batched:    {1e3 * r['fast_s_per_candidate']:.3g} ms per candidate "
         f"(batch of {r['n_fast']}: {r['fast_batch_s']:.3g} s, median of "
         f"{len(r['fast_repeats_s'])})",
-        f"  SPEED-UP: {r['speedup']:.0f}x per candidate (target >= 100x, aim 300x)",
+        f"  SPEED-UP: {r['speedup']:.0f}x per candidate (target >= 1000x)",
         f"  largest relative amplitude difference: {r['max_rel_diff']:.2e} "
         f"(target < 1e-3) -> {'MEETS' if r['meets_target'] else 'MISSES'} the target",
         f"  first call in this process (numba cache load, if not yet loaded): "

@@ -24,6 +24,11 @@ DIVERGED = 2
 NEGATIVE_STIFFNESS = 3
 UNDER_RESOLVED = 4
 NOT_PERIODIC = 5
+SENSITIVE = 6
+
+# A twin run whose separation from the main one falls below this fraction of the start
+# perturbation has merged with it: the flow contracts there and the twin is dropped.
+_MERGED = 1e-3
 
 # Largest omega*dt of any linearised mode that a run accepts. Undamped, RK4 multiplies an
 # oscillation's amplitude per step by |R(i w dt)| = sqrt(1 - (w dt)^6/72 + (w dt)^8/576):
@@ -138,14 +143,21 @@ def window_status(w, change, change_prev, residual, residual_first, periodic_tol
 
 @njit(cache=True)
 def _steady_one(m1, c1, k1, m2, zeta2, a1, a3, a5, has_abs, Fh, N, dt, n_settle, M,
-                max_windows, rtol, atol, periodic_tol, harm, cos_t, sin_t, xmax, amps):
+                max_windows, rtol, atol, periodic_tol, delta, growth_limit, harm, cos_t, sin_t,
+                xmax, amps):
     """One absorber: settle, then windows of M periods until :func:`window_status` decides.
 
     Each window ends with one period over which the complex DFT of x1 at the harmonics,
-    the state at both ends and the range of every state variable are taken.
+    the state at both ends and the range of every state variable are taken. A twin run,
+    started with the absorber displaced by ``delta`` (m), goes alongside a nonlinear
+    absorber until the two merge or their separation at a period boundary exceeds
+    ``growth_limit`` times ``delta``: the start-up transient is then chaotic, and a
+    response the windows find T-periodic is ``SENSITIVE`` instead of ``OK`` (one that is
+    not periodic keeps that verdict, a property of the attractor it reached).
     Returns (status, windows used, largest |x_rel| in the last window, largest omega*dt,
-    return residual of the last window, change of the last window); ``amps`` receives
-    the x1 amplitude at each harmonic of the last window's last period.
+    return residual of the last window, change of the last window, largest growth of the
+    twin's separation); ``amps`` receives the x1 amplitude at each harmonic of the last
+    window's last period.
     """
     nh = harm.shape[0]
     cz = 2.0 * zeta2 * math.sqrt(m2) if has_abs else 0.0
@@ -165,33 +177,32 @@ def _steady_one(m1, c1, k1, m2, zeta2, a1, a3, a5, has_abs, Fh, N, dt, n_settle,
     change = math.inf
     change_prev = math.inf
     residual_first = math.inf
+    # The twin: a linear system's separation obeys the unforced linear equations and can
+    # only decay, so only a nonlinear absorber needs one.
+    twin = has_abs and (a3 != 0.0 or a5 != 0.0)
+    t1 = u1 = u2 = 0.0
+    t2 = delta
+    growth = 1.0
     # Past this tangent stiffness the fastest linearised mode is under-resolved by dt:
     # stop at once, the caller reruns the row with a finer step.
     ke_lim = ((OMEGA_DT_LIMIT / dt) ** 2 - k1 / m1) / (1.0 / m1 + 1.0 / m2) if has_abs else math.inf
-    for p in range(n_settle * N):
-        j = 2 * (p % N)
-        x1, v1, x2, v2, ke = _rk4_step(x1, v1, x2, v2, Fh[j], Fh[j + 1], Fh[(j + 2) % two_n],
-                                       dt, m1, c1, k1, m2, cz, a1, a3, a5, has_abs)
-        if ke > ke_max:
-            ke_max = ke
-            if ke > ke_lim:
-                wd = math.sqrt(ke * (1.0 / m1 + 1.0 / m2) + k1 / m1) * dt
-                return UNDER_RESOLVED, 0, stroke, wd, residual, change
-        if ke <= 0.0:
-            return NEGATIVE_STIFFNESS, 0, stroke, 0.0, residual, change
-        if not (abs(x1) < xmax and abs(x2) < xmax):
-            return DIVERGED, 0, stroke, 0.0, residual, change
     last = (M - 1) * N
-    for w in range(max_windows):
-        re[:] = 0.0
-        im[:] = 0.0
-        ymax[:] = 0.0
-        stroke = 0.0
-        for p in range(M * N):
-            k = p % N
-            if p >= last:
+    total = n_settle * N + max_windows * M * N
+    w = -1
+    p_win = 0
+    for p in range(total):
+        k = p % N
+        if p >= n_settle * N:
+            p_win = (p - n_settle * N) % (M * N)
+            if p_win == 0:
+                w += 1
+                re[:] = 0.0
+                im[:] = 0.0
+                ymax[:] = 0.0
+                stroke = 0.0
+            if p_win >= last:
                 # The window's last period: the DFT of x1 and the one-period return map.
-                if p == last:
+                if p_win == last:
                     ya[0], ya[1], ya[2], ya[3] = x1, v1, x2, v2
                 for h in range(nh):
                     idx = (harm[h] * k) % N
@@ -204,20 +215,36 @@ def _steady_one(m1, c1, k1, m2, zeta2, a1, a3, a5, has_abs, Fh, N, dt, n_settle,
             xr = abs(x2 - x1)
             if xr > stroke:
                 stroke = xr
-            j = 2 * k
-            x1, v1, x2, v2, ke = _rk4_step(x1, v1, x2, v2, Fh[j], Fh[j + 1],
-                                           Fh[(j + 2) % two_n], dt, m1, c1, k1, m2, cz,
-                                           a1, a3, a5, has_abs)
-            if ke > ke_max:
-                ke_max = ke
-                if ke > ke_lim:
-                    return (UNDER_RESOLVED, w + 1, stroke,
-                            math.sqrt(ke * (1.0 / m1 + 1.0 / m2) + k1 / m1) * dt,
-                            residual, change)
-            if ke <= 0.0:
-                return NEGATIVE_STIFFNESS, w + 1, stroke, 0.0, residual, change
-            if not (abs(x1) < xmax and abs(x2) < xmax):
-                return DIVERGED, w + 1, stroke, 0.0, residual, change
+        j = 2 * k
+        Fa, Fm, Fb = Fh[j], Fh[j + 1], Fh[(j + 2) % two_n]
+        x1, v1, x2, v2, ke = _rk4_step(x1, v1, x2, v2, Fa, Fm, Fb, dt, m1, c1, k1, m2, cz,
+                                       a1, a3, a5, has_abs)
+        if twin:
+            t1, u1, t2, u2, _ = _rk4_step(t1, u1, t2, u2, Fa, Fm, Fb, dt, m1, c1, k1, m2, cz,
+                                          a1, a3, a5, has_abs)
+        if ke > ke_max:
+            ke_max = ke
+            if ke > ke_lim:
+                return (UNDER_RESOLVED, w + 1, stroke,
+                        math.sqrt(ke * (1.0 / m1 + 1.0 / m2) + k1 / m1) * dt, residual, change,
+                        growth)
+        if ke <= 0.0:
+            return NEGATIVE_STIFFNESS, w + 1, stroke, 0.0, residual, change, growth
+        if not (abs(x1) < xmax and abs(x2) < xmax):
+            return DIVERGED, w + 1, stroke, 0.0, residual, change, growth
+        if k != N - 1:
+            continue
+        # -- a period boundary ----------------------------------------------------------
+        if twin:
+            sep = max(abs(x1 - t1), abs(x2 - t2)) / delta
+            if sep > growth:
+                growth = sep
+            if sep > growth_limit or sep < _MERGED:
+                # Either verdict on the transient is final: chaotic, or merged for good.
+                twin = False
+        if w < 0 or p_win != M * N - 1:
+            continue
+        # -- the end of an analysis window ----------------------------------------------
         yb[0], yb[1], yb[2], yb[3] = x1, v1, x2, v2
         scale = 2.0 / N
         for h in range(nh):
@@ -238,19 +265,21 @@ def _steady_one(m1, c1, k1, m2, zeta2, a1, a3, a5, has_abs, Fh, N, dt, n_settle,
                 wmax2 = ke_max * (1.0 / m1 + 1.0 / m2) + k1 / m1
             wdt = math.sqrt(wmax2) * dt
             if wdt > OMEGA_DT_LIMIT:
-                return UNDER_RESOLVED, w + 1, stroke, wdt, residual, change
-            return verdict, w + 1, stroke, wdt, residual, change
-    return NOT_CONVERGED, max_windows, stroke, math.sqrt(wmax2) * dt, residual, change
+                return UNDER_RESOLVED, w + 1, stroke, wdt, residual, change, growth
+            if verdict == OK and growth > growth_limit:
+                verdict = SENSITIVE
+            return verdict, w + 1, stroke, wdt, residual, change, growth
+    return NOT_CONVERGED, max_windows, stroke, math.sqrt(wmax2) * dt, residual, change, growth
 
 
 @njit(cache=True, parallel=True)
 def steady_batch(m1, c1, k1, P, has_abs, Fh, N, dt, n_settle, M, max_windows, rtol, atol,
-                 periodic_tol, harm, xmax):
+                 periodic_tol, delta, growth_limit, harm, xmax):
     """Steady-state x1 amplitudes for a batch of absorbers.
 
     ``P`` has rows ``(m2, zeta2, a1, a3, a5)``; ``n_settle`` the settling periods per row.
     Returns amplitudes (n, n_harm), status (n,), windows (n,), stroke (n,), omega*dt (n,),
-    return residual (n,), last window change (n,).
+    return residual (n,), last window change (n,), twin growth (n,).
     """
     n = P.shape[0]
     nh = harm.shape[0]
@@ -264,18 +293,20 @@ def steady_batch(m1, c1, k1, P, has_abs, Fh, N, dt, n_settle, M, max_windows, rt
     wdt = np.empty(n)
     residual = np.empty(n)
     change = np.empty(n)
+    growth = np.empty(n)
     for i in prange(n):
-        s, w, st, wd, r, c = _steady_one(m1, c1, k1, P[i, 0], P[i, 1], P[i, 2], P[i, 3],
-                                         P[i, 4], has_abs, Fh, N, dt, n_settle[i], M,
-                                         max_windows, rtol, atol, periodic_tol, harm, cos_t,
-                                         sin_t, xmax, amps[i])
+        s, w, st, wd, r, c, g = _steady_one(m1, c1, k1, P[i, 0], P[i, 1], P[i, 2], P[i, 3],
+                                            P[i, 4], has_abs, Fh, N, dt, n_settle[i], M,
+                                            max_windows, rtol, atol, periodic_tol, delta,
+                                            growth_limit, harm, cos_t, sin_t, xmax, amps[i])
         status[i] = s
         windows[i] = w
         stroke[i] = st
         wdt[i] = wd
         residual[i] = r
         change[i] = c
-    return amps, status, windows, stroke, wdt, residual, change
+        growth[i] = g
+    return amps, status, windows, stroke, wdt, residual, change, growth
 
 
 @njit(cache=True, parallel=True)

@@ -26,8 +26,9 @@ NDVA has hysteresis between rotor-speed factors of about 0.853 and 0.942 and a
 large-stroke state at every speed, see :mod:`ndva_study.periodic`): the run from rest
 picks one of them, the one a machine started from rest at that speed would reach.
 :func:`periodic_rotor_sweep` follows the branches up and down in speed for comparison.
-Responses that never become periodic are kept with their last window's amplitudes and
-flagged ``status = "not converged"``: they are reported, not hidden.
+Responses that are not T-periodic (``status = "not periodic"``: subharmonic,
+quasi-periodic or chaotic) or still approaching (``"not converged"``) are kept with their
+last period's amplitudes and flagged: they are reported, not hidden.
 """
 
 from __future__ import annotations
@@ -283,8 +284,8 @@ def rotor_speed_robustness(scenario: Scenario, absorbers: Mapping[str, Any],
         (Hz); ``att_bpf`` (attenuation at the BPF, %), ``att_mean`` (mean over all
         harmonics, %), ``att_mean_other`` (mean over all but the BPF, %); ``fitness``
         (Eq. (12) ``Σ w_i A(f_i)``, m; NaN without a measurement), ``fitness_none`` (the
-        primary alone's, m), ``fitness_ratio``; ``status`` (``"ok"``, ``"not converged"``
-        — last window's amplitudes, not periodic —, ``"diverged"``, ...), ``periodic``
+        primary alone's, m), ``fitness_ratio``; ``status`` (``"ok"``; ``"not periodic"`` or
+        ``"not converged"`` — last period's amplitudes —; ``"diverged"``, ...), ``periodic``
         (status ok), ``stroke`` (largest ``|x2 - x1|``, m), ``windows``; ``att_<h>`` (%)
         and ``A_<h>`` (x1 amplitude, m) at harmonic order h.
 
@@ -307,7 +308,7 @@ def force_level_sweep(scenario: Scenario, absorbers: Mapping[str, Any],
     (:meth:`Scenario.with_force_scale`). For a linear absorber the attenuation cannot
     depend on it (the response is proportional to the force); for the NDVA the stroke,
     hence the tangent stiffness Eq. (8) and the tuning, change with it. At large scales
-    some NDVA responses never become periodic: they keep ``status = "not converged"``
+    some NDVA responses are not periodic: they keep ``status = "not periodic"``
     and the last window's amplitudes.
 
     Parameters
@@ -1174,8 +1175,8 @@ def plot_sweep(sweep_df: pd.DataFrame, panels: Sequence[str] = ("att_bpf", "fitn
                title: str | None = None) -> Figure:
     """Metrics of a sweep against its variable, one line per absorber.
 
-    Filled markers: periodic steady states; open markers: not periodic (the last
-    window's amplitudes, flagged "not converged"). Eq. (12) is drawn in µm with the
+    Filled markers: T-periodic steady states; open markers: not periodic or not
+    converged (the last period's amplitudes, flagged in ``status``). Eq. (12) is drawn in µm with the
     primary alone dashed (``fitness="absolute"``) or relative to the primary alone
     (``"relative"``, invariant to the force scale for a linear system). ``periodic`` maps
     absorber names to :func:`periodic_rotor_sweep` tables, drawn as thin lines (up solid,
@@ -1234,7 +1235,8 @@ def plot_sweep(sweep_df: pd.DataFrame, panels: Sequence[str] = ("att_bpf", "fitn
     for ax in axes:
         for h, lab in zip(*ax.get_legend_handles_labels(), strict=True):
             handles.setdefault(lab, h)
-    notes = ["dots: periodic steady state from rest; open circles: not periodic (last window)"]
+    notes = ["dots: T-periodic steady state from rest; open circles: not T-periodic or not "
+             "converged (last period)"]
     if periodic:
         notes.append("thin lines: periodic continuation, run-up solid, run-down dotted")
     top = (0.45 + 0.12 * len(notes)) / fig.get_figheight()

@@ -22,8 +22,10 @@ positivity of the tangent stiffness Eq. (8), ``9 a3² < 20 a1 a5`` when ``a3 < 0
 :func:`k_eff_constraint`).
 
 A candidate without a valid Eq. (12) value — non-finite or non-physical parameters, a
-non-positive tangent stiffness, a diverged or under-resolved run, and by default a response
-that never becomes periodic ("not converged", see :func:`evaluate`) — gets ``inf`` from
+non-positive tangent stiffness, a diverged or under-resolved run, a response that is not
+T-periodic ("not periodic") or whose start-up transient is chaotic ("sensitive"), and by
+default one that is still approaching ("not converged", see :func:`evaluate`) — gets
+``inf`` from
 :func:`fitness`, and in the GA a finite penalty objective with the violated constraint
 ``G1 = 1``, so it can neither crash the run (no NaN reaches pymoo) nor win it.
 """
@@ -84,6 +86,8 @@ __all__ = [
     "main",
     "normalised_weights",
     "read_ga_result",
+    "read_rejected_designs",
+    "rejected_designs_path",
     "run_ga",
     "summarise_results",
     "validate_weights",
@@ -99,8 +103,11 @@ _UNITS = {"m2": "kg", "a1": "N/m", "a3": "N/m^3", "a5": "N/m^5"}
 TABLE1 = {"a1": 2.21e5, "a3": -8.1e9, "a5": 2.45e14}
 
 #: Status of a candidate whose parameters are not a physical absorber (NaN, m2 <= 0, ...).
-INVALID = 6
+INVALID = 7
 EVAL_STATUS = {**STATUS, INVALID: "invalid parameters"}
+
+#: A gene within this fraction of its range from a bound sits on the bound.
+ACTIVE_BOUND_FRACTION = 0.01
 
 _MEASUREMENTS = ("steady", "record")
 _POLICIES = ("reject", "keep")
@@ -230,6 +237,23 @@ class GABounds:
         """Whether each gene row lies inside the box (bounds included)."""
         g = np.atleast_2d(np.asarray(genes, dtype=float))
         return np.all((g >= self.xl) & (g <= self.xu), axis=1)
+
+    def active(self, genes: ArrayLike, rel: float = ACTIVE_BOUND_FRACTION) -> list[str]:
+        """The bounds a gene row sits on: ``"mu = upper"``, ``"r = lower"``, ...
+
+        A gene within ``rel`` of its range from a bound counts as on it: an optimum there
+        is limited by the box, not interior, and says more about the bounds than about the
+        absorber.
+        """
+        g = np.asarray(genes, dtype=float).ravel()
+        tol = rel * (self.xu - self.xl)
+        out = []
+        for name, v, lo, hi, t in zip(GENES, g, self.xl, self.xu, tol, strict=True):
+            if v <= lo + t:
+                out.append(f"{name} = lower ({lo:g})")
+            elif v >= hi - t:
+                out.append(f"{name} = upper ({hi:g})")
+        return out
 
     def as_dict(self) -> dict[str, Any]:
         """Plain dictionary for result files."""
@@ -386,7 +410,7 @@ class Evaluation:
         x1 amplitude (m) at each ``f_i``; NaN where no measurement exists.
     status : ndarray of int, shape (n,)
         Codes of :data:`EVAL_STATUS` (0 ok, 1 not converged, 2 diverged, 3 k_eff <= 0,
-        4 under-resolved, 5 invalid parameters).
+        4 under-resolved, 5 not periodic, 6 sensitive, 7 invalid parameters).
     valid : ndarray of bool, shape (n,)
         Whether ``fitness`` is a measurement.
     stroke : ndarray, shape (n,)
@@ -621,6 +645,9 @@ class GAResult:
         to result files (NaN after :func:`read_ga_result`), so reruns give identical files.
     versions : dict
         :func:`ndva_study.results.package_versions`.
+    active_bounds : list of str
+        The bounds of the gene box the best design sits on (:meth:`GABounds.active`):
+        where it is not empty, the optimum is limited by the box.
     """
 
     scenario_name: str
@@ -638,6 +665,7 @@ class GAResult:
     settings: dict[str, Any]
     wall_time: float
     versions: dict[str, str]
+    active_bounds: list[str] = field(default_factory=list)
 
     @property
     def best(self) -> dict[str, float]:
@@ -674,7 +702,7 @@ class GAResult:
             best_stroke=num(d["best_stroke"]), history=hist, n_evals=int(d["n_evals"]),
             status_counts={k: int(v) for k, v in d["status_counts"].items()},
             settings=dict(d["settings"]), wall_time=float(d.get("wall_time", math.nan)),
-            versions=dict(d["versions"]),
+            versions=dict(d["versions"]), active_bounds=list(d.get("active_bounds", [])),
         )
 
 
@@ -774,13 +802,15 @@ def run_ga(scenario: Scenario, seed: int, pop_size: int = 50, n_gen: int = 50, *
         best_status=EVAL_STATUS[int(ev.status[0])], best_stroke=float(ev.stroke[0]),
         history=hist, n_evals=int(res.algorithm.evaluator.n_eval), status_counts=counts,
         settings=settings, wall_time=wall, versions=package_versions(),
+        active_bounds=bounds.active(genes),
     )
 
 
 def _scenario_record(s: Scenario) -> dict[str, Any]:
     keys = ("m1", "k1", "zeta1", "m2", "k2", "zeta2", "a1", "a3", "a5", "f", "F0", "n_blades",
             "steps_per_period", "settle_time_constants", "window_periods", "max_windows",
-            "steady_rtol", "steady_atol", "periodic_tol", "t_end")
+            "steady_rtol", "steady_atol", "periodic_tol", "start_perturbation",
+            "sensitivity_limit", "t_end")
     return {k: getattr(s, k) for k in keys}
 
 
@@ -792,6 +822,38 @@ def write_ga_result(result: GAResult, path: str | Path) -> Path:
 def read_ga_result(path: str | Path) -> GAResult:
     """Read a :class:`GAResult` written by :func:`write_ga_result`."""
     return GAResult.from_dict(read_json(path))
+
+
+def rejected_designs_path() -> Path:
+    """Path of ``data/rejected_designs.toml`` in the source tree."""
+    return default_bounds_path().parent / "rejected_designs.toml"
+
+
+def read_rejected_designs(path: str | Path | None = None) -> dict[str, dict[str, Any]]:
+    """Designs the study once reported and later rejected (``data/rejected_designs.toml``).
+
+    Returns
+    -------
+    dict
+        By name: ``X`` (ndarray ``(m2, a1, a3, a5)``, kg, N/m, N/m³, N/m⁵) and the
+        entry's ``description``, ``provenance``, ``rejected_because`` and ``scenario``.
+
+    Raises
+    ------
+    BoundsError
+        On an unreadable file or an entry without its four design variables or texts.
+    """
+    path = rejected_designs_path() if path is None else Path(path)
+    doc = read_toml(path, BoundsError, "rejected-designs file")
+    out = {}
+    for name, rec in doc.items():
+        need = (*DESIGN_VARIABLES, "description", "provenance", "rejected_because", "scenario")
+        missing = [k for k in need if k not in rec]
+        if missing:
+            raise BoundsError(f"{path}: [{name}] needs {missing[0]!r}")
+        out[name] = {"X": np.array([float(rec[k]) for k in DESIGN_VARIABLES]),
+                     **{k: str(rec[k]) for k in need[4:]}}
+    return out
 
 
 # -- comparing designs, Table 1 --------------------------------------------------------------
@@ -861,7 +923,8 @@ def comparison_scalars(scenario: Scenario, steady: DesignComparison,
     For each design (renamed by ``keys``, e.g. ``{"DVA": "dva"}``): ``att_bpf_<key>``,
     ``att_mean_<key>``, ``att_mean_other_<key>``, ``att_neighbours_<key>`` (%, steady
     state, :func:`ndva_study.spectrum.attenuation_summary`), ``fitness_<key>`` (Eq. (12),
-    m); with ``record`` also ``att_bpf_record_<key>`` and ``att_mean_record_<key>`` (the
+    m), ``status_<key>`` (the steady state's status: only "ok" is T-periodic); with
+    ``record`` also ``att_bpf_record_<key>`` and ``att_mean_record_<key>`` (the
     whole-record FFT); and ``fitness_none`` for the primary alone.
     """
     from .spectrum import attenuation_summary
@@ -874,7 +937,8 @@ def comparison_scalars(scenario: Scenario, steady: DesignComparison,
         out.update({f"att_bpf_{k}": st["bpf"], f"att_mean_{k}": st["mean"],
                     f"att_mean_other_{k}": st["mean_other"],
                     f"att_neighbours_{k}": st["neighbours"],
-                    f"fitness_{k}": float(steady.summary.loc[name, "fitness"])})
+                    f"fitness_{k}": float(steady.summary.loc[name, "fitness"]),
+                    f"status_{k}": str(steady.summary.loc[name, "status"])})
         if record is not None:
             rc = attenuation_summary(scenario, record.attenuation[name])
             out.update({f"att_bpf_record_{k}": rc["bpf"], f"att_mean_record_{k}": rc["mean"]})
@@ -924,7 +988,9 @@ def _result_row(r: GAResult) -> dict[str, Any]:
     return {"seed": r.seed, "best_fitness": r.best_fitness, "best_feasible": r.best_feasible,
             "best_status": r.best_status, **r.best,
             **dict(zip(GENES, map(float, r.best_genes), strict=True)),
-            "best_stroke": r.best_stroke, "n_evals": r.n_evals}
+            "best_stroke": r.best_stroke, "n_evals": r.n_evals,
+            "active_bounds": "; ".join(r.active_bounds),
+            **{f"n_{k}": v for k, v in r.status_counts.items()}}
 
 
 def _rows_csv(rows: Sequence[Mapping[str, Any]]) -> str:

@@ -96,6 +96,13 @@ class Scenario:
         A converged response is T-periodic when its state returns after one rotor period
         within this fraction of its range (positions and velocities scaled separately);
         otherwise it is "not periodic" (subharmonic, quasi-periodic or chaotic).
+    start_perturbation : float
+        Displacement of the absorber (m) at the start of the twin run that goes alongside
+        every nonlinear absorber's run from rest.
+    sensitivity_limit : float
+        A run whose twin's separation grows beyond this factor of ``start_perturbation``
+        has a chaotic start-up transient: the state it reaches is "sensitive" to its start
+        and not a reproducible steady state.
     name : str
         A label for tables and plots.
     provenance : dict
@@ -122,6 +129,8 @@ class Scenario:
     steady_rtol: float = 1e-4
     steady_atol: float = 1e-10
     periodic_tol: float = 1e-3
+    start_perturbation: float = 1e-10
+    sensitivity_limit: float = 1e3
     name: str = "scenario"
     provenance: dict[str, dict[str, Any]] = field(default_factory=dict, repr=False)
 
@@ -238,10 +247,11 @@ _VALUE_FIELDS = tuple(
 _FLOAT_FIELDS = (
     "m1", "k1", "zeta1", "m2", "k2", "zeta2", "a1", "a3", "a5", "t_end",
     "settle_time_constants", "steady_rtol", "steady_atol", "periodic_tol",
+    "start_perturbation", "sensitivity_limit",
 )
 _INT_FIELDS = ("n_blades", "steps_per_period", "window_periods", "max_windows")
 _POSITIVE = ("m1", "k1", "m2", "k2", "a1", "t_end", "settle_time_constants", "steady_rtol",
-             "steady_atol", "periodic_tol")
+             "steady_atol", "periodic_tol", "start_perturbation", "sensitivity_limit")
 _NONNEGATIVE = ("zeta1", "zeta2", "a5")
 _REQUIRED = ("m1", "k1", "zeta1", "m2", "k2", "zeta2", "a1", "a3", "a5", "f", "F0")
 _UNITS = {
@@ -249,7 +259,7 @@ _UNITS = {
     "a1": "N/m", "a3": "N/m^3", "a5": "N/m^5", "f": "Hz", "F0": "N", "n_blades": "-",
     "t_end": "s", "steps_per_period": "-", "settle_time_constants": "-",
     "window_periods": "-", "max_windows": "-", "steady_rtol": "-", "steady_atol": "m",
-    "periodic_tol": "-",
+    "periodic_tol": "-", "start_perturbation": "m", "sensitivity_limit": "-",
 }
 
 

@@ -43,6 +43,7 @@ STATUS = {
     K.NEGATIVE_STIFFNESS: "k_eff <= 0",
     K.UNDER_RESOLVED: "under-resolved",
     K.NOT_PERIODIC: "not periodic",
+    K.SENSITIVE: "sensitive",
 }
 _MAX_SETTLE_PERIODS = 4000
 _REFINEMENTS = 2
@@ -201,7 +202,8 @@ class BatchSteadyState:
         the last window; NaN where no measurement exists (status 2, 3, 4).
     status : ndarray of int, shape (n,)
         Codes of :data:`STATUS`: 0 ok (a T-periodic steady state), 1 not converged,
-        2 diverged, 3 k_eff <= 0, 4 under-resolved, 5 not periodic.
+        2 diverged, 3 k_eff <= 0, 4 under-resolved, 5 not periodic, 6 sensitive (a chaotic
+        start-up transient: no reproducible steady state).
     windows : ndarray of int
         Analysis windows integrated after the transient.
     settle_periods : ndarray of int
@@ -216,6 +218,10 @@ class BatchSteadyState:
     change : ndarray
         Change of the harmonics between the last two windows in units of their
         tolerance (-); at most 1 for status 0.
+    growth : ndarray
+        Largest separation of the twin run from the main one, in units of
+        ``scenario.start_perturbation`` (-); above ``scenario.sensitivity_limit`` for
+        status 6, 1 where no twin ran (a linear system).
     """
 
     amplitudes: NDArray
@@ -226,6 +232,7 @@ class BatchSteadyState:
     steps_per_period: NDArray
     return_residual: NDArray
     change: NDArray
+    growth: NDArray
 
     @property
     def converged(self) -> NDArray:
@@ -234,15 +241,17 @@ class BatchSteadyState:
 
     @property
     def valid(self) -> NDArray:
-        """Rows whose amplitudes are a measurement: ok, not converged or not periodic.
+        """Rows whose amplitudes are a measurement: ok, not converged, not periodic or
+        sensitive.
 
-        Only status ok is a steady state; the other two are the last period's
-        amplitudes of a response that is still changing or not T-periodic.
+        Only status ok is a reproducible steady state; the others are the last period's
+        amplitudes of a response that is still changing, not T-periodic, or reached
+        through a chaotic transient.
         """
         return np.isin(self.status, _MEASURED)
 
 
-_MEASURED = (K.OK, K.NOT_CONVERGED, K.NOT_PERIODIC)
+_MEASURED = (K.OK, K.NOT_CONVERGED, K.NOT_PERIODIC, K.SENSITIVE)
 
 
 def steady_state_batch(scenario: Scenario, P: ArrayLike, *, has_absorber: bool = True,
@@ -257,12 +266,17 @@ def steady_state_batch(scenario: Scenario, P: ArrayLike, *, has_absorber: bool =
     bin, no window function), with the state at both ends of that period.
 
     What status 0 ("ok") guarantees: the response is T-periodic, T the rotor period —
-    its state returns after one period within ``periodic_tol`` of its range — and its
+    its state returns after one period within ``periodic_tol`` of its range —, its
     harmonics have converged, each to ``steady_rtol |X_i| + steady_atol``, with the
-    geometric tail estimated from the last three windows within the same bound. A
-    response whose harmonics settle but whose state does not return (a period doubling),
-    or that never settles and never returns (quasi-periodic, chaotic), is status 5 "not
-    periodic"; one still approaching at ``max_windows`` is status 1 "not converged".
+    geometric tail estimated from the last three windows within the same bound, and it is
+    reproducible: a twin run started with the absorber displaced by
+    ``start_perturbation`` never separated from it by more than ``sensitivity_limit``
+    times that. A response whose harmonics settle but whose state does not return (a
+    period doubling), or that never settles and never returns (quasi-periodic, chaotic),
+    is status 5 "not periodic"; a T-periodic one whose twin separated is status 6
+    "sensitive" (a chaotic start-up transient: which state a machine started from rest
+    reaches is not predictable); one still approaching at ``max_windows`` is status 1
+    "not converged".
 
     A row whose fastest linearised mode is under-resolved by the time step, or whose run
     diverged (for a passive spring with k_eff > 0 that can only be the explicit
@@ -295,6 +309,7 @@ def steady_state_batch(scenario: Scenario, P: ArrayLike, *, has_absorber: bool =
     stroke = np.full(n, np.nan)
     residual = np.full(n, np.nan)
     change = np.full(n, np.nan)
+    growth = np.full(n, np.nan)
     spp = np.zeros(n, dtype=np.int64)
     xmax = divergence_limit(scenario)
     todo = np.arange(n)
@@ -304,21 +319,23 @@ def steady_state_batch(scenario: Scenario, P: ArrayLike, *, has_absorber: bool =
         dt = 1.0 / (scenario.f_rot * N)
         for start in range(0, todo.size, chunk):
             rows = todo[start:start + chunk]
-            a, s, w, st, _, r, c = K.steady_batch(
+            a, s, w, st, _, r, c, g = K.steady_batch(
                 scenario.m1, scenario.c1, scenario.k1, np.ascontiguousarray(P[rows]),
                 has_absorber, Fh, N, dt, np.ascontiguousarray(settle[rows]),
                 scenario.window_periods, scenario.max_windows, scenario.steady_rtol,
-                scenario.steady_atol, scenario.periodic_tol, harm, xmax,
+                scenario.steady_atol, scenario.periodic_tol, scenario.start_perturbation,
+                scenario.sensitivity_limit, harm, xmax,
             )
             amps[rows], status[rows], windows[rows], stroke[rows] = a, s, w, st
-            residual[rows], change[rows] = r, c
+            residual[rows], change[rows], growth[rows] = r, c, g
             spp[rows] = N
         todo = np.flatnonzero((status == K.UNDER_RESOLVED) | (status == K.DIVERGED))
         if todo.size == 0 or attempt == _REFINEMENTS:
             break
         N *= 2
     amps[~np.isin(status, _MEASURED)] = np.nan
-    return BatchSteadyState(amps, status, windows, settle, stroke, spp, residual, change)
+    return BatchSteadyState(amps, status, windows, settle, stroke, spp, residual, change,
+                            growth)
 
 
 def record_batch(scenario: Scenario, P: ArrayLike, t_end: float | None = None, *,

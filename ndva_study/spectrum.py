@@ -17,6 +17,7 @@ import warnings
 from dataclasses import dataclass
 
 import numpy as np
+import pandas as pd
 from numpy.typing import ArrayLike, NDArray
 from scipy.signal import get_window
 
@@ -46,6 +47,7 @@ __all__ = [
     "record_amplitudes",
     "steady_state",
     "steady_state_amplitudes",
+    "subharmonic_amplitudes",
 ]
 
 
@@ -176,6 +178,10 @@ class SteadyState:
     change : float
         Change of the harmonics between the last two windows in units of their
         tolerance (-).
+    growth : float
+        Largest separation of the twin run (started with the absorber displaced by
+        ``scenario.start_perturbation``) from the main one, in units of that displacement
+        (-); above ``scenario.sensitivity_limit`` for "sensitive".
     """
 
     amplitudes: NDArray
@@ -186,6 +192,7 @@ class SteadyState:
     stroke: float
     return_residual: float = float("nan")
     change: float = float("nan")
+    growth: float = float("nan")
 
 
 def steady_state(scenario: Scenario, absorber: str | Absorber | None, *, method: str = "fast",
@@ -197,7 +204,8 @@ def steady_state(scenario: Scenario, absorber: str | Absorber | None, *, method:
     ``scenario.window_periods`` rotor periods are integrated until the shared rule of
     :func:`ndva_study._kernels.window_status` decides. "ok" guarantees a T-periodic
     response (its state returns after one rotor period within ``periodic_tol``) whose
-    harmonics have converged per harmonic to ``steady_rtol |X_i| + steady_atol``.
+    harmonics have converged per harmonic to ``steady_rtol |X_i| + steady_atol``, and a
+    twin run from a perturbed start did not separate from it (not "sensitive").
 
     Parameters
     ----------
@@ -213,7 +221,8 @@ def steady_state(scenario: Scenario, absorber: str | Absorber | None, *, method:
     -----
     SteadyStateWarning
         When the response is "not periodic" (its state does not return after one rotor
-        period: subharmonic, quasi-periodic or chaotic) or "not converged" within
+        period: subharmonic, quasi-periodic or chaotic), "sensitive" (T-periodic in this
+        run, but reached through a chaotic start-up transient) or "not converged" within
         ``scenario.max_windows``.
 
     Raises
@@ -229,15 +238,25 @@ def steady_state(scenario: Scenario, absorber: str | Absorber | None, *, method:
         res = SteadyState(b.amplitudes[0], code == K.OK, STATUS[code],
                           int(b.settle_periods[0]) / scenario.f_rot, int(b.windows[0]),
                           float(b.stroke[0]) if has else float("nan"),
-                          float(b.return_residual[0]), float(b.change[0]))
-        if code not in (K.OK, K.NOT_CONVERGED, K.NOT_PERIODIC):
+                          float(b.return_residual[0]), float(b.change[0]),
+                          float(b.growth[0]))
+        if code not in (K.OK, K.NOT_CONVERGED, K.NOT_PERIODIC, K.SENSITIVE):
             raise SimulationError(_failure(scenario, ab, STATUS[code]))
     elif method == "reference":
         res = _steady_reference(scenario, ab, int(settle_periods(scenario, P, has)[0]),
                                 solver, rtol, atol)
     else:
         raise ValueError(f"method: expected 'fast' or 'reference', got {method!r}")
-    if res.status == "not periodic":
+    if res.status == "sensitive":
+        warnings.warn(
+            f"steady state of scenario {scenario.name!r} sensitive: a twin run started with "
+            f"the absorber displaced by {scenario.start_perturbation:g} m separated "
+            f"{res.growth:.3g} times from it (sensitivity_limit "
+            f"{scenario.sensitivity_limit:g}): a chaotic start-up transient, whose end state "
+            f"is not reproducible; the amplitudes are this run's last period's",
+            SteadyStateWarning, stacklevel=2,
+        )
+    elif res.status == "not periodic":
         warnings.warn(
             f"steady state of scenario {scenario.name!r} not periodic: after {res.windows} "
             f"windows of {scenario.window_periods} periods the state misses its value one "
@@ -258,18 +277,43 @@ def steady_state(scenario: Scenario, absorber: str | Absorber | None, *, method:
 
 def _steady_reference(scenario: Scenario, ab: Absorber | None, n_settle: int, solver: str,
                       rtol: float, atol: float) -> SteadyState:
-    """The procedure of the fast path on ``solve_ivp``, window by window."""
+    """The procedure of the fast path on ``solve_ivp``, window by window, with its twin."""
     s = scenario
     T = 1.0 / s.f_rot
     N, M = s.steps_per_period, s.window_periods
     harm = s.harmonics
-    y = _solve_reference(s, ab, np.array([0.0, n_settle * T]), None, solver, rtol, atol)[:, -1]
+    twin = ab is not None and not ab.is_linear
+    y = np.zeros(2 if ab is None else 4)
+    yt = np.array([0.0, 0.0, s.start_perturbation, 0.0])
+    growth = 1.0
+
+    def follow_twin(t_periods: NDArray, main: NDArray) -> None:
+        """Advance the twin over the period boundaries ``t_periods`` beside ``main``."""
+        nonlocal twin, yt, growth
+        if not twin:
+            return
+        Yt = _solve_reference(s, ab, t_periods, yt, solver, rtol, atol)
+        yt = Yt[:, -1]
+        for k in range(1, t_periods.size):
+            sep = max(abs(main[0, k] - Yt[0, k]), abs(main[2, k] - Yt[2, k]))
+            sep /= s.start_perturbation
+            growth = max(growth, sep)
+            if sep > s.sensitivity_limit or sep < K._MERGED:
+                twin = False
+                return
+
+    t_settle = np.arange(n_settle + 1) * T
+    Y = _solve_reference(s, ab, t_settle, y, solver, rtol, atol)
+    y = Y[:, -1]
+    follow_twin(t_settle, Y)
     t0 = n_settle * T
     prev = np.full(harm.size, np.nan + 0j)
     change = change_prev = residual_first = np.inf
     for w in range(s.max_windows):
         t = t0 + np.arange(M * N + 1) * (T / N)
         Y = _solve_reference(s, ab, t, y, solver, rtol, atol)
+        stroke = float(np.max(np.abs(Y[2] - Y[0]))) if ab is not None else float("nan")
+        follow_twin(t[::N], Y[:, ::N])
         last = Y[:, (M - 1) * N:]
         X = np.fft.rfft(last[0, :-1])[harm] * (2.0 / N)
         # The shared rule reads four state variables; the primary alone has x2 = ẋ2 = 0.
@@ -286,10 +330,11 @@ def _steady_reference(scenario: Scenario, ab: Absorber | None, n_settle: int, so
         prev = X
         verdict = K.window_status(w, change, change_prev, residual, residual_first,
                                   s.periodic_tol, s.max_windows)
-        stroke = float(np.max(np.abs(Y[2] - Y[0]))) if ab is not None else float("nan")
         if verdict >= 0:
+            if verdict == K.OK and growth > s.sensitivity_limit:
+                verdict = K.SENSITIVE
             return SteadyState(np.abs(X), verdict == K.OK, STATUS[int(verdict)], n_settle * T,
-                               w + 1, stroke, float(residual), float(change))
+                               w + 1, stroke, float(residual), float(change), growth)
         y, t0 = Y[:, -1], t[-1]
     raise AssertionError("window_status decides at the last window")  # pragma: no cover
 
@@ -302,6 +347,53 @@ def steady_state_amplitudes(scenario: Scenario, absorber: str | Absorber | None,
     it warns (:class:`SteadyStateWarning`) when the steady state did not converge.
     """
     return steady_state(scenario, absorber, method=method, **kwargs).amplitudes
+
+
+def subharmonic_amplitudes(scenario: Scenario, absorber: str | Absorber | None, *,
+                           order: int = 2, periods: int = 16) -> pd.DataFrame:
+    """Lines between the rotor harmonics: x1 and stroke amplitudes at ``j / order`` per rev.
+
+    The record from rest (fast path) runs through the transient of
+    :func:`ndva_study.simulate.settle_periods` and ``periods`` further rotor periods, a
+    multiple of ``order``, so that every ``j/order`` harmonic lies on an FFT bin of those
+    last periods. A T-periodic steady state has none of these lines; a period-doubled one
+    (``order = 2``) carries its subharmonic there, which Eq. (12), evaluated at the
+    integer harmonics only, never sees.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    absorber : {"none", "linear", "nonlinear"} or Absorber
+    order : int
+        Denominator of the fractional harmonics (2: half-integer orders).
+    periods : int
+        Rotor periods analysed after the transient (a multiple of ``order``).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per fractional order below the highest forced harmonic: ``per_rev``
+        (j/order), ``f_Hz``, ``x1`` (m) and ``stroke`` (amplitude of ``x2 - x1``, m; NaN
+        without absorber).
+    """
+    if isinstance(order, bool) or not isinstance(order, (int, np.integer)) or order < 2:
+        raise ValueError(f"order: expected a whole number >= 2, got {order!r}")
+    if (isinstance(periods, bool) or not isinstance(periods, (int, np.integer))
+            or periods < order or periods % order):
+        raise ValueError(f"periods: expected a positive multiple of order={order}, got "
+                         f"{periods!r}")
+    ab = absorber_for(scenario, absorber)
+    P, has = _params_of(ab)
+    n_settle = int(settle_periods(scenario, P, has)[0])
+    h = simulate(scenario, ab, t_end=(n_settle + periods) / scenario.f_rot)
+    n = periods * scenario.steps_per_period
+    X1 = np.abs(np.fft.rfft(h.x1[-n - 1:-1])) * (2.0 / n)
+    XR = (np.abs(np.fft.rfft(h.x2[-n - 1:-1] - h.x1[-n - 1:-1])) * (2.0 / n) if has
+          else np.full(X1.size, np.nan))
+    j = np.array([j for j in range(1, order * int(scenario.harmonics.max())) if j % order])
+    bins = j * periods // order
+    return pd.DataFrame({"per_rev": j / order, "f_Hz": j / order * scenario.f_rot,
+                         "x1": X1[bins], "stroke": XR[bins]})
 
 
 def attenuation_ratio(A: ArrayLike, A_none: ArrayLike) -> NDArray:

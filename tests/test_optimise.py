@@ -131,7 +131,7 @@ def test_invalid_candidates_are_flagged_not_crashed_on(ref):
     ev = O.evaluate(X, ref)
     assert ev.valid.tolist() == [True] + [False] * 9
     assert np.isfinite(ev.fitness[0]) and np.all(np.isinf(ev.fitness[1:]))
-    assert ev.status[:-1].tolist() == [0, 3, 3, 6, 6, 6, 6, 6, 6]
+    assert ev.status[:-1].tolist() == [0, 3, 3] + [O.INVALID] * 6
     assert ev.status[-1] in (2, 4)  # diverged, or under-resolved at every refinement
     # The valid row is the same whatever shares its batch.
     assert ev.fitness[0] == O.fitness([valid], ref)[0]
@@ -327,9 +327,10 @@ def test_cli_writes_one_file_per_seed_and_a_summary(ref, tmp_path, capsys):
                      "ga_reference_table1.csv"]
     s = json.loads((tmp_path / "ga_reference_summary.json").read_text())
     runs = [O.read_ga_result(tmp_path / f"ga_reference_seed{k}.json") for k in (0, 1)]
-    fit = [r.best_fitness for r in runs]
-    assert s["spread"]["best_fitness"]["min"] == min(fit)
-    assert s["spread"]["best_fitness"]["max"] == max(fit)
+    fit = [r.best_fitness for r in runs]   # NaN for a run without a feasible candidate
+    assert np.isfinite(np.nanmin(fit))
+    assert s["spread"]["best_fitness"]["min"] == np.nanmin(fit)
+    assert s["spread"]["best_fitness"]["max"] == np.nanmax(fit)
     for v in ("m2", "a1", "a3", "a5"):
         sp = s["spread"][v]
         assert sp["min"] <= sp["median"] <= sp["max"]

@@ -3,9 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
-import json
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -24,8 +22,13 @@ from ndva_study import (
     steady_state_amplitudes,
 )
 from ndva_study.model import equations_of_motion
+from ndva_study.optimise import read_rejected_designs
 from ndva_study.periodic import solve_periodic
-from ndva_study.spectrum import amplitude_spectrum, record_amplitudes_batch
+from ndva_study.spectrum import (
+    amplitude_spectrum,
+    record_amplitudes_batch,
+    subharmonic_amplitudes,
+)
 
 # -- FFT helpers on signals with known spectra --------------------------------------
 
@@ -187,9 +190,6 @@ def test_record_window_outside_the_record_is_named(reference):
 
 # -- "steady" means T-periodic: subharmonic responses are reported, not measured ----------
 
-DATA = Path(__file__).resolve().parent / "data"
-
-
 def _returns_dop853(scenario, absorber, periods=200, k_max=3):
     """Independent truth: DOP853 from rest over ``periods`` rotor periods, then how far
     the state misses itself after k = 1 .. k_max periods (scaled by its range)."""
@@ -207,9 +207,10 @@ def _returns_dop853(scenario, absorber, periods=200, k_max=3):
 
 
 def test_the_period_doubled_ga_optimum_is_not_periodic(reference):
-    # The seed-0 GA optimum that the old window test accepted (tests/data, provenance there).
-    d = json.loads((DATA / "period_doubled_ga_optimum.json").read_text())["design"]
-    ab = Absorber(d["m2"], reference.zeta2, d["a1"], d["a3"], d["a5"])
+    # The seed-0 GA optimum the old window test accepted (data/rejected_designs.toml, with
+    # its provenance).
+    m2, a1, a3, a5 = read_rejected_designs()["ga_reference_seed0"]["X"]
+    ab = Absorber(m2, reference.zeta2, a1, a3, a5)
     with pytest.warns(SteadyStateWarning, match="not periodic"):
         res = steady_state(reference, ab)
     assert res.status == "not periodic" and not res.converged
@@ -240,3 +241,40 @@ def test_a_periodic_response_stays_ok_under_both_checks(reference):
     (one,) = _returns_dop853(reference, absorber_for(reference, "nonlinear"), periods=120,
                              k_max=1)
     assert one < 1e-6
+
+
+def test_subharmonic_lines_vanish_for_a_periodic_response_and_not_for_a_flip(reference):
+    periodic = subharmonic_amplitudes(reference, "nonlinear", periods=16)
+    assert list(periodic.per_rev[:3]) == [0.5, 1.5, 2.5]
+    A = steady_state_amplitudes(reference, "nonlinear")
+    assert periodic.x1.max() < 1e-6 * A.max()          # exactly zero in the limit
+    m2, a1, a3, a5 = read_rejected_designs()["ga_reference_seed0"]["X"]
+    flip = subharmonic_amplitudes(reference, Absorber(m2, reference.zeta2, a1, a3, a5))
+    assert flip.x1.max() > 1e-6 and flip.stroke.max() > 1e-5   # micrometres between lines
+    with pytest.raises(ValueError, match="periods"):
+        subharmonic_amplitudes(reference, "linear", order=2, periods=15)
+
+
+def test_a_chaotic_start_up_is_sensitive_not_ok(reference):
+    # The old seed-2 GA optimum: T-periodic in the run from rest, but reached through a
+    # chaotic transient (data/rejected_designs.toml).
+    m2, a1, a3, a5 = read_rejected_designs()["ga_reference_seed2"]["X"]
+    ab = Absorber(m2, reference.zeta2, a1, a3, a5)
+    with pytest.warns(SteadyStateWarning, match="sensitive"):
+        res = steady_state(reference, ab)
+    assert res.status == "sensitive" and res.growth > reference.sensitivity_limit
+    # Independent: DOP853 from rest and from the absorber displaced by 0.1 nm.
+    T = 1.0 / reference.f_rot
+    rhs = equations_of_motion(reference, ab)
+    t = np.arange(121) * T
+
+    def run(y0):
+        return solve_ivp(rhs, (0.0, t[-1]), y0, method="DOP853", rtol=1e-10, atol=1e-14,
+                         t_eval=t).y
+
+    d = reference.start_perturbation
+    sep = np.max(np.abs(run(np.zeros(4)) - run(np.array([0.0, 0.0, d, 0.0])))[[0, 2]],
+                 axis=0) / d
+    assert sep.max() > 1e5
+    # The Table 1 NDVA's transient contracts: no twin separation, "ok".
+    assert steady_state(reference, "nonlinear").growth <= 1.0 + 1e-9
