@@ -121,7 +121,6 @@ OPTIMISERS = ("GA", "DE", "CMA-ES")
 
 _RESULTS = Path(__file__).resolve().parent.parent / "data" / "results"
 _PERIODIC = (K.OK,)
-_MEASURED = (K.OK, K.NOT_CONVERGED, K.NOT_PERIODIC)
 
 
 # -- the absorbers ---------------------------------------------------------------------------
@@ -208,7 +207,7 @@ def _measure(scenario: Scenario, absorbers: Mapping[str, Absorber], w: NDArray
         A = b.amplitudes[i]
         att = attenuation_ratio(A, A0)
         st = int(b.status[i])
-        I = float(np.sum(A * w)) if st in _MEASURED else math.nan
+        I = float(np.sum(A * w)) if b.valid[i] else math.nan
         row = {
             "absorber": name, "f_rot": scenario.f_rot, "BPF": scenario.BPF,
             "att_bpf": float(att[bpf]), "att_mean": float(np.mean(att)),
@@ -1175,12 +1174,12 @@ def plot_sweep(sweep_df: pd.DataFrame, panels: Sequence[str] = ("att_bpf", "fitn
                title: str | None = None) -> Figure:
     """Metrics of a sweep against its variable, one line per absorber.
 
-    Filled markers: T-periodic steady states; open markers: not periodic or not
-    converged (the last period's amplitudes, flagged in ``status``). Eq. (12) is drawn in µm with the
-    primary alone dashed (``fitness="absolute"``) or relative to the primary alone
-    (``"relative"``, invariant to the force scale for a linear system). ``periodic`` maps
-    absorber names to :func:`periodic_rotor_sweep` tables, drawn as thin lines (up solid,
-    down dotted). The force scale is on a log axis.
+    Filled markers: T-periodic steady states; open markers: not periodic, sensitive or
+    not converged (the last period's amplitudes, flagged in ``status``). Eq. (12) is
+    drawn in µm with the primary alone dashed (``fitness="absolute"``) or relative to the
+    primary alone (``"relative"``, invariant to the force scale for a linear system).
+    ``periodic`` maps absorber names to :func:`periodic_rotor_sweep` tables, drawn as thin
+    lines (up solid, down dotted). The force scale is on a log axis.
     """
     by = _by_column(sweep_df)
     if fitness not in ("absolute", "relative"):

@@ -835,8 +835,9 @@ def read_rejected_designs(path: str | Path | None = None) -> dict[str, dict[str,
     Returns
     -------
     dict
-        By name: ``X`` (ndarray ``(m2, a1, a3, a5)``, kg, N/m, N/m³, N/m⁵) and the
-        entry's ``description``, ``provenance``, ``rejected_because`` and ``scenario``.
+        By name: ``X`` (ndarray ``(m2, a1, a3, a5)``, kg, N/m, N/m³, N/m⁵),
+        ``reported_fitness`` (the Eq. (12) value once reported, m) and the entry's
+        ``description``, ``provenance``, ``rejected_because`` and ``scenario``.
 
     Raises
     ------
@@ -847,12 +848,14 @@ def read_rejected_designs(path: str | Path | None = None) -> dict[str, dict[str,
     doc = read_toml(path, BoundsError, "rejected-designs file")
     out = {}
     for name, rec in doc.items():
-        need = (*DESIGN_VARIABLES, "description", "provenance", "rejected_because", "scenario")
+        need = (*DESIGN_VARIABLES, "reported_fitness", "description", "provenance",
+                "rejected_because", "scenario")
         missing = [k for k in need if k not in rec]
         if missing:
             raise BoundsError(f"{path}: [{name}] needs {missing[0]!r}")
         out[name] = {"X": np.array([float(rec[k]) for k in DESIGN_VARIABLES]),
-                     **{k: str(rec[k]) for k in need[4:]}}
+                     "reported_fitness": float(rec["reported_fitness"]),
+                     **{k: str(rec[k]) for k in need[5:]}}
     return out
 
 

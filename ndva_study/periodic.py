@@ -43,9 +43,11 @@ from .simulate import _force_table, divergence_limit, settle_periods
 __all__ = [
     "Branch",
     "Coexisting",
+    "Diagnosis",
     "PeriodicSolution",
     "branch",
     "continuation",
+    "diagnose",
     "find_coexisting",
     "hysteresis",
     "linear_guess",
@@ -306,6 +308,56 @@ def _omega_dt(sys: _System, ke_max: float) -> float:
     ab = sys.ab
     w2 = ke_max * (1.0 / sys.m1 + 1.0 / ab.m2) + sys.k1 / sys.m1
     return math.sqrt(w2) * sys.dt
+
+
+class Diagnosis(NamedTuple):
+    """Why a design's response from rest is, or is not, a T-periodic steady state.
+
+    ``status``, ``return_residual`` and ``growth`` come from the fast steady state
+    (:func:`ndva_study.steady_state`); ``multiplier`` is the leading Floquet multiplier of
+    the T-periodic orbit Newton finds from the state reached from rest
+    (:func:`solve_periodic`; NaN if Newton fails) and ``instability`` its kind;
+    ``line_per_rev`` and ``line_x1`` (m) the largest x1 line between the rotor harmonics
+    (:func:`ndva_study.spectrum.subharmonic_amplitudes`, half-integer orders) and
+    ``line_stroke`` (m) the stroke at that order.
+    """
+
+    status: str
+    return_residual: float
+    growth: float
+    multiplier: complex
+    instability: str
+    line_per_rev: float
+    line_x1: float
+    line_stroke: float
+
+
+def diagnose(scenario: Scenario, absorber: str | Absorber, *, periods: int = 64) -> Diagnosis:
+    """The evidence on one design's periodicity, in one call (see :class:`Diagnosis`).
+
+    Parameters
+    ----------
+    scenario : Scenario
+    absorber : {"linear", "nonlinear"} or Absorber
+    periods : int
+        Rotor periods after the transient over which the lines between the harmonics are
+        measured (even).
+    """
+    import warnings
+
+    from .spectrum import SteadyStateWarning, steady_state, subharmonic_amplitudes
+
+    ab = _absorber(scenario, absorber)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", SteadyStateWarning)
+        st = steady_state(scenario, ab)
+    sol = solve_periodic(scenario, ab)
+    lam = complex(sol.floquet[0]) if sol.converged else complex(np.nan)
+    lines = subharmonic_amplitudes(scenario, ab, order=2, periods=periods)
+    top = lines.loc[lines.x1.idxmax()]
+    return Diagnosis(st.status, st.return_residual, st.growth, lam,
+                     sol.instability if sol.converged else "unknown", float(top.per_rev),
+                     float(top.x1), float(top.stroke))
 
 
 def _solution(sys: _System, y: NDArray, shot, res: float, its: int, message: str,

@@ -31,7 +31,8 @@ def ref(reference):
 
 @pytest.fixture(scope="module")
 def cheap(ref):
-    """A cheaper steady-state procedure for GA runs (same physics: a coarser step, shorter windows)."""
+    """A cheaper steady-state procedure for GA runs (same physics; coarser step,
+    shorter windows)."""
     return dataclasses.replace(ref, steps_per_period=256,
                                window_periods=4, max_windows=4, steady_rtol=1e-3,
                                name="cheap")

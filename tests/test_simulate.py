@@ -7,7 +7,6 @@ import math
 
 import numpy as np
 import pytest
-
 from scipy.integrate import solve_ivp
 
 from ndva_study import (
@@ -289,7 +288,7 @@ def test_convergence_is_declared_when_the_true_error_is_within_tolerance(q):
     # Exact geometric approach X_w = X_inf + a q^w: the rule's tail estimate is exact, so
     # "ok" must come at the first window whose true error |X_w - X_inf| is within
     # tolerance, never before.
-    tol, a, X_inf = 1e-4 * 1e-3, 1e-5, 1e-3
+    tol, a = 1e-4 * 1e-3, 1e-5
     err = [a * q**w for w in range(2000)]
     change = [math.inf] + [(err[w - 1] - err[w]) / tol for w in range(1, 2000)]
     first_ok = None
@@ -299,10 +298,11 @@ def test_convergence_is_declared_when_the_true_error_is_within_tolerance(q):
             first_ok = w
             break
         assert v == -1
-    assert first_ok is not None
-    assert err[first_ok] <= tol * (1 + 1e-9) and err[first_ok - 1] > tol * (1 - 1e-9) or (
-        change[first_ok - 1] > 1.0)
-    assert abs(X_inf) > 0
+    # The closed form: the first window whose true remaining error and whose latest change
+    # are both within tolerance.
+    expected = next(w for w in range(2, 2000) if err[w] <= tol and change[w] <= 1.0)
+    assert first_ok == expected
+    assert err[first_ok] <= tol < err[first_ok - 2]
 
 
 def test_the_last_window_tells_a_slow_approach_from_a_persistent_miss():
