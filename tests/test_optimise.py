@@ -19,7 +19,7 @@ from ndva_study import optimise as O
 from ndva_study import results as R
 from ndva_study.frf import linear_amplitudes
 from ndva_study.model import Absorber, k_eff
-from ndva_study.spectrum import record_amplitudes, steady_state_amplitudes
+from ndva_study.spectrum import record_amplitudes, steady_state, steady_state_amplitudes
 
 TABLE1_A = (2.21e5, -8.1e9, 2.45e14)
 
@@ -396,3 +396,24 @@ def test_comparison_scalars_read_the_attenuation_table(reference):
                                                rel=1e-3)
     assert out["fitness_none"] == pytest.approx(np.mean(linear_amplitudes(reference, "none")),
                                                 rel=1e-3)
+
+
+# -- the saved results -------------------------------------------------------------------------
+
+_RESULTS = Path(__file__).resolve().parent.parent / "data" / "results"
+
+
+@pytest.mark.parametrize("name", sorted(p.name for p in _RESULTS.glob("ga_*.json")
+                                        if "best_X" in json.loads(p.read_text())))
+def test_every_saved_design_is_a_reproducible_steady_state_under_dop853(ref, name):
+    # Independent of the fast RK4 path the GA used: scipy's DOP853 at rtol 1e-10 through
+    # the same procedure (settling, windows, one-period return, twin run from a perturbed
+    # start) must find the saved optimum T-periodic and reproducible.
+    r = O.read_ga_result(_RESULTS / name)
+    assert r.best_feasible and r.best_status == "ok"
+    m2, a1, a3, a5 = r.best_X
+    res = steady_state(ref, Absorber(m2, ref.zeta2, a1, a3, a5), method="reference",
+                       solver="DOP853", rtol=1e-10, atol=1e-14)
+    assert res.status == "ok", (name, res.status, res.return_residual, res.growth)
+    if r.settings["measurement"] == "steady":   # a record GA saves whole-record amplitudes
+        np.testing.assert_allclose(res.amplitudes, r.best_amplitudes, rtol=5e-4)
