@@ -16,9 +16,11 @@ For one seeded set of random candidate NDVAs on the reference scenario:
   separately in a fresh process with an empty numba cache.
 
 The cost of the steady-state checks is reported as where the fast path's integration
-goes: periods of settling, periods of analysis windows, and the share of the windows
-beyond the two that a bare window-agreement test needs (the third window the contraction
-estimate asks for, and the windows of responses that are not T-periodic).
+goes: periods of settling, periods of analysis windows, and the share of all periods that
+the third window takes, which the contraction estimate asks for beyond the two windows a
+bare agreement test needs, on the rows that are steady states (the others were never
+accepted and ran to ``max_windows`` before the checks too). The DFT, which costs about
+half a step, now covers one period of each window instead of all of it.
 
 Reported: seconds per candidate of each, their ratio, the largest relative difference of
 any harmonic amplitude between the two over the shared candidates, and the peak memory of
@@ -196,8 +198,8 @@ def run(quick: bool = False) -> dict:
         "settle_periods_mean": float(np.mean(batch.settle_periods)),
         "window_periods_mean": float(np.mean(batch.windows * s.window_periods)),
         "windows_mean": float(np.mean(batch.windows)),
-        "check_share_of_periods": float(np.sum(np.maximum(batch.windows - 2, 0))
-                                        * s.window_periods / np.sum(periods)),
+        "check_share_of_periods": float(np.sum(batch.converged) * s.window_periods
+                                        / np.sum(periods)),
         "status_counts": {str(k): int(v) for k, v in
                           zip(*np.unique(batch.status, return_counts=True), strict=True)},
         "first_call_in_process_s": t_first,
@@ -227,13 +229,15 @@ def report(r: dict) -> str:
         f"  straightforward: {r['straightforward']}",
         f"  fast:            {r['fast']}",
         f"  candidates: {r['n_fast']} in the batch (seed {r['seed']}), status counts "
-        f"{r['status_counts']} (0 ok, 1 not converged, 5 not periodic); the loop runs the first "
+        f"{r['status_counts']} (0 ok, 1 not converged, 5 not periodic, 6 sensitive); the loop "
+        f"runs the first "
         f"{r['n_straightforward']} converged ones; mean simulated duration "
         f"{r['simulated_s_mean']:.1f} s",
         f"  where the fast path integrates: {r['settle_periods_mean']:.0f} periods of settling "
         f"and {r['window_periods_mean']:.0f} of analysis windows per candidate (mean "
-        f"{r['windows_mean']:.2f} windows); windows beyond the two a bare agreement test "
-        f"needs (the checks' cost): {100 * r['check_share_of_periods']:.1f} % of all periods",
+        f"{r['windows_mean']:.2f} windows); the third window of the steady states, which "
+        f"the contraction test adds (the checks' cost): {100 * r['check_share_of_periods']:.1f}"
+        " % of all periods",
         f"  straightforward: {r['straightforward_s_per_candidate']:.3g} s per candidate "
         f"({r['straightforward_nfev_mean']:.0f} rhs evaluations)",
         f"  fast batched:    {1e3 * r['fast_s_per_candidate']:.3g} ms per candidate "
