@@ -22,7 +22,7 @@ $(STAMP): environment.txt pyproject.toml
 	touch $(STAMP)
 
 figures: $(STAMP)
-	$(PY) -m ndva_study.run_notebooks $(NOTEBOOKS)
+	$(PY) -m ndva_study.pipeline.notebooks $(NOTEBOOKS)
 
 test: unit nbval lint
 
@@ -40,7 +40,7 @@ bench: $(STAMP)
 	$(PY) -m benchmarks.run
 
 sweep: $(STAMP)
-	$(PY) -m ndva_study.sweep data/sweeps/$(SWEEP).toml $(SWEEP_ARGS)
+	$(PY) -m ndva_study.pipeline.sweep data/sweeps/$(SWEEP).toml $(SWEEP_ARGS)
 
 lab: $(STAMP)
 	$(PY) -m pip install --quiet --disable-pip-version-check -r environment-lab.txt

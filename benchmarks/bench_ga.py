@@ -22,14 +22,8 @@ import time
 import numpy as np
 
 from ndva_study import load_scenario, reference_scenario_path
-from ndva_study.optimise import (
-    TABLE1,
-    fitness,
-    genes_to_design,
-    k_eff_constraint,
-    load_bounds,
-    run_ga,
-)
+from ndva_study.design import fitness, genes_to_design, k_eff_constraint, load_bounds, run_ga
+from ndva_study.paper import TABLE1
 
 TARGET_S = 120.0
 AIM_S = 30.0

@@ -23,7 +23,12 @@ import time
 import numpy as np
 
 from ndva_study import linear_amplitudes, load_scenario, reference_scenario_path, steady_state
-from ndva_study.periodic import branch, continuation, solve_harmonic_balance, solve_periodic
+from ndva_study.periodic import (
+    arclength_branch,
+    natural_continuation,
+    solve_harmonic_balance,
+    solve_periodic,
+)
 
 
 def _median_time(fn, repeats: int) -> tuple[float, object]:
@@ -102,7 +107,7 @@ def run(quick: bool = False) -> dict:
 
     factors = np.round(np.linspace(0.9, 1.1, 21 if quick else 81), 6)
     t0 = time.perf_counter()
-    df = continuation(s, "nonlinear", factors, "both")
+    df = natural_continuation(s, "nonlinear", factors, "both")
     t_sweep = time.perf_counter() - t0
     probe = factors[:: max(1, factors.size // 5)]
     t0 = time.perf_counter()
@@ -119,7 +124,7 @@ def run(quick: bool = False) -> dict:
         "sweep_all_converged": bool(df["converged"].all()),
     })
     t0 = time.perf_counter()
-    b = branch(s, "nonlinear", (0.9, 1.1), start_factor=1.0, direction="down")
+    b = arclength_branch(s, "nonlinear", (0.9, 1.1), start_factor=1.0, direction="down")
     out.update({
         "branch_s": time.perf_counter() - t0,
         "branch_points": len(b.points),

@@ -38,18 +38,17 @@ import sys
 import tempfile
 import time
 import tracemalloc
-from pathlib import Path
 
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from ndva_study import Absorber, harmonic_amplitudes, load_scenario, reference_scenario_path
+from ndva_study import Absorber, harmonic_amplitudes, load_scenario, paths, reference_scenario_path
 from ndva_study.model import equations_of_motion
 from ndva_study.simulate import random_candidates, steady_state_batch
 
 SEED = 20260
 RTOL, ATOL = 1e-6, 1e-9
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = paths.ROOT
 
 
 def straightforward(scenario, row: np.ndarray, n_periods: int) -> tuple[np.ndarray, int]:

@@ -29,7 +29,7 @@ and the others still run; the exit status is then 1.
 Output
 ------
 ``build/bench.json`` (``--output`` to change it), written atomically with
-:func:`ndva_study.results.write_json_atomic`::
+:func:`ndva_study.io.write_json_atomic`::
 
     {"quick": ..., "machine": {...}, "versions": {...},
      "benchmarks": {"<name>": {..., "wall_s": ..., "quick": ...}, ...}}
@@ -50,9 +50,10 @@ import traceback
 from pathlib import Path
 from typing import Any
 
-from ndva_study.results import package_versions, read_json, write_json_atomic
+from ndva_study import paths
+from ndva_study.io import package_versions, read_json, write_json_atomic
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = paths.ROOT
 DEFAULT_OUTPUT = ROOT / "build" / "bench.json"
 
 

@@ -1,22 +1,37 @@
 """ndva_study: an open replication of a nonlinear dynamic vibration absorber (NDVA) study
 for helicopter fuselages, in the paper's notation.
 
-The modules follow the paper: :mod:`~ndva_study.scenario` (every number, with provenance),
-:mod:`~ndva_study.model` (Eq. (1)–(11)), :mod:`~ndva_study.simulate` (reference and fast
-integrators), :mod:`~ndva_study.spectrum` (steady-state and whole-record measurements,
+The layout, from the bottom up:
+
+* vocabulary — :mod:`~ndva_study.paths` (where files are), :mod:`~ndva_study.errors`,
+  :mod:`~ndva_study.status` (one outcome enumeration), :mod:`~ndva_study.io` (atomic
+  files), :mod:`~ndva_study.paper` (Table 1 and the reported numbers);
+* the model — :mod:`~ndva_study.scenario` (every number, with provenance),
+  :mod:`~ndva_study.model` (Eq. (1)–(11)), :mod:`~ndva_study.frf` (exact linear truth),
+  :mod:`~ndva_study.simulate` (fast and reference integrators),
+  :mod:`~ndva_study.spectrum` (steady state and whole-record measurements),
+  :mod:`~ndva_study.tuning` (linear absorber tunings), :mod:`~ndva_study.periodic`
+  (shooting, continuation, harmonic balance);
+* the design — :mod:`~ndva_study.design` (Eq. (12), genes, the GA, comparisons);
+* the studies — :mod:`~ndva_study.studies` (replication, verdicts, robustness, Pareto
+  front, optimisers);
+* the figures — :mod:`~ndva_study.plots` (every ``*_plot``, deterministic saving);
+* the pipeline — :mod:`~ndva_study.pipeline` (notebooks, sweeps).
+
+``import ndva_study as nd`` gives the names most used below.
 """
 
 from __future__ import annotations
 
+from .design import GAResult, evaluate_table1, fitness, read_ga_result, run_ga
+from .errors import ScenarioError, SimulationError, SteadyStateWarning
 from .frf import linear_amplitudes, receptance
 from .model import CONFIGURATIONS, Absorber, absorber_for
-from .optimise import GAResult, evaluate_table1, fitness, read_ga_result, run_ga
-from .periodic import PeriodicSolution, continuation, solve_periodic
-from .scenario import Scenario, ScenarioError, load_scenario, reference_scenario_path
-from .simulate import SimulationError, TimeHistory, simulate, steady_state_batch
+from .periodic import PeriodicSolution, natural_continuation, solve_periodic
+from .scenario import Scenario, load_scenario, reference_scenario_path
+from .simulate import TimeHistory, simulate, steady_state_batch
 from .spectrum import (
     SteadyState,
-    SteadyStateWarning,
     attenuation,
     attenuation_ratio,
     harmonic_amplitudes,
@@ -24,6 +39,7 @@ from .spectrum import (
     steady_state,
     steady_state_amplitudes,
 )
+from .status import Status
 from .tuning import tuned_absorber, tuned_scenario, tuning_table
 
 __version__ = "0.1.0"
@@ -36,18 +52,19 @@ __all__ = [
     "Scenario",
     "ScenarioError",
     "SimulationError",
+    "Status",
     "SteadyState",
     "SteadyStateWarning",
     "TimeHistory",
     "absorber_for",
     "attenuation",
     "attenuation_ratio",
-    "continuation",
     "evaluate_table1",
     "fitness",
     "harmonic_amplitudes",
     "linear_amplitudes",
     "load_scenario",
+    "natural_continuation",
     "read_ga_result",
     "receptance",
     "record_amplitudes",

@@ -18,14 +18,16 @@ import math
 import numpy as np
 from numba import njit, prange
 
-# Status codes shared with ndva_study.simulate.
-OK = 0
-NOT_CONVERGED = 1
-DIVERGED = 2
-NEGATIVE_STIFFNESS = 3
-UNDER_RESOLVED = 4
-NOT_PERIODIC = 5
-SENSITIVE = 6
+from .status import Status
+
+# The outcome codes as plain integers, which numba folds into the compiled code.
+OK = int(Status.OK)
+NOT_CONVERGED = int(Status.NOT_CONVERGED)
+DIVERGED = int(Status.DIVERGED)
+NEGATIVE_STIFFNESS = int(Status.NEGATIVE_STIFFNESS)
+UNDER_RESOLVED = int(Status.UNDER_RESOLVED)
+NOT_PERIODIC = int(Status.NOT_PERIODIC)
+SENSITIVE = int(Status.SENSITIVE)
 
 # A twin run whose separation from the main one falls below this fraction of the start
 # perturbation has merged with it: the flow contracts there and the twin is dropped.

@@ -18,19 +18,23 @@ exactly. The state vector is ``y = (x1, ẋ1, x2, ẋ2)`` (m, m/s), ground frame
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .scenario import Scenario, ScenarioError, check_spring, k_eff_minimum
+from .errors import ScenarioError
+from .scenario import Scenario, check_spring, k_eff_minimum
 
 __all__ = [
     "CONFIGURATIONS",
     "Absorber",
     "Configuration",
     "absorber_for",
+    "absorber_rows",
+    "as_absorbers",
     "c_eff",
     "damping_force",
     "equations_of_motion",
@@ -80,8 +84,23 @@ class Absorber:
             raise ScenarioError(f"zeta2: expected a non-negative value, got {self.zeta2!r}")
         check_spring(self.a1, self.a3, self.a5)
 
+    @classmethod
+    def from_design(cls, X: ArrayLike, zeta2: float) -> Absorber:
+        """The absorber of a design row ``X = (m2, a1, a3, a5)`` (kg, N/m, N/m³, N/m⁵).
+
+        Parameters
+        ----------
+        X : array_like, shape (4,)
+            Mass and spring coefficients of Eq. (5), in the GA's order.
+        zeta2 : float
+            Damping ratio ζ of Eq. (7) (-), which the design rows do not carry.
+        """
+        m2, a1, a3, a5 = (float(v) for v in np.asarray(X, dtype=float).ravel())
+        return cls(m2, zeta2, a1, a3, a5)
+
     @property
     def is_linear(self) -> bool:
+        """Whether the spring is linear (``a3 = a5 = 0``): the DVA of Eq. (4)."""
         return self.a3 == 0.0 and self.a5 == 0.0
 
     @property
@@ -113,6 +132,59 @@ def absorber_for(scenario: Scenario, configuration: str | Absorber | None) -> Ab
         f"absorber: unknown configuration {configuration!r}; expected one of "
         f"{list(CONFIGURATIONS)} or an Absorber"
     )
+
+
+def as_absorbers(scenario: Scenario, absorbers: Mapping[str, Any]) -> dict[str, Absorber]:
+    """Named absorbers, each given as an Absorber, a configuration name or a design row.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Resolves configuration names (:func:`absorber_for`) and supplies ``zeta2`` for
+        design rows.
+    absorbers : mapping of str to Absorber, str or array_like
+        An :class:`Absorber`; ``"linear"`` or ``"nonlinear"``; or a design
+        ``(m2, a1, a3, a5)`` (kg, N/m, N/m³, N/m⁵).
+
+    Returns
+    -------
+    dict of str to Absorber
+
+    Raises
+    ------
+    ValueError
+        For an empty mapping, ``"none"`` (no absorber) or a row of another length.
+    """
+    if not isinstance(absorbers, Mapping) or len(absorbers) == 0:
+        raise ValueError(f"absorbers: expected a non-empty mapping of names to Absorber, "
+                         f"got {absorbers!r}")
+    out = {}
+    for name, ab in absorbers.items():
+        if isinstance(ab, Absorber):
+            out[str(name)] = ab
+        elif isinstance(ab, str):
+            a = absorber_for(scenario, ab)
+            if a is None:
+                raise ValueError(f"absorbers[{name!r}]: expected an absorber, got {ab!r}")
+            out[str(name)] = a
+        else:
+            row = np.asarray(ab, dtype=float).ravel()
+            if row.size != 4:
+                raise ValueError(f"absorbers[{name!r}]: expected an Absorber, a configuration "
+                                 f"name or a design (m2, a1, a3, a5), got {ab!r}")
+            out[str(name)] = Absorber.from_design(row, scenario.zeta2)
+    return out
+
+
+def absorber_rows(absorbers: Mapping[str, Absorber]) -> NDArray:
+    """Rows ``(m2, zeta2, a1, a3, a5)`` of the batched simulators, one per absorber.
+
+    Parameters
+    ----------
+    absorbers : mapping of str to Absorber
+        In the order of the rows.
+    """
+    return np.array([[a.m2, a.zeta2, a.a1, a.a3, a.a5] for a in absorbers.values()])
 
 
 def spring_force(x_rel: ArrayLike, a1: float, a3: float = 0.0, a5: float = 0.0) -> NDArray:

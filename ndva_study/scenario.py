@@ -25,31 +25,29 @@ from typing import Any
 import numpy as np
 
 from ._kernels import OMEGA_DT_LIMIT
-from .results import read_toml
+from .errors import ScenarioError
+from .io import read_toml
+from .paths import REFERENCE_SCENARIO
 
 __all__ = [
     "PROVENANCES",
     "Scenario",
-    "ScenarioError",
+    "check_spring",
+    "k_eff_minimum",
     "load_scenario",
+    "min_steps_per_period",
     "provenance_table",
     "reference_scenario_path",
+    "scenario_from_dict",
 ]
 
 PROVENANCES = ("paper", "derived", "assumed")
 _PROVENANCE_FIELD = {"paper": "source", "derived": "formula", "assumed": "reason"}
 
 
-class ScenarioError(ValueError):
-    """A scenario value is missing, malformed or outside physics.
-
-    The message names the key, the value given and what was expected.
-    """
-
-
 def reference_scenario_path() -> Path:
     """Path of ``data/scenarios/reference.toml`` in the source tree."""
-    return Path(__file__).resolve().parent.parent / "data" / "scenarios" / "reference.toml"
+    return REFERENCE_SCENARIO
 
 
 @dataclass(frozen=True, eq=False)

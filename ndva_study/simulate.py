@@ -19,13 +19,13 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.integrate import solve_ivp
 
 from . import _kernels as K
+from .errors import ScenarioError, SimulationError
 from .model import Absorber, absorber_for, equations_of_motion, excitation
-from .scenario import Scenario, ScenarioError, k_eff_minimum
+from .scenario import Scenario, k_eff_minimum
+from .status import MEASURED, Status
 
 __all__ = [
-    "STATUS",
     "BatchSteadyState",
-    "SimulationError",
     "TimeHistory",
     "candidate_params",
     "divergence_limit",
@@ -36,21 +36,8 @@ __all__ = [
     "steady_state_batch",
 ]
 
-STATUS = {
-    K.OK: "ok",
-    K.NOT_CONVERGED: "not converged",
-    K.DIVERGED: "diverged",
-    K.NEGATIVE_STIFFNESS: "k_eff <= 0",
-    K.UNDER_RESOLVED: "under-resolved",
-    K.NOT_PERIODIC: "not periodic",
-    K.SENSITIVE: "sensitive",
-}
 _MAX_SETTLE_PERIODS = 4000
 _REFINEMENTS = 2
-
-
-class SimulationError(RuntimeError):
-    """A simulation diverged, met a non-positive stiffness, or could not be resolved."""
 
 
 @dataclass(frozen=True)
@@ -201,7 +188,7 @@ class BatchSteadyState:
         x1 amplitude (m) at each excitation frequency ``f_i``, over the last period of
         the last window; NaN where no measurement exists (status 2, 3, 4).
     status : ndarray of int, shape (n,)
-        Codes of :data:`STATUS`: 0 ok (a T-periodic steady state), 1 not converged,
+        :class:`~ndva_study.status.Status` codes: 0 ok (a T-periodic steady state), 1 not converged,
         2 diverged, 3 k_eff <= 0, 4 under-resolved, 5 not periodic, 6 sensitive (a chaotic
         start-up transient: no reproducible steady state).
     windows : ndarray of int
@@ -248,10 +235,7 @@ class BatchSteadyState:
         amplitudes of a response that is still changing, not T-periodic, or reached
         through a chaotic transient.
         """
-        return np.isin(self.status, _MEASURED)
-
-
-_MEASURED = (K.OK, K.NOT_CONVERGED, K.NOT_PERIODIC, K.SENSITIVE)
+        return np.isin(self.status, MEASURED)
 
 
 def steady_state_batch(scenario: Scenario, P: ArrayLike, *, has_absorber: bool = True,
@@ -333,7 +317,7 @@ def steady_state_batch(scenario: Scenario, P: ArrayLike, *, has_absorber: bool =
         if todo.size == 0 or attempt == _REFINEMENTS:
             break
         N *= 2
-    amps[~np.isin(status, _MEASURED)] = np.nan
+    amps[~np.isin(status, MEASURED)] = np.nan
     return BatchSteadyState(amps, status, windows, settle, stroke, spp, residual, change,
                             growth)
 
@@ -418,7 +402,7 @@ def simulate(scenario: Scenario, absorber: str | Absorber | None = "nonlinear", 
         P, has = _params_of(ab)
         t, X1, X2, status = record_batch(scenario, P, t_end, has_absorber=has)
         if status[0] != K.OK:
-            raise SimulationError(_failure(scenario, ab, STATUS[int(status[0])]))
+            raise SimulationError(_failure(scenario, ab, Status(int(status[0])).label))
         return TimeHistory(t, X1[0], X2[0] if has else None)
     if method == "reference":
         n = round(t_end / scenario.dt)

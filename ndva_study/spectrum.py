@@ -22,11 +22,10 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.signal import get_window
 
 from . import _kernels as K
+from .errors import SimulationError, SteadyStateWarning
 from .model import Absorber, absorber_for
 from .scenario import Scenario
 from .simulate import (
-    STATUS,
-    SimulationError,
     _failure,
     _params_of,
     _solve_reference,
@@ -35,10 +34,10 @@ from .simulate import (
     simulate,
     steady_state_batch,
 )
+from .status import Status
 
 __all__ = [
     "SteadyState",
-    "SteadyStateWarning",
     "amplitude_spectrum",
     "attenuation",
     "attenuation_ratio",
@@ -49,10 +48,6 @@ __all__ = [
     "steady_state_amplitudes",
     "subharmonic_amplitudes",
 ]
-
-
-class SteadyStateWarning(UserWarning):
-    """The response is not a T-periodic steady state: not periodic, or not converged."""
 
 
 def harmonic_amplitudes(x: ArrayLike, dt: float, f: ArrayLike) -> NDArray:
@@ -235,13 +230,13 @@ def steady_state(scenario: Scenario, absorber: str | Absorber | None, *, method:
     if method == "fast":
         b = steady_state_batch(scenario, P, has_absorber=has)
         code = int(b.status[0])
-        res = SteadyState(b.amplitudes[0], code == K.OK, STATUS[code],
+        res = SteadyState(b.amplitudes[0], code == K.OK, Status(code).label,
                           int(b.settle_periods[0]) / scenario.f_rot, int(b.windows[0]),
                           float(b.stroke[0]) if has else float("nan"),
                           float(b.return_residual[0]), float(b.change[0]),
                           float(b.growth[0]))
         if code not in (K.OK, K.NOT_CONVERGED, K.NOT_PERIODIC, K.SENSITIVE):
-            raise SimulationError(_failure(scenario, ab, STATUS[code]))
+            raise SimulationError(_failure(scenario, ab, Status(code).label))
     elif method == "reference":
         res = _steady_reference(scenario, ab, int(settle_periods(scenario, P, has)[0]),
                                 solver, rtol, atol)
@@ -333,7 +328,8 @@ def _steady_reference(scenario: Scenario, ab: Absorber | None, n_settle: int, so
         if verdict >= 0:
             if verdict == K.OK and growth > s.sensitivity_limit:
                 verdict = K.SENSITIVE
-            return SteadyState(np.abs(X), verdict == K.OK, STATUS[int(verdict)], n_settle * T,
+            return SteadyState(np.abs(X), verdict == K.OK, Status(int(verdict)).label,
+                               n_settle * T,
                                w + 1, stroke, float(residual), float(change), growth)
         y, t0 = Y[:, -1], t[-1]
     raise AssertionError("window_status decides at the last window")  # pragma: no cover

@@ -12,12 +12,14 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from ndva_study import beyond as B
-from ndva_study import optimise as O
+from ndva_study import design as O
+from ndva_study import plots as P
 from ndva_study.frf import linear_amplitudes
 from ndva_study.model import Absorber, absorber_for
-from ndva_study.replication import dva_bpf_attenuation_exact, table1_absorber
+from ndva_study.paper import table1_absorber
 from ndva_study.spectrum import attenuation_ratio
+from ndva_study.studies import optimisers, pareto, robustness
+from ndva_study.studies.replication import dva_bpf_attenuation_exact
 
 matplotlib.use("Agg")
 
@@ -46,7 +48,7 @@ def cheap(ref):
 
 @pytest.fixture(scope="module")
 def rotor(ref, absorbers):
-    return B.rotor_speed_robustness(ref, absorbers, [0.95, 0.99, 1.0, 1.01, 1.05])
+    return robustness.rotor_speed_robustness(ref, absorbers, [0.95, 0.99, 1.0, 1.01, 1.05])
 
 
 # -- question 1: rotor speed -----------------------------------------------------------------
@@ -98,7 +100,7 @@ def test_primary_alone_reference_is_the_exact_steady_state(ref, rotor):
 
 
 def test_periodic_rotor_sweep_of_the_dva_matches_the_exact_frf(ref):
-    df = B.periodic_rotor_sweep(ref, "linear", [0.97, 1.0, 1.03], direction="up")
+    df = robustness.periodic_rotor_sweep(ref, "linear", [0.97, 1.0, 1.03], direction="up")
     for factor, att in zip(df["factor"], df["att_bpf"], strict=True):
         assert att == pytest.approx(dva_bpf_attenuation_exact(ref.with_rotor_speed(factor)),
                                     rel=5e-3)
@@ -122,12 +124,12 @@ def test_robustness_bands_on_constructed_curves():
     per = {"A": np.ones(x.size, dtype=bool)}
     per["A"][x == 1.04] = False
     df = _synthetic("factor", x, {"A": (att, fit)}, periodic=per)
-    bands = B.robustness_bands(df, 25.0).loc["A"]
+    bands = robustness.robustness_bands(df, 25.0).loc["A"]
     assert (bands["bpf_lo"], bands["bpf_hi"]) == pytest.approx((0.91, 1.03))  # stops at 1.04
     assert (bands["fitness_lo"], bands["fitness_hi"]) == pytest.approx((0.95, 1.03))
     assert bands["n_not_periodic"] == 1
     assert bands["bpf_ranges"] == [pytest.approx((0.91, 1.03)), pytest.approx((1.05, 1.09))]
-    loose = B.robustness_bands(df, 25.0, require_periodic=False).loc["A"]
+    loose = robustness.robustness_bands(df, 25.0, require_periodic=False).loc["A"]
     assert (loose["bpf_lo"], loose["bpf_hi"]) == pytest.approx((0.91, 1.09))
     assert loose["bpf_share"] == pytest.approx(19 / 21)
 
@@ -135,7 +137,7 @@ def test_robustness_bands_on_constructed_curves():
 def test_robustness_band_is_nan_when_the_nominal_point_fails():
     x = np.array([0.9, 1.0, 1.1])
     df = _synthetic("factor", x, {"A": (np.array([30.0, 10.0, 30.0]), np.full(3, 2.0))})
-    bands = B.robustness_bands(df, 25.0).loc["A"]
+    bands = robustness.robustness_bands(df, 25.0).loc["A"]
     assert math.isnan(bands["bpf_lo"]) and math.isnan(bands["fitness_width"])
     assert bands["bpf_share"] == pytest.approx(2 / 3)
     assert bands["bpf_ranges"] == [(0.9, 0.9), (1.1, 1.1)]
@@ -145,7 +147,7 @@ def test_robustness_band_is_nan_when_the_nominal_point_fails():
 
 @pytest.fixture(scope="module")
 def force(ref, absorbers):
-    return B.force_level_sweep(ref, absorbers, [1e-3, 0.1, 1.0, 3.0])
+    return robustness.force_level_sweep(ref, absorbers, [1e-3, 0.1, 1.0, 3.0])
 
 
 def test_linear_dva_attenuation_does_not_depend_on_the_force_scale(ref, force):
@@ -176,7 +178,7 @@ def test_advantage_intervals_find_constructed_crossings():
     fit_ref = np.full(x.size, 1.0)
     nd_fit = np.where(x < 2.0, 1.2, 0.8)
     df = _synthetic("scale", x, {"DVA": (ref_att, fit_ref), "NDVA": (nd_att, nd_fit)})
-    out = B.advantage_intervals(df, "DVA", metrics=("att_bpf", "fitness"))
+    out = robustness.advantage_intervals(df, "DVA", metrics=("att_bpf", "fitness"))
     att = out[out["metric"] == "att_bpf"]
     assert list(att["outcome"]) == ["better", "worse"]
     assert att["hi"].iloc[0] == pytest.approx(0.5, rel=1e-9)
@@ -194,7 +196,7 @@ def test_advantage_intervals_report_missing_values_and_non_periodic_points():
     df = _synthetic("scale", x, {"DVA": (np.full(4, 50.0), np.ones(4)),
                                  "NDVA": (np.array([60.0, 60.0, np.nan, 40.0]),
                                           np.ones(4))}, periodic=per)
-    out = B.advantage_intervals(df, "DVA", metrics=("att_bpf",))
+    out = robustness.advantage_intervals(df, "DVA", metrics=("att_bpf",))
     assert list(out["outcome"]) == ["better", "no value", "worse"]
     assert out["not_periodic"].iloc[1] == [2.0]
     assert (out["lo"].iloc[0], out["hi"].iloc[0]) == (0.5, 1.0)
@@ -202,9 +204,9 @@ def test_advantage_intervals_report_missing_values_and_non_periodic_points():
 
 def test_advantage_intervals_reject_unknown_reference_and_metric(force):
     with pytest.raises(ValueError, match="reference"):
-        B.advantage_intervals(force, "nobody")
+        robustness.advantage_intervals(force, "nobody")
     with pytest.raises(ValueError, match="metrics"):
-        B.advantage_intervals(force, "DVA", metrics=("stroke",))
+        robustness.advantage_intervals(force, "DVA", metrics=("stroke",))
 
 
 # -- bad inputs ------------------------------------------------------------------------------
@@ -212,44 +214,44 @@ def test_advantage_intervals_reject_unknown_reference_and_metric(force):
 @pytest.mark.parametrize("factors", [[], [0.0, 1.0], [-1.0], [math.nan], "abc"])
 def test_bad_factors_are_rejected(ref, absorbers, factors):
     with pytest.raises(ValueError, match="factors"):
-        B.rotor_speed_robustness(ref, absorbers, factors)
+        robustness.rotor_speed_robustness(ref, absorbers, factors)
 
 
 @pytest.mark.parametrize("scales", [[], [0.0], [1.0, -2.0], [math.inf]])
 def test_bad_scales_are_rejected(ref, absorbers, scales):
     with pytest.raises(ValueError, match="scales"):
-        B.force_level_sweep(ref, absorbers, scales)
+        robustness.force_level_sweep(ref, absorbers, scales)
 
 
 def test_bad_absorbers_are_rejected(ref):
     with pytest.raises(ValueError, match="absorbers"):
-        B.rotor_speed_robustness(ref, {}, [1.0])
+        robustness.rotor_speed_robustness(ref, {}, [1.0])
     with pytest.raises(ValueError, match="absorbers"):
-        B.rotor_speed_robustness(ref, {"x": [1.0, 2.0]}, [1.0])
+        robustness.rotor_speed_robustness(ref, {"x": [1.0, 2.0]}, [1.0])
     with pytest.raises(ValueError, match="absorbers"):
-        B.rotor_speed_robustness(ref, {"x": "none"}, [1.0])
+        robustness.rotor_speed_robustness(ref, {"x": "none"}, [1.0])
 
 
 def test_bad_threshold_is_rejected(rotor):
     with pytest.raises(ValueError, match="threshold"):
-        B.robustness_bands(rotor, math.nan)
+        robustness.robustness_bands(rotor, math.nan)
 
 
 # -- the trade-off: NSGA-II --------------------------------------------------------------------
 
 @pytest.fixture(scope="module")
-def pareto(cheap):
-    return B.pareto_front(cheap, pop_size=12, n_gen=4, seed=3, max_windows=None)
+def front(cheap):
+    return pareto.pareto_front(cheap, pop_size=12, n_gen=4, seed=3, max_windows=None)
 
 
-def test_nsga2_is_deterministic_under_a_seed(cheap, pareto):
-    again = B.pareto_front(cheap, pop_size=12, n_gen=4, seed=3, max_windows=None)
-    pd.testing.assert_frame_equal(pareto.front, again.front)
-    assert pareto.n_evals == again.n_evals <= 12 * 4
+def test_nsga2_is_deterministic_under_a_seed(cheap, front):
+    again = pareto.pareto_front(cheap, pop_size=12, n_gen=4, seed=3, max_windows=None)
+    pd.testing.assert_frame_equal(front.front, again.front)
+    assert front.n_evals == again.n_evals <= 12 * 4
 
 
-def test_nsga2_front_is_feasible_and_non_dominated(pareto):
-    fr = pareto.front
+def test_nsga2_front_is_feasible_and_non_dominated(front):
+    fr = front.front
     assert len(fr) >= 2
     assert fr["feasible"].all() and (fr["status"] == "ok").all()
     bounds = O.load_bounds()
@@ -261,20 +263,20 @@ def test_nsga2_front_is_feasible_and_non_dominated(pareto):
             assert not dominates, (i, j)
 
 
-def test_front_objectives_re_evaluate_from_the_designs(pareto):
-    X = pareto.front[["m2", "a1", "a3", "a5"]].to_numpy()
-    ev = O.evaluate(X, pareto.scenario)
-    att = attenuation_ratio(ev.amplitudes, pareto.A0)
-    np.testing.assert_allclose(att[:, pareto.scenario.bpf_index], pareto.front["att_bpf"],
+def test_front_objectives_re_evaluate_from_the_designs(front):
+    X = front.front[["m2", "a1", "a3", "a5"]].to_numpy()
+    ev = O.evaluate(X, front.scenario)
+    att = attenuation_ratio(ev.amplitudes, front.A0)
+    np.testing.assert_allclose(att[:, front.scenario.bpf_index], front.front["att_bpf"],
                                rtol=1e-12)
 
 
-def test_linear_family_at_the_bpf_tuning_is_the_exact_dva(ref, pareto):
+def test_linear_family_at_the_bpf_tuning_is_the_exact_dva(ref, front):
     # The family in the full reference procedure (the cheap one is not settled enough for
     # a 0.5 % comparison), against the exact primary-alone amplitudes.
-    full = B.ParetoResult(pareto.front, pareto.evaluated, linear_amplitudes(ref, None), 0,
+    full = pareto.ParetoResult(front.front, front.evaluated, linear_amplitudes(ref, None), 0,
                           0.0, {}, ref)
-    fam = B.linear_family(full, r=[0.9, 1.0, 1.1], mu=[ref.mu])
+    fam = pareto.linear_family(full, r=[0.9, 1.0, 1.1], mu=[ref.mu])
     for r, att in zip(fam["r"], fam["att_bpf"], strict=True):
         dva = Absorber(ref.m2, ref.zeta2, ref.m2 * (2 * math.pi * ref.BPF * r) ** 2)
         exact = attenuation_ratio(linear_amplitudes(ref, dva),
@@ -282,7 +284,7 @@ def test_linear_family_at_the_bpf_tuning_is_the_exact_dva(ref, pareto):
         assert att == pytest.approx(exact, rel=5e-3), r
     assert fam.loc[fam["r"] == 1.0, "att_bpf"].iloc[0] == pytest.approx(
         dva_bpf_attenuation_exact(ref), rel=5e-3)
-    placed = B.place_designs(full, {"DVA": "linear"})  # k2 = a1 of r = 1 to 7 digits
+    placed = pareto.place_designs(full, {"DVA": "linear"})  # k2 = a1 of r = 1 to 7 digits
     assert placed["att_bpf"].iloc[0] == pytest.approx(
         fam.loc[fam["r"] == 1.0, "att_bpf"].iloc[0], rel=1e-5)
 
@@ -291,7 +293,7 @@ def test_pareto_gap_on_constructed_points():
     front = pd.DataFrame({"att_bpf": [60.0, 10.0], "att_mean_other": [5.0, 15.0]})
     pts = pd.DataFrame({"att_bpf": [57.0, 10.0, 70.0, 8.0],
                         "att_mean_other": [4.0, 15.0, 1.0, 10.0]})
-    np.testing.assert_allclose(B.pareto_gap(front, pts), [1.0, 0.0, -10.0, 2.0])
+    np.testing.assert_allclose(pareto.pareto_gap(front, pts), [1.0, 0.0, -10.0, 2.0])
 
 
 # -- optimiser comparison ----------------------------------------------------------------------
@@ -300,21 +302,21 @@ def test_pareto_gap_on_constructed_points():
 def counted_evaluate(monkeypatch):
     """Count every candidate that reaches Eq. (12), independently of the module's counter."""
     seen = {"rows": 0}
-    real = B.evaluate
+    real = optimisers.evaluate
 
     def wrapper(X, *args, **kwargs):
         seen["rows"] += np.atleast_2d(X).shape[0]
         return real(X, *args, **kwargs)
 
-    monkeypatch.setattr(B, "evaluate", wrapper)
+    monkeypatch.setattr(optimisers, "evaluate", wrapper)
     return seen
 
 
-@pytest.mark.parametrize("optimiser", B.OPTIMISERS)
+@pytest.mark.parametrize("optimiser", optimisers.OPTIMISERS)
 def test_optimiser_respects_its_budget_and_reports_a_feasible_design(cheap, optimiser,
                                                                      counted_evaluate):
     budget = 40
-    r = B.run_optimiser(optimiser, cheap, seed=1, budget=budget, population=8, cma_popsize=4,
+    r = optimisers.run_optimiser(optimiser, cheap, seed=1, budget=budget, population=8, cma_popsize=4,
                         max_windows=None)
     assert counted_evaluate["rows"] == r.n_evals <= budget
     assert r.n_evals >= budget - (4 if optimiser == "CMA-ES" else 8)
@@ -331,7 +333,7 @@ def test_optimiser_respects_its_budget_and_reports_a_feasible_design(cheap, opti
 
 
 def test_ga_of_the_comparison_is_optimise_run_ga(cheap):
-    r = B.run_optimiser("GA", cheap, seed=2, budget=24, population=8, max_windows=None)
+    r = optimisers.run_optimiser("GA", cheap, seed=2, budget=24, population=8, max_windows=None)
     g = O.run_ga(cheap, seed=2, pop_size=8, n_gen=3, verbose=False, max_windows=None)
     assert r.best_fitness == g.best_fitness
     assert r.n_evals == g.n_evals
@@ -339,14 +341,14 @@ def test_ga_of_the_comparison_is_optimise_run_ga(cheap):
 
 def test_pooled_comparison_gives_each_run_what_it_gives_alone(cheap):
     kw = {"budget": 24, "population": 8, "cma_popsize": 4, "max_windows": None}
-    comp = B.compare_optimisers(cheap, seeds=[0, 1], **kw)
+    comp = optimisers.compare_optimisers(cheap, seeds=[0, 1], **kw)
     assert len(comp.runs) == 6
     for row in comp.runs.itertuples():
-        alone = B.run_optimiser(row.optimiser, cheap, row.seed, **kw)
+        alone = optimisers.run_optimiser(row.optimiser, cheap, row.seed, **kw)
         assert row.best_fitness == alone.best_fitness
         assert row.n_evals == alone.n_evals
     s = comp.summary
-    assert list(s.index) == list(B.OPTIMISERS)
+    assert list(s.index) == list(optimisers.OPTIMISERS)
     assert (s["best_min"] <= s["best_median"]).all() and (s["best_median"] <= s["best_max"]).all()
     assert (comp.traces.groupby(["optimiser", "seed"]).size().to_numpy()
             == comp.runs["n_evals"].to_numpy()).all()
@@ -354,38 +356,38 @@ def test_pooled_comparison_gives_each_run_what_it_gives_alone(cheap):
 
 def test_optimiser_bad_inputs(cheap):
     with pytest.raises(ValueError, match="optimiser"):
-        B.run_optimiser("PSO", cheap, 0)
+        optimisers.run_optimiser("PSO", cheap, 0)
     with pytest.raises(ValueError, match="budget"):
-        B.run_optimiser("GA", cheap, 0, budget=5, population=8)
+        optimisers.run_optimiser("GA", cheap, 0, budget=5, population=8)
     with pytest.raises(ValueError, match="seed"):
-        B.run_optimiser("DE", cheap, -1)
+        optimisers.run_optimiser("DE", cheap, -1)
     with pytest.raises(ValueError, match="seeds"):
-        B.compare_optimisers(cheap, seeds=[])
+        optimisers.compare_optimisers(cheap, seeds=[])
     with pytest.raises(ValueError, match="optimisers"):
-        B.compare_optimisers(cheap, seeds=[0], optimisers=["GA", "PSO"])
+        optimisers.compare_optimisers(cheap, seeds=[0], optimisers=["GA", "PSO"])
 
 
 # -- plots ------------------------------------------------------------------------------------
 
-def test_plots_return_figures(rotor, force, pareto, ref):
+def test_plots_return_figures(rotor, force, front, ref):
     import matplotlib.pyplot as plt
     from matplotlib.figure import Figure
 
-    per = {"DVA": B.periodic_rotor_sweep(ref, "linear", [0.99, 1.0], direction="both")}
-    figs = [B.plot_rotor_speed(rotor, periodic=per), B.plot_force_level(force),
-            B.plot_pareto(pareto, B.place_designs(pareto, {"DVA": "linear"}),
-                          B.linear_family(pareto, r=[0.9, 1.0, 1.1]))]
-    comp = B.OptimiserComparison(
+    per = {"DVA": robustness.periodic_rotor_sweep(ref, "linear", [0.99, 1.0], direction="both")}
+    figs = [P.rotor_speed_plot(rotor, periodic=per), P.force_level_plot(force),
+            P.pareto_plot(front, pareto.place_designs(front, {"DVA": "linear"}),
+                          pareto.linear_family(front, r=[0.9, 1.0, 1.1]))]
+    comp = optimisers.OptimiserComparison(
         pd.DataFrame({"optimiser": ["GA", "GA", "DE"], "seed": [0, 1, 0],
                       "best_fitness": [3e-5, 4e-5, 3.5e-5], "n_evals": [10, 10, 10],
                       "feasible": True}),
         pd.DataFrame({"optimiser": ["GA"] * 4 + ["DE"] * 2, "seed": [0, 0, 1, 1, 0, 0],
                       "n_evals": [1, 2, 1, 2, 1, 2],
                       "best": [np.inf, 5e-5, 6e-5, 4e-5, 4e-5, 3.5e-5]}), {})
-    figs.append(B.plot_optimiser_comparison(comp, reference_fitness=2.9e-5))
+    figs.append(P.optimiser_comparison_plot(comp, reference_fitness=2.9e-5))
     assert [len(f.axes) for f in figs] == [2, 3, 1, 2]
     for f in figs:
         assert isinstance(f, Figure)
         plt.close(f)
     with pytest.raises(ValueError, match="panels"):
-        B.plot_sweep(rotor, ("stroke",))
+        P.sweep_plot(rotor, ("stroke",))

@@ -11,8 +11,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 
-from ndva_study import figures
-from ndva_study.replication import table1_absorber
+from ndva_study import plots as figures
+from ndva_study.paper import table1_absorber
 from ndva_study.simulate import TimeHistory
 
 
@@ -24,7 +24,7 @@ def test_saving_twice_gives_byte_identical_vector_files(tmp_path, reference):
     figures.use_style()
     hashes = []
     for run in ("a", "b"):
-        fig = figures.fig4_force_displacement(reference, {"NDVA": table1_absorber(reference)})
+        fig = figures.force_displacement_plot(reference, {"NDVA": table1_absorber(reference)})
         paths = figures.save_figure(fig, "fig4", tmp_path / run)
         plt.close(fig)
         assert sorted(p.suffix for p in paths) == [".pdf", ".png", ".svg"]
@@ -47,7 +47,7 @@ def test_fig5_normalises_by_the_reference_records_maximum(reference):
     t = np.linspace(0.0, 1.0, 101)
     h_dva = TimeHistory(t, 2e-3 * np.sin(20 * t), None)
     h_other = TimeHistory(t, 1e-3 * np.sin(20 * t), None)
-    fig = figures.fig5_time_history(reference, {"DVA": h_dva, "other": h_other}, "DVA")
+    fig = figures.time_history_plot(reference, {"DVA": h_dva, "other": h_other}, "DVA")
     lines = [ax.get_lines()[0] for ax in fig.axes]
     assert np.max(np.abs(lines[0].get_ydata())) == pytest.approx(1.0, rel=1e-3)
     assert np.max(np.abs(lines[1].get_ydata())) == pytest.approx(0.5, rel=1e-3)
@@ -58,7 +58,7 @@ def test_fig5_normalises_by_the_reference_records_maximum(reference):
 
 def test_fig7_labels_each_bar_with_its_percentage(reference):
     att = np.linspace(-10.0, 60.0, reference.f.size)
-    fig = figures.fig7_attenuation(reference, {"DVA": att})
+    fig = figures.attenuation_plot(reference, {"DVA": att})
     texts = [t.get_text() for t in fig.axes[0].texts]
     assert texts == [f"{v:.1f}%" for v in att]
     plt.close(fig)

@@ -15,11 +15,15 @@ from pymoo.algorithms.soo.nonconvex.ga import FitnessSurvival
 from pymoo.core.evaluator import Evaluator
 from pymoo.core.population import Population
 
-from ndva_study import optimise as O
-from ndva_study import results as R
+from ndva_study import design as O
+from ndva_study import io as R
+from ndva_study import paths
+from ndva_study.design.cli import main as cli_main
+from ndva_study.errors import BoundsError
 from ndva_study.frf import linear_amplitudes
 from ndva_study.model import Absorber, k_eff
 from ndva_study.spectrum import record_amplitudes, steady_state, steady_state_amplitudes
+from ndva_study.status import Status
 
 TABLE1_A = (2.21e5, -8.1e9, 2.45e14)
 
@@ -132,7 +136,7 @@ def test_invalid_candidates_are_flagged_not_crashed_on(ref):
     ev = O.evaluate(X, ref)
     assert ev.valid.tolist() == [True] + [False] * 9
     assert np.isfinite(ev.fitness[0]) and np.all(np.isinf(ev.fitness[1:]))
-    assert ev.status[:-1].tolist() == [0, 3, 3] + [O.INVALID] * 6
+    assert ev.status[:-1].tolist() == [0, 3, 3] + [Status.INVALID] * 6
     assert ev.status[-1] in (2, 4)  # diverged, or under-resolved at every refinement
     # The valid row is the same whatever shares its batch.
     assert ev.fitness[0] == O.fitness([valid], ref)[0]
@@ -230,7 +234,7 @@ def test_k_eff_margin_tightens_the_constraint():
 ])
 def test_bad_bounds_files_raise(tmp_path, edit, match):
     import tomllib
-    doc = tomllib.loads(O.default_bounds_path().read_text(encoding="utf-8"))
+    doc = tomllib.loads(paths.BOUNDS.read_text(encoding="utf-8"))
     edit(doc)
     lines = []
     for table, rec in doc.items():
@@ -238,7 +242,7 @@ def test_bad_bounds_files_raise(tmp_path, edit, match):
         lines += [f"{k} = {json.dumps(v)}" for k, v in rec.items()]
     path = tmp_path / "bounds.toml"
     path.write_text("\n".join(lines), encoding="utf-8")
-    with pytest.raises(O.BoundsError, match=match):
+    with pytest.raises(BoundsError, match=match):
         O.load_bounds(path)
 
 
@@ -319,7 +323,7 @@ def test_failed_write_leaves_old_file_intact(tiny_runs, tmp_path, monkeypatch):
 
 def test_cli_writes_one_file_per_seed_and_a_summary(ref, tmp_path, capsys):
     scen = Path(__file__).resolve().parent.parent / "data" / "scenarios" / "reference.toml"
-    rc = O.main(["--scenario", str(scen), "--seeds", "0", "1", "--pop-size", "4",
+    rc = cli_main(["--scenario", str(scen), "--seeds", "0", "1", "--pop-size", "4",
                  "--n-gen", "2", "--out", str(tmp_path), "--quiet"])
     assert rc == 0
     names = sorted(p.name for p in tmp_path.iterdir())
@@ -352,8 +356,8 @@ def test_table1_comparison_dva_matches_exact_attenuation(ref):
 
 
 def test_relative_weights_make_eq12_the_mean_relative_amplitude(reference):
+    from ndva_study.design import fitness, normalised_weights
     from ndva_study.frf import linear_amplitudes
-    from ndva_study.optimise import fitness, normalised_weights
     # For the DVA, the mean relative amplitude is the mean of |H_dva / H_alone| at the f_i
     # from the exact FRF (an independent truth; the fitness comes from time integration).
     X = np.array([[reference.m2, reference.k2, 0.0, 0.0]])
@@ -364,7 +368,7 @@ def test_relative_weights_make_eq12_the_mean_relative_amplitude(reference):
 
 
 def test_fixed_mass_ratio_pins_mu_and_rejects_nonsense():
-    from ndva_study.optimise import BoundsError, load_bounds, with_fixed_mass_ratio
+    from ndva_study.design import load_bounds, with_fixed_mass_ratio
 
     b = with_fixed_mass_ratio(load_bounds(), 0.04)
     assert b.mu[0] < 0.04 < b.mu[1] and b.mu[1] - b.mu[0] < 1e-4

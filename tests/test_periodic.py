@@ -22,11 +22,11 @@ from ndva_study import (
 from ndva_study.model import equations_of_motion
 from ndva_study.periodic import (
     PeriodicSolution,
-    branch,
-    continuation,
+    arclength_branch,
     find_coexisting,
     linear_guess,
     monodromy,
+    natural_continuation,
     periodic_orbit,
     solve_harmonic_balance,
     solve_periodic,
@@ -247,7 +247,7 @@ def test_unstable_solution_perturbation_grows_as_its_multiplier(ref):
 
 
 def test_rotor_speed_sweep_shows_hysteresis(ref):
-    df = continuation(ref, "nonlinear", [0.93, 0.935, 0.94, 0.945, 0.95], "both")
+    df = natural_continuation(ref, "nonlinear", [0.93, 0.935, 0.94, 0.945, 0.95], "both")
     assert list(df["direction"]) == ["up"] * 5 + ["down"] * 5
     assert df["converged"].all()
     up = df[df.direction == "up"].set_index("factor")
@@ -264,7 +264,7 @@ def test_rotor_speed_sweep_shows_hysteresis(ref):
 
 
 def test_arclength_branch_turns_at_the_fold_where_the_sweep_jumps(ref):
-    b = branch(ref, "nonlinear", (0.93, 0.95), direction="up")
+    b = arclength_branch(ref, "nonlinear", (0.93, 0.95), direction="up")
     df = b.points
     assert b.message.startswith("left factor_range")
     assert len(b.folds) == 1
@@ -276,7 +276,7 @@ def test_arclength_branch_turns_at_the_fold_where_the_sweep_jumps(ref):
     after = df.iloc[i + 1:]
     assert (~after["stable"]).all() and (after["instability"] == "fold").all()
     # the saddle segment returns to 0.93 as a third solution, between the two stable ones
-    sweep = continuation(ref, "nonlinear", [0.93, 0.95], "both")
+    sweep = natural_continuation(ref, "nonlinear", [0.93, 0.95], "both")
     lo = sweep[(sweep.factor == 0.93) & (sweep.direction == "up")]["stroke"].item()
     hi = sweep[(sweep.factor == 0.93) & (sweep.direction == "down")]["stroke"].item()
     saddle = df["stroke"].iloc[-1]
@@ -287,11 +287,11 @@ def test_arclength_branch_turns_at_the_fold_where_the_sweep_jumps(ref):
 
 def test_branch_rejects_bad_input(ref):
     with pytest.raises(ValueError, match="factor_range"):
-        branch(ref, "nonlinear", (1.1, 0.9))
+        arclength_branch(ref, "nonlinear", (1.1, 0.9))
     with pytest.raises(ValueError, match="direction"):
-        branch(ref, "nonlinear", (0.9, 1.1), direction="left")
+        arclength_branch(ref, "nonlinear", (0.9, 1.1), direction="left")
     with pytest.raises(ValueError, match="start_factor"):
-        branch(ref, "nonlinear", (0.9, 1.1), start_factor=1.5)
+        arclength_branch(ref, "nonlinear", (0.9, 1.1), start_factor=1.5)
 
 
 # -- failure reporting and bad input -------------------------------------------------
@@ -328,9 +328,9 @@ def test_bad_input_names_the_field(ref, kwargs, field):
 
 def test_bad_sweep_input_names_the_field(ref):
     with pytest.raises(ValueError, match="direction"):
-        continuation(ref, "nonlinear", [0.9, 1.0], "sideways")
+        natural_continuation(ref, "nonlinear", [0.9, 1.0], "sideways")
     with pytest.raises(ValueError, match="factors"):
-        continuation(ref, "nonlinear", [-1.0, 1.0], "up")
+        natural_continuation(ref, "nonlinear", [-1.0, 1.0], "up")
     with pytest.raises(ValueError, match="n_starts"):
         find_coexisting(ref, "nonlinear", n_starts=0)
 
@@ -356,7 +356,7 @@ def test_hysteresis_finds_where_run_up_and_run_down_disagree():
 
 
 def test_diagnose_names_the_period_doubling_of_a_rejected_design(ref):
-    from ndva_study.optimise import read_rejected_designs
+    from ndva_study.design import read_rejected_designs
     from ndva_study.periodic import diagnose
 
     m2, a1, a3, a5 = read_rejected_designs()["ga_reference_seed0"]["X"]

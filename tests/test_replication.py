@@ -7,8 +7,10 @@ import dataclasses
 import numpy as np
 import pytest
 
-from ndva_study import replication as R
+from ndva_study import paper
 from ndva_study.frf import receptance_1dof, receptance_2dof
+from ndva_study.studies import replication as R
+from ndva_study.studies import verdicts
 
 
 def test_dva_attenuation_at_the_bpf_from_a_direct_2x2_solve(reference):
@@ -79,17 +81,17 @@ def test_calibration_grid_is_complete_sorted_and_rejects_zero_neighbour_forces(r
     assert cal.table.residual.is_monotonic_increasing
     best = cal.best
     ours = np.array([best.dva_bpf, best.ndva_bpf, best.ndva_neighbour])
-    goal = np.array([R.PAPER[k] for k in ("dva_bpf", "ndva_bpf", "ndva_neighbour")])
+    goal = np.array([paper.REPORTED[k] for k in ("dva_bpf", "ndva_bpf", "ndva_neighbour")])
     assert best.residual == pytest.approx(np.sqrt(np.mean((ours - goal) ** 2)))
     with pytest.raises(ValueError, match="r_other"):
         R.calibrate(reference, r_other=(0.0, 0.1))
 
 
 def test_verdicts_follow_their_thresholds():
-    assert R.verdict_for(67.1, 66.0) == "reproduced"
-    assert R.verdict_for(67.1, 60.0) == "partly"
-    assert R.verdict_for(67.1, 52.0) == "not reproduced"
-    assert R.verdict_for(67.1, float("nan")) == "not checkable"
+    assert verdicts.verdict_for(67.1, 66.0) == "reproduced"
+    assert verdicts.verdict_for(67.1, 60.0) == "partly"
+    assert verdicts.verdict_for(67.1, 52.0) == "not reproduced"
+    assert verdicts.verdict_for(67.1, float("nan")) == "not checkable"
 
 
 def test_receptances_used_by_the_report_agree(reference):

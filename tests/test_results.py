@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from ndva_study.results import package_versions, read_json, to_jsonable, write_json_atomic
+from ndva_study.io import package_versions, read_json, to_jsonable, write_json_atomic
 
 
 def test_round_trip_with_numpy_values_and_non_finite_as_null(tmp_path):

@@ -9,7 +9,7 @@ from pathlib import Path
 import nbformat
 import pytest
 
-from ndva_study.run_notebooks import execute_notebook, main, strip_volatile_metadata
+from ndva_study.pipeline.notebooks import execute_notebook, main, strip_volatile_metadata
 
 DATA = Path(__file__).parent / "data"
 

@@ -21,8 +21,8 @@ from ndva_study import (
     steady_state,
     steady_state_amplitudes,
 )
+from ndva_study.design import read_rejected_designs
 from ndva_study.model import equations_of_motion
-from ndva_study.optimise import read_rejected_designs
 from ndva_study.periodic import solve_periodic
 from ndva_study.spectrum import (
     amplitude_spectrum,

@@ -20,7 +20,9 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from ndva_study.sweep import SweepError, load_sweep, main, run_sweep
+from ndva_study.errors import SweepError
+from ndva_study.pipeline.sweep import main, run_sweep
+from ndva_study.pipeline.sweep_spec import load_sweep
 
 DATA = Path(__file__).resolve().parent / "data"
 ROOT = Path(__file__).resolve().parent.parent
@@ -240,7 +242,7 @@ def test_interrupted_sweep_resumes_without_redoing_finished_points(tmp_path):
     spec = write_spec(tmp_path, f'notebook = "{SLOW}"\n[fixed]\ndelay = 1.0\n'
                                 f'counter_path = "{counter}"\n[vary]\nx = [0.0, 1.0, 2.0]\n')
     out = tmp_path / "out"
-    cmd = [sys.executable, "-m", "ndva_study.sweep", str(spec), "--out", str(out),
+    cmd = [sys.executable, "-m", "ndva_study.pipeline.sweep", str(spec), "--out", str(out),
            "--workers", "1", "--no-progress"]
     # A session of its own, so that the SIGINT reaches the sweep and its workers as a
     # Ctrl-C in a terminal does, and nothing else.

@@ -6,7 +6,7 @@ leaves a half-executed notebook behind. Timestamps papermill and nbclient add to
 metadata are removed afterwards: a rerun of unchanged code then changes no byte of the
 committed notebooks except where an output really changed.
 
-Usage: ``python -m ndva_study.run_notebooks notebooks/01_model.ipynb [...] [-p name value]``
+Usage: ``python -m ndva_study.pipeline.notebooks notebooks/01_model.ipynb [...] [-p name value]``
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ from typing import Any
 import nbformat
 import papermill as pm
 
-from .results import write_text_atomic
+from ..io import write_text_atomic
 
 __all__ = ["execute_notebook", "main", "notebook_parameters", "strip_volatile_metadata"]
 

@@ -17,7 +17,7 @@ import math
 import numpy as np
 from numba import njit
 
-from ._kernels import _rk4_step
+from .._kernels import _rk4_step
 
 
 @njit(cache=True, inline="always")

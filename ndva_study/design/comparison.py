@@ -1,0 +1,197 @@
+"""Designs side by side: attenuation per harmonic and Eq. (12) of named absorbers.
+
+:func:`compare_designs` measures any named designs in one scenario;
+:func:`evaluate_table1` puts the paper's Table 1 NDVA beside our GA optimum and the
+BPF-tuned DVA; :func:`reference_absorbers` gives the study's absorbers from the saved GA
+results; :func:`read_rejected_designs` the designs once reported and later rejected.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+from numpy.typing import ArrayLike
+
+from ..errors import DataError
+from ..io import read_toml
+from ..model import Absorber, absorber_for
+from ..paper import TABLE1, table1_absorber
+from ..paths import REJECTED_DESIGNS, RESULTS
+from ..scenario import Scenario, k_eff_minimum
+from ..simulate import candidate_params, steady_state_batch
+from ..spectrum import attenuation_ratio, attenuation_summary, record_amplitudes
+from ..status import Status
+from .ga import read_ga_result
+from .objective import DESIGN_VARIABLES, as_design, evaluate, validate_weights
+
+__all__ = [
+    "DesignComparison",
+    "compare_designs",
+    "comparison_scalars",
+    "evaluate_table1",
+    "read_rejected_designs",
+    "reference_absorbers",
+]
+
+
+def read_rejected_designs(path: str | Path | None = None) -> dict[str, dict[str, Any]]:
+    """Designs the study once reported and later rejected (``data/rejected_designs.toml``).
+
+    Returns
+    -------
+    dict
+        By name: ``X`` (ndarray ``(m2, a1, a3, a5)``, kg, N/m, N/m³, N/m⁵),
+        ``reported_fitness`` (the Eq. (12) value once reported, m) and the entry's
+        ``description``, ``provenance``, ``rejected_because`` and ``scenario``.
+
+    Raises
+    ------
+    DataError
+        On an unreadable file or an entry without its four design variables or texts.
+    """
+    path = REJECTED_DESIGNS if path is None else Path(path)
+    doc = read_toml(path, DataError, "rejected-designs file")
+    out = {}
+    for name, rec in doc.items():
+        need = (*DESIGN_VARIABLES, "reported_fitness", "description", "provenance",
+                "rejected_because", "scenario")
+        missing = [k for k in need if k not in rec]
+        if missing:
+            raise DataError(f"{path}: [{name}] needs {missing[0]!r}")
+        out[name] = {"X": np.array([float(rec[k]) for k in DESIGN_VARIABLES]),
+                     "reported_fitness": float(rec["reported_fitness"]),
+                     **{k: str(rec[k]) for k in need[5:]}}
+    return out
+
+
+@dataclass(frozen=True, eq=False)
+class DesignComparison:
+    """Several absorber designs in one scenario, per harmonic and in total.
+
+    Attributes
+    ----------
+    attenuation : pandas.DataFrame
+        Attenuation ratio (%) ``100 (1 - A / A_none)`` (Fig. 7), one row per harmonic
+        (index ``f`` in Hz, with columns ``harmonic`` and ``F0``), one column per design.
+    amplitudes : pandas.DataFrame
+        x1 amplitudes (m), same layout, with the primary alone as column ``"none"``.
+    summary : pandas.DataFrame
+        One row per design: m2, a1, a3, a5, Eq. (12) fitness (m), status, stroke (m),
+        ``k_eff_min`` (N/m).
+    """
+
+    attenuation: pd.DataFrame
+    amplitudes: pd.DataFrame
+    summary: pd.DataFrame
+
+
+def compare_designs(scenario: Scenario, designs: Mapping[str, ArrayLike],
+                    weights: ArrayLike | None = None,
+                    measurement: str = "steady") -> DesignComparison:
+    """Attenuation per harmonic and Eq. (12) of named designs ``(m2, a1, a3, a5)``.
+
+    Not-converged and not-periodic responses are kept here, with the last period's
+    amplitudes (and flagged in ``summary.status``): a comparison shows what a design does,
+    a GA must not be rewarded for it.
+    """
+    names = list(designs)
+    X = np.vstack([as_design(designs[k]) for k in names])
+    ev = evaluate(X, scenario, weights, measurement, not_converged="keep", not_periodic="keep")
+    P0 = candidate_params(X[:1], scenario.zeta2)
+    if measurement == "steady":
+        A0 = steady_state_batch(scenario, P0, has_absorber=False).amplitudes[0]
+    else:
+        A0 = record_amplitudes(scenario, "none")
+    index = pd.Index(scenario.f, name="f")
+    cols = {"harmonic": scenario.harmonics, "F0": scenario.F0}
+    att = pd.DataFrame(
+        {**cols, **{k: attenuation_ratio(ev.amplitudes[i], A0) for i, k in enumerate(names)}},
+        index=index)
+    amps = pd.DataFrame({**cols, "none": A0,
+                         **{k: ev.amplitudes[i] for i, k in enumerate(names)}}, index=index)
+    summary = pd.DataFrame({
+        **{v: X[:, j] for j, v in enumerate(DESIGN_VARIABLES)},
+        "fitness": ev.fitness,
+        "status": [Status(int(s)).label for s in ev.status],
+        "stroke": ev.stroke,
+        "k_eff_min": [k_eff_minimum(*row[1:]) for row in X],
+    }, index=pd.Index(names, name="design"))
+    none_I = float(A0 @ validate_weights(weights, scenario))
+    summary.attrs["fitness_none"] = none_I
+    return DesignComparison(att, amps, summary)
+
+
+def comparison_scalars(scenario: Scenario, steady: DesignComparison,
+                       record: DesignComparison | None = None,
+                       keys: Mapping[str, str] | None = None) -> dict[str, float]:
+    """Flat scalars of a design comparison, for sweeps and tables.
+
+    For each design (renamed by ``keys``, e.g. ``{"DVA": "dva"}``): ``att_bpf_<key>``,
+    ``att_mean_<key>``, ``att_mean_other_<key>``, ``att_neighbours_<key>`` (%, steady
+    state, :func:`ndva_study.spectrum.attenuation_summary`), ``fitness_<key>`` (Eq. (12),
+    m), ``status_<key>`` (the steady state's status: only "ok" is T-periodic); with
+    ``record`` also ``att_bpf_record_<key>`` and ``att_mean_record_<key>`` (the
+    whole-record FFT); and ``fitness_none`` for the primary alone.
+    """
+
+    keys = dict(keys or {})
+    out: dict[str, float] = {}
+    for name in steady.summary.index:
+        k = keys.get(name, name)
+        st = attenuation_summary(scenario, steady.attenuation[name])
+        out.update({f"att_bpf_{k}": st["bpf"], f"att_mean_{k}": st["mean"],
+                    f"att_mean_other_{k}": st["mean_other"],
+                    f"att_neighbours_{k}": st["neighbours"],
+                    f"fitness_{k}": float(steady.summary.loc[name, "fitness"]),
+                    f"status_{k}": str(steady.summary.loc[name, "status"])})
+        if record is not None:
+            rc = attenuation_summary(scenario, record.attenuation[name])
+            out.update({f"att_bpf_record_{k}": rc["bpf"], f"att_mean_record_{k}": rc["mean"]})
+    out["fitness_none"] = float(steady.summary.attrs["fitness_none"])
+    return out
+
+
+def evaluate_table1(scenario: Scenario, ga_best: ArrayLike | None = None,
+                    weights: ArrayLike | None = None,
+                    measurement: str = "steady") -> DesignComparison:
+    """The paper's Table 1 NDVA beside our GA optimum and the BPF-tuned linear DVA.
+
+    Designs: ``"Table 1 NDVA"`` (a1, a3, a5 of :data:`TABLE1` with the scenario's m2),
+    ``"GA NDVA"`` (``ga_best``, if given) and ``"DVA"`` (``(m2, k2, 0, 0)``, the
+    scenario's linear absorber tuned to the BPF, Eq. (4)).
+    """
+    designs: dict[str, ArrayLike] = {
+        "Table 1 NDVA": [scenario.m2, TABLE1["a1"], TABLE1["a3"], TABLE1["a5"]]}
+    if ga_best is not None:
+        designs["GA NDVA"] = ga_best
+    designs["DVA"] = [scenario.m2, scenario.k2, 0.0, 0.0]
+    return compare_designs(scenario, designs, weights, measurement)
+
+
+
+def reference_absorbers(scenario: Scenario, ga_path: str | Path | None = None,
+                        relative_path: str | Path | None = None, *,
+                        include_relative: bool = True) -> dict[str, Absorber]:
+    """The absorbers the questions compare, by name, all with the scenario's ``zeta2``.
+
+    ``"DVA"``: the linear absorber tuned to the BPF, ``(m2, k2)``, Eq. (4);
+    ``"GA NDVA"``: our equal-weight GA optimum (``ga_path``, default
+    ``data/results/ga_reference_best.json``); ``"Table 1 NDVA"``: the paper's a1, a3, a5
+    with the scenario's m2; ``"GA NDVA (relative)"``: the GA optimum with
+    :func:`ndva_study.design.objective.normalised_weights` (``relative_path``, default
+    ``data/results/ga_reference_relative_best.json``), if ``include_relative``.
+    """
+    ga_path = RESULTS / "ga_reference_best.json" if ga_path is None else Path(ga_path)
+    out = {"DVA": absorber_for(scenario, "linear"),
+           "GA NDVA": Absorber.from_design(read_ga_result(ga_path).best_X, scenario.zeta2),
+           "Table 1 NDVA": table1_absorber(scenario)}
+    if include_relative:
+        rel = (RESULTS / "ga_reference_relative_best.json" if relative_path is None
+               else Path(relative_path))
+        out["GA NDVA (relative)"] = Absorber.from_design(read_ga_result(rel).best_X, scenario.zeta2)
+    return out

@@ -1,0 +1,597 @@
+"""Periodic steady states of Eq. (10)–(11) by shooting, with their Floquet stability.
+
+Under the harmonic forcing of Eq. (9) every ``f_i`` is a whole multiple of the rotor
+frequency, so a periodic steady state repeats after one fundamental period
+``T = 1 / f_rot``. :func:`solve_periodic` finds it directly: Newton's method on the
+initial state ``y0 = (x1, ẋ1, x2, ẋ2)(0)`` such that the one-period flow returns to it,
+``y(T; y0) = y0``. The flow is the same compiled fixed-step RK4 as the fast time
+integrator (:mod:`ndva_study._kernels`), advanced together with its 4×4 variational
+equations (:mod:`ndva_study.periodic._kernels`), so each Newton step costs one period of
+integration and the Jacobian ``Φ(T) - I`` is exact for the discrete map.
+
+``Φ(T)`` is the monodromy matrix: its eigenvalues are the Floquet multipliers, and the
+periodic solution is asymptotically stable when all lie inside the unit circle. A real
+multiplier leaving through +1 marks a fold (turning point: jump, hysteresis), through -1 a
+period doubling, a complex pair a Neimark–Sacker (quasi-periodic) bifurcation.
+
+Unlike time integration, Newton converges to unstable solutions as readily as to stable
+ones, which is what :func:`find_coexisting` uses. :func:`diagnose` gathers the evidence on
+one design's periodicity.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Literal, NamedTuple
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .._kernels import OMEGA_DT_LIMIT
+from ..frf import receptance_2dof
+from ..model import Absorber, absorber_for
+from ..scenario import Scenario, min_steps_per_period
+from ..simulate import _force_table, divergence_limit, settle_periods
+from . import _kernels as PK
+
+__all__ = [
+    "Coexisting",
+    "Diagnosis",
+    "PeriodicSolution",
+    "Shot",
+    "diagnose",
+    "find_coexisting",
+    "linear_guess",
+    "monodromy",
+    "periodic_orbit",
+    "solve_periodic",
+]
+
+_MAX_REFINEMENT = 16  # largest step count, in units of the scenario's
+
+
+_LINE_SEARCH_HALVINGS = 12
+
+
+@dataclass(frozen=True)
+class PeriodicSolution:
+    """A T-periodic response of Eq. (10)–(11), T = 1 / f_rot.
+
+    Attributes
+    ----------
+    y0 : ndarray, shape (4,)
+        State ``(x1, ẋ1, x2, ẋ2)`` at ``t = 0`` (m, m/s), in the phase of Eq. (9).
+    amplitudes : ndarray
+        x1 amplitude (m) at each excitation frequency ``f_i``.
+    stroke : float
+        Largest ``|x2 - x1|`` (m) over the period (as :class:`~ndva_study.SteadyState`).
+    stroke_amplitudes : ndarray
+        ``x2 - x1`` amplitude (m) at each ``f_i``.
+    floquet : ndarray of complex, shape (4,)
+        Floquet multipliers (eigenvalues of the monodromy matrix), largest modulus first.
+    stable : bool
+        Converged and every ``|λ| < 1``.
+    residual : float
+        ``|y(T; y0) - y0|``, positions and velocities each scaled by their largest value
+        over the orbit (-).
+    iterations : int
+        Newton iterations used (summed over step refinements).
+    converged : bool
+        Whether ``residual`` reached the tolerance.
+    period : float
+        T (s).
+    steps_per_period : int
+        RK4 steps per period of the final solve.
+    message : str
+        How the solve ended, in words.
+
+    Notes
+    -----
+    From :func:`solve_harmonic_balance`, ``residual`` is the largest force-balance
+    residual relative to the largest ``F0``, ``iterations`` counts residual evaluations,
+    and ``steps_per_period`` is the RK4 step count of the shot that gives the multipliers.
+    """
+
+    y0: NDArray
+    amplitudes: NDArray
+    stroke: float
+    stroke_amplitudes: NDArray
+    floquet: NDArray
+    stable: bool
+    residual: float
+    iterations: int
+    converged: bool
+    period: float
+    steps_per_period: int
+    message: str
+
+    @property
+    def max_multiplier(self) -> float:
+        """Largest Floquet multiplier modulus ``max |λ|`` (-)."""
+        return float(np.max(np.abs(self.floquet)))
+
+    @property
+    def fitness(self) -> float:
+        """Eq. (12)–(13) with equal weights: the mean x1 amplitude over the ``f_i`` (m)."""
+        return float(np.mean(self.amplitudes))
+
+    @property
+    def instability(self) -> str:
+        """How the leading multiplier leaves the unit circle.
+
+        ``"none"`` (stable), ``"fold"`` (real, > 1: a saddle, as on the middle segment
+        of an S-shaped branch past a fold), ``"flip"`` (real, < -1: period doubling),
+        ``"Neimark-Sacker"`` (complex pair: quasi-periodic motion), or ``"unknown"`` (no
+        finite multipliers).
+        """
+        if not np.all(np.isfinite(self.floquet)):
+            return "unknown"
+        lam = self.floquet[np.argmax(np.abs(self.floquet))]
+        if abs(lam) < 1.0:
+            return "none"
+        if abs(lam.imag) > 1e-9 * abs(lam):
+            return "Neimark-Sacker"
+        return "fold" if lam.real > 0 else "flip"
+
+
+@dataclass(frozen=True)
+class Coexisting:
+    """Distinct periodic solutions found from many starting states.
+
+    Attributes
+    ----------
+    solutions : tuple of PeriodicSolution
+        Converged, distinct solutions, by increasing stroke.
+    hits : tuple of int
+        How many starts Newton carried to each solution. This measures Newton's basins,
+        not the basins of attraction of the dynamics (Newton also finds unstable
+        solutions), though it hints at which solutions are easy to reach.
+    n_starts : int
+    n_failed : int
+        Starts from which Newton did not converge even after a short time integration.
+    """
+
+    solutions: tuple[PeriodicSolution, ...]
+    hits: tuple[int, ...]
+    n_starts: int
+    n_failed: int
+
+
+@dataclass(frozen=True)
+class _System:
+    """Everything the kernels need for one scenario, absorber and step count."""
+
+    m1: float
+    c1: float
+    k1: float
+    ab: Absorber
+    Fh: NDArray
+    N: int
+    dt: float
+    harm: NDArray
+    xmax: float
+    period: float
+    cos_t: NDArray
+    sin_t: NDArray
+
+    def args(self) -> tuple:
+        a = self.ab
+        return (self.m1, self.c1, self.k1, a.m2, a.zeta2, a.a1, a.a3, a.a5, self.Fh, self.N,
+                self.dt)
+
+
+def _absorber(scenario: Scenario, absorber: str | Absorber | None) -> Absorber:
+    ab = absorber_for(scenario, absorber)
+    if ab is None:
+        raise ValueError(
+            "absorber: 'none' has no absorber state to shoot on; the primary alone is linear, "
+            "use ndva_study.frf.linear_amplitudes; expected 'linear', 'nonlinear' or an Absorber"
+        )
+    return ab
+
+
+def _system(scenario: Scenario, ab: Absorber, N: int) -> _System:
+    period = 1.0 / scenario.f_rot
+    phase = 2.0 * np.pi * np.arange(N) / N
+    return _System(scenario.m1, scenario.c1, scenario.k1, ab, _force_table(scenario, N), N,
+                   period / N, np.ascontiguousarray(scenario.harmonics),
+                   divergence_limit(scenario), period, np.cos(phase), np.sin(phase))
+
+
+def _steps(scenario: Scenario, steps_per_period: int | None) -> int:
+    if steps_per_period is None:
+        return scenario.steps_per_period
+    need = min_steps_per_period(scenario)
+    if (isinstance(steps_per_period, bool) or not isinstance(steps_per_period, int | np.integer)
+            or steps_per_period < need):
+        raise ValueError(
+            f"steps_per_period: expected a whole number >= {need} (omega*dt <= "
+            f"{OMEGA_DT_LIMIT} on the highest harmonic and the linear modes), got "
+            f"{steps_per_period!r}"
+        )
+    return int(steps_per_period)
+
+
+def _state(y0: ArrayLike, name: str = "y0") -> NDArray:
+    y = np.asarray(y0, dtype=float)
+    if y.shape != (4,) or not np.all(np.isfinite(y)):
+        raise ValueError(
+            f"{name}: expected 4 finite numbers (x1 m, dx1/dt m/s, x2 m, dx2/dt m/s), got "
+            f"{np.asarray(y0).tolist()!r}"
+        )
+    return np.ascontiguousarray(y)
+
+
+def linear_guess(scenario: Scenario, absorber: str | Absorber | None = "nonlinear") -> NDArray:
+    """State at ``t = 0`` of the exact periodic response of the linearised system.
+
+    The absorber spring is replaced by its small-stroke stiffness ``a1`` and damper
+    ``2 ζ sqrt(m2 a1)`` (Eq. (7) at x_rel = 0); each harmonic of Eq. (9) then has the
+    complex 2-DOF response of :func:`ndva_study.frf.receptance_2dof`, and
+    ``x_j(t) = Re Σ F0_i X_j(ω_i) e^{i ω_i t}``. For the linear DVA this is the exact
+    periodic solution; for the NDVA a starting guess.
+
+    Returns
+    -------
+    ndarray, shape (4,)
+        ``(x1, ẋ1, x2, ẋ2)`` at ``t = 0`` (m, m/s).
+    """
+    ab = _absorber(scenario, absorber)
+    s = scenario
+    w = 2.0 * np.pi * s.f
+    c2 = 2.0 * ab.zeta2 * math.sqrt(ab.m2 * ab.a1)
+    X1 = s.F0 * receptance_2dof(w, s.m1, s.k1, s.c1, ab.m2, ab.a1, c2)
+    z2 = ab.a1 + 1j * c2 * w
+    X2 = X1 * z2 / (z2 - ab.m2 * w**2)
+    return np.array([X1.real.sum(), (1j * w * X1).real.sum(), X2.real.sum(),
+                     (1j * w * X2).real.sum()])
+
+
+class Shot(NamedTuple):
+    """One period of the RK4 map from a state, with its sensitivities
+    (:func:`ndva_study.periodic._kernels.shoot`).
+
+    ``yT`` the state after one period; ``sensitivity`` (4, 5) the monodromy matrix
+    ``∂y(T)/∂y0`` in columns 0–3 and ``∂y(T)/∂T`` in column 4; ``X1``, ``XR`` the
+    one-period DFT of x1 and of the stroke at the harmonics (amplitude ``2|X|/N``);
+    ``ymax`` the largest ``|x1|, |ẋ1|, |x2|, |ẋ2|``; ``stroke`` the largest ``|x2 - x1|``
+    (m); ``ke_max`` the largest tangent stiffness met (N/m); ``ok`` False when the orbit
+    left every bounded response.
+    """
+
+    yT: NDArray
+    sensitivity: NDArray
+    X1: NDArray
+    XR: NDArray
+    ymax: NDArray
+    stroke: float
+    ke_max: float
+    ok: bool
+
+    @property
+    def monodromy(self) -> NDArray:
+        """The monodromy matrix ``∂y(T)/∂y0`` (4, 4)."""
+        return self.sensitivity[:, :4]
+
+
+def _shoot(sys: _System, y0: NDArray) -> Shot:
+    return Shot(*PK.shoot(*sys.args(), y0, sys.harm, sys.cos_t, sys.sin_t, sys.xmax))
+
+
+def _scaled_residual(r: NDArray, ymax: NDArray) -> float:
+    sx = max(ymax[0], ymax[2], 1e-300)
+    sv = max(ymax[1], ymax[3], 1e-300)
+    return float(max(abs(r[0]) / sx, abs(r[2]) / sx, abs(r[1]) / sv, abs(r[3]) / sv))
+
+
+def _newton(sys: _System, y: NDArray, tol: float, max_iter: int):
+    """Damped Newton on ``y(T; y0) - y0 = 0``; returns (y0, shot, residual, its, message)."""
+    shot = _shoot(sys, y)
+    if not shot.ok:
+        return y, shot, math.inf, 0, (
+            f"the orbit from the starting state left |x| < {sys.xmax:.3g} m within one period")
+    res = _scaled_residual(shot.yT - y, shot.ymax)
+    for it in range(1, max_iter + 1):
+        if res <= tol:
+            return y, shot, res, it - 1, "converged"
+        yT, Phi = shot.yT, shot.monodromy
+        A = Phi - np.eye(4)
+        try:
+            step = np.linalg.solve(A, y - yT)
+        except np.linalg.LinAlgError:
+            step = np.linalg.lstsq(A, y - yT, rcond=None)[0]
+        alpha = 1.0
+        for _ in range(_LINE_SEARCH_HALVINGS):
+            trial = y + alpha * step
+            s = _shoot(sys, trial)
+            if s.ok:
+                r = _scaled_residual(s.yT - trial, s.ymax)
+                if r < (1.0 - 1e-4 * alpha) * res or r <= tol:
+                    y, shot, res = trial, s, r
+                    break
+            alpha *= 0.5
+        else:
+            return y, shot, res, it, (
+                f"line search failed at iteration {it} (residual {res:.3g}): no step along "
+                f"the Newton direction reduces the residual")
+    if res <= tol:
+        return y, shot, res, max_iter, "converged"
+    return y, shot, res, max_iter, (
+        f"not converged after max_iter={max_iter} iterations (residual {res:.3g} > tol "
+        f"{tol:.3g})")
+
+
+def _omega_dt(sys: _System, ke_max: float) -> float:
+    """Largest linearised angular frequency times dt (bound, as in the fast integrator)."""
+    ab = sys.ab
+    w2 = ke_max * (1.0 / sys.m1 + 1.0 / ab.m2) + sys.k1 / sys.m1
+    return math.sqrt(w2) * sys.dt
+
+
+class Diagnosis(NamedTuple):
+    """Why a design's response from rest is, or is not, a T-periodic steady state.
+
+    ``status``, ``return_residual`` and ``growth`` come from the fast steady state
+    (:func:`ndva_study.steady_state`); ``multiplier`` is the leading Floquet multiplier of
+    the T-periodic orbit Newton finds from the state reached from rest
+    (:func:`solve_periodic`; NaN if Newton fails) and ``instability`` its kind;
+    ``line_per_rev`` and ``line_x1`` (m) the largest x1 line between the rotor harmonics
+    (:func:`ndva_study.spectrum.subharmonic_amplitudes`, half-integer orders) and
+    ``line_stroke`` (m) the stroke at that order.
+    """
+
+    status: str
+    return_residual: float
+    growth: float
+    multiplier: complex
+    instability: str
+    line_per_rev: float
+    line_x1: float
+    line_stroke: float
+
+
+def diagnose(scenario: Scenario, absorber: str | Absorber, *, periods: int = 64) -> Diagnosis:
+    """The evidence on one design's periodicity, in one call (see :class:`Diagnosis`).
+
+    Parameters
+    ----------
+    scenario : Scenario
+    absorber : {"linear", "nonlinear"} or Absorber
+    periods : int
+        Rotor periods after the transient over which the lines between the harmonics are
+        measured (even).
+    """
+    import warnings
+
+    from ..errors import SteadyStateWarning
+    from ..spectrum import steady_state, subharmonic_amplitudes
+
+    ab = _absorber(scenario, absorber)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", SteadyStateWarning)
+        st = steady_state(scenario, ab)
+    sol = solve_periodic(scenario, ab)
+    lam = complex(sol.floquet[0]) if sol.converged else complex(np.nan)
+    lines = subharmonic_amplitudes(scenario, ab, order=2, periods=periods)
+    top = lines.loc[lines.x1.idxmax()]
+    return Diagnosis(st.status, st.return_residual, st.growth, lam,
+                     sol.instability if sol.converged else "unknown", float(top.per_rev),
+                     float(top.x1), float(top.stroke))
+
+
+def _solution(sys: _System, y: NDArray, shot, res: float, its: int, message: str,
+              converged: bool) -> PeriodicSolution:
+    Phi, X1, XR, stroke, ok = shot.monodromy, shot.X1, shot.XR, shot.stroke, shot.ok
+    N = sys.N
+    converged = bool(ok and converged)
+    if ok and np.all(np.isfinite(Phi)):
+        lam = np.linalg.eigvals(Phi)
+        lam = lam[np.argsort(-np.abs(lam), kind="stable")]
+    else:
+        lam = np.full(4, np.nan + 0j)
+    amps = 2.0 * np.abs(X1) / N if ok else np.full(sys.harm.size, np.nan)
+    samps = 2.0 * np.abs(XR) / N if ok else np.full(sys.harm.size, np.nan)
+    stable = bool(converged and np.all(np.abs(lam) < 1.0))
+    return PeriodicSolution(y.copy(), amps, float(stroke) if ok else math.nan, samps, lam,
+                            stable, float(res), int(its), converged, sys.period, N, message)
+
+
+def solve_periodic(scenario: Scenario, absorber: str | Absorber | None = "nonlinear",
+                   y0: ArrayLike | None = None, *, guess: Literal["rest", "linear"] = "rest",
+                   steps_per_period: int | None = None, tol: float = 1e-10,
+                   max_iter: int = 40) -> PeriodicSolution:
+    """The T-periodic response of Eq. (10)–(11) under Eq. (9), by shooting.
+
+    Newton's method on ``y0`` for ``y(T; y0) = y0`` with the exact Jacobian
+    ``Φ(T) - I`` from the variational equations, and a backtracking line search. When the
+    stiffest linearised mode met on the converged orbit is under-resolved (``ω dt > 0.35``,
+    the limit of the fast time integrator) the step count is multiplied by a power of two
+    and Newton resumes, up to 16 times ``scenario.steps_per_period``; beyond that the
+    solution is reported as not converged (RK4 with too large a step has spurious
+    periodic orbits).
+
+    Parameters
+    ----------
+    scenario : Scenario
+    absorber : {"linear", "nonlinear"} or Absorber
+    y0 : array_like, shape (4,), optional
+        Starting state ``(x1, ẋ1, x2, ẋ2)`` at ``t = 0`` (m, m/s). Default from ``guess``.
+    guess : {"rest", "linear"}
+        Without ``y0``: ``"rest"`` integrates from rest through the transient of
+        :func:`ndva_study.simulate.settle_periods`, as :func:`ndva_study.steady_state`
+        does, so Newton finishes on the attractor the time integration reaches (where
+        several coexist, that one); ``"linear"`` starts from the exact periodic response
+        of the linearised system (:func:`linear_guess`): no transient to integrate, but
+        for a strongly nonlinear response Newton may converge elsewhere or not at all.
+    steps_per_period : int, optional
+        RK4 steps per period (default ``scenario.steps_per_period``).
+    tol : float
+        Tolerance on the scaled residual (see :attr:`PeriodicSolution.residual`).
+    max_iter : int
+        Newton iterations per step count.
+
+    Returns
+    -------
+    PeriodicSolution
+        ``converged`` False (with ``message`` saying why) when Newton fails; no exception
+        is raised for a non-converging solve.
+
+    Raises
+    ------
+    ValueError
+        For an absorber of ``"none"``, a malformed ``y0``, ``tol``, ``max_iter``,
+        ``steps_per_period`` or ``guess``.
+    """
+    ab = _absorber(scenario, absorber)
+    N = _steps(scenario, steps_per_period)
+    if not (isinstance(tol, float | int) and math.isfinite(tol) and tol > 0):
+        raise ValueError(f"tol: expected a positive number, got {tol!r}")
+    if isinstance(max_iter, bool) or not isinstance(max_iter, int | np.integer) or max_iter < 1:
+        raise ValueError(f"max_iter: expected a positive whole number, got {max_iter!r}")
+    if guess not in ("rest", "linear"):
+        raise ValueError(f"guess: expected 'rest' or 'linear', got {guess!r}")
+    sys = _system(scenario, ab, N)
+    if y0 is not None:
+        y = _state(y0)
+    elif guess == "linear":
+        y = linear_guess(scenario, ab)
+    else:
+        y = _settle(scenario, sys, np.zeros(4))
+    total = 0
+    resolved = True
+    while True:
+        y, shot, res, its, msg = _newton(sys, y, tol, max_iter)
+        total += its
+        if res > tol or not shot.ok:
+            break
+        wdt = _omega_dt(sys, shot.ke_max)
+        if wdt <= OMEGA_DT_LIMIT:
+            break
+        # RK4 admits spurious periodic orbits when the stiffest mode is under-resolved
+        # (the x^5 term stiffens without bound), so refine or reject, never accept.
+        grow = 2 ** math.ceil(math.log2(wdt / OMEGA_DT_LIMIT))
+        if sys.N * grow > _MAX_REFINEMENT * N:
+            msg = (f"under-resolved: omega*dt = {wdt:.3g} > {OMEGA_DT_LIMIT} at {sys.N} steps "
+                   f"per period (stroke {shot.stroke:.3g} m, k_eff up to {shot.ke_max:.3g} N/m); "
+                   f"more than {_MAX_REFINEMENT * N} steps would be needed")
+            resolved = False
+            break
+        sys = _system(scenario, ab, sys.N * grow)
+    return _solution(sys, y, shot, res, total, msg, resolved and res <= tol)
+
+
+def _settle(scenario: Scenario, sys: _System, y: NDArray, n_periods: int | None = None
+            ) -> NDArray:
+    """Integrate the transient away from ``y`` (whole periods), returning the end state."""
+    if n_periods is None:
+        ab = sys.ab
+        P = np.array([[ab.m2, ab.zeta2, ab.a1, ab.a3, ab.a5]])
+        n_periods = int(settle_periods(scenario, P, True)[0])
+    yT, ok = PK.flow(*sys.args(), np.ascontiguousarray(y), int(n_periods), sys.xmax)
+    return yT if ok else y
+
+
+def monodromy(scenario: Scenario, absorber: str | Absorber | None, y0: ArrayLike, *,
+              steps_per_period: int | None = None) -> tuple[NDArray, NDArray]:
+    """One period from ``y0``: the end state ``y(T)`` and the monodromy matrix ``∂y(T)/∂y0``.
+
+    Returns
+    -------
+    yT : ndarray, shape (4,)
+    Phi : ndarray, shape (4, 4)
+    """
+    ab = _absorber(scenario, absorber)
+    sys = _system(scenario, ab, _steps(scenario, steps_per_period))
+    shot = _shoot(sys, _state(y0))
+    return shot.yT, np.ascontiguousarray(shot.monodromy)
+
+
+def periodic_orbit(scenario: Scenario, absorber: str | Absorber | None,
+                   solution: PeriodicSolution | ArrayLike, *,
+                   steps_per_period: int | None = None) -> tuple[NDArray, NDArray]:
+    """One period of the orbit from a solution (or a state): ``t`` (N+1,) and ``y`` (N+1, 4)."""
+    ab = _absorber(scenario, absorber)
+    if isinstance(solution, PeriodicSolution):
+        y0, N = solution.y0, solution.steps_per_period
+    else:
+        y0, N = _state(solution, "solution"), _steps(scenario, steps_per_period)
+    sys = _system(scenario, ab, N)
+    Y = PK.orbit(*sys.args(), np.ascontiguousarray(y0))
+    return np.arange(N + 1) * sys.dt, Y
+
+
+def _same(a: PeriodicSolution, b: PeriodicSolution, rtol: float) -> bool:
+    scale = np.maximum(np.abs(a.y0), np.abs(b.y0))
+    sx = max(scale[0], scale[2])
+    sv = max(scale[1], scale[3])
+    d = np.abs(a.y0 - b.y0) / np.array([sx, sv, sx, sv])
+    return bool(np.all(d <= rtol))
+
+
+def find_coexisting(scenario: Scenario, absorber: str | Absorber | None = "nonlinear",
+                    n_starts: int = 32, seed: int = 0, *, spread: float = 3.0,
+                    steps_per_period: int | None = None, tol: float = 1e-10,
+                    max_iter: int = 40, same_rtol: float = 1e-5) -> Coexisting:
+    """Distinct T-periodic solutions reached by Newton from random starting states.
+
+    Starts are the linearised response (:func:`linear_guess`) plus a random stroke
+    ``x_rel(0) = r cos φ``, ``ẋ_rel(0) = -r ω_BPF sin φ`` with ``r`` uniform in
+    ``[0, spread X]`` and φ uniform, ``X`` the larger of the linearised stroke and the
+    stroke of the spring's softest point ``sqrt(-3 a3 / (10 a5))`` (Eq. (8)); the primary
+    state is also scaled by a factor uniform in [0, 2]. A start from which Newton fails is
+    given a second chance after 20 periods of time integration. Solutions whose scaled
+    ``y0`` agree to ``same_rtol`` count as one.
+
+    Parameters
+    ----------
+    n_starts : int
+    seed : int
+        Seed of the :class:`numpy.random.Generator`.
+    spread : float
+        Largest random stroke in units of ``X``.
+
+    Returns
+    -------
+    Coexisting
+    """
+    ab = _absorber(scenario, absorber)
+    if isinstance(n_starts, bool) or not isinstance(n_starts, int | np.integer) or n_starts < 1:
+        raise ValueError(f"n_starts: expected a positive whole number, got {n_starts!r}")
+    if not (math.isfinite(spread) and spread > 0):
+        raise ValueError(f"spread: expected a positive number, got {spread!r}")
+    rng = np.random.default_rng(seed)
+    N = _steps(scenario, steps_per_period)
+    sys = _system(scenario, ab, N)
+    base = linear_guess(scenario, ab)
+    X = abs(base[2] - base[0])
+    if ab.a3 < 0 < ab.a5:
+        X = max(X, math.sqrt(-3.0 * ab.a3 / (10.0 * ab.a5)))
+    w = 2.0 * np.pi * scenario.BPF
+    found: list[PeriodicSolution] = []
+    hits: list[int] = []
+    failed = 0
+    for _ in range(n_starts):
+        r = rng.uniform(0.0, spread * X)
+        phi = rng.uniform(0.0, 2.0 * np.pi)
+        g = rng.uniform(0.0, 2.0)
+        y = np.array([g * base[0], g * base[1], 0.0, 0.0])
+        y[2] = y[0] + r * math.cos(phi)
+        y[3] = y[1] - r * w * math.sin(phi)
+        sol = solve_periodic(scenario, ab, y, steps_per_period=N, tol=tol, max_iter=max_iter)
+        if not sol.converged:
+            sol = solve_periodic(scenario, ab, _settle(scenario, sys, y, 20),
+                                 steps_per_period=N, tol=tol, max_iter=max_iter)
+        if not sol.converged:
+            failed += 1
+            continue
+        for i, other in enumerate(found):
+            if _same(sol, other, same_rtol):
+                hits[i] += 1
+                break
+        else:
+            found.append(sol)
+            hits.append(1)
+    order = np.argsort([s.stroke for s in found], kind="stable")
+    return Coexisting(tuple(found[i] for i in order), tuple(hits[i] for i in order),
+                      int(n_starts), failed)

@@ -1,0 +1,486 @@
+"""Running a sweep: one papermill execution per point, locally or on a Dask cluster.
+
+:func:`run_sweep` executes the points (``kernel_name="python3"``, ``MPLBACKEND=Agg``) in
+parallel on the local cores (processes) or, given a scheduler address (``--scheduler`` or
+``DASK_SCHEDULER_ADDRESS``), on a Dask distributed cluster. Each point passes
+``results_path``; the notebook writes its scalar results there as a flat JSON dict
+(:func:`ndva_study.io.write_json_atomic`). Outputs, under ``build/sweeps/NAME/``:
+
+* ``point_007.ipynb`` — the executed notebook, ``point_007.json`` — its scalar results;
+  a point counts as done only when both exist (each is written to a temporary file and
+  renamed), so a rerun resumes where an interrupted one stopped;
+* ``point_007.failed.ipynb`` — the executed notebook of a point that raised (rerun next time);
+* ``summary.csv`` — one row per point: ``point``, the varied parameters, ``status``
+  (``ok`` / ``failed``), ``error``, ``duration_s`` and the scalar results;
+* ``summary.png`` — the results against the swept parameter, the ``X_dva`` and ``X_ndva``
+  (and ``X_table1``, ...) results of one quantity ``X`` on one panel.
+
+On a cluster, every worker must see the repository and the output folder at the same
+absolute paths as the client (a shared filesystem: NFS, a cluster home directory, or one
+machine) and must run the same environment (``ndva_study`` importable, a ``python3``
+kernel). Results travel through the filesystem, not through Dask.
+"""
+
+from __future__ import annotations
+
+import argparse
+import concurrent.futures as cf
+import contextlib
+import json
+import math
+import multiprocessing
+import os
+import signal
+import sys
+import tempfile
+import threading
+import time
+from collections.abc import Callable, Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+from matplotlib.figure import Figure
+
+from ..errors import SweepError
+from ..io import read_json, write_text_atomic
+from ..plots.sweeps import sweep_summary_plot
+from .sweep_spec import KERNEL_NAME, RESULTS_PARAMETER, SUMMARY_COLUMNS, SweepSpec, load_sweep
+
+__all__ = [
+    "SCHEDULER_ENV",
+    "main",
+    "run_point",
+    "run_sweep",
+]
+
+SCHEDULER_ENV = "DASK_SCHEDULER_ADDRESS"
+
+
+_EXIT_FAILED, _EXIT_SPEC, _EXIT_INTERRUPTED = 1, 2, 130
+
+
+def _normalised(obj: Any) -> str:
+    return json.dumps(obj, sort_keys=True, default=str)
+
+
+def _is_complete(out_dir: Path, label: str, parameters: Mapping[str, Any]) -> bool:
+    """Both outputs exist and the executed notebook ran with these parameters.
+
+    A point whose parameters changed since (an edited specification) is not complete.
+    """
+    nb_path, json_path = out_dir / f"{label}.ipynb", out_dir / f"{label}.json"
+    if not (nb_path.is_file() and json_path.is_file()):
+        return False
+    try:
+        meta = read_json(nb_path).get("metadata", {}).get("papermill", {})
+    except (OSError, ValueError):
+        return False
+    # results_path names this folder; a folder moved whole keeps its points.
+    ran = dict(meta.get("parameters") or {})
+    ran.pop(RESULTS_PARAMETER, None)
+    due = {k: v for k, v in parameters.items() if k != RESULTS_PARAMETER}
+    return _normalised(ran) == _normalised(due)
+
+
+def _one_line(text: str, limit: int = 300) -> str:
+    text = " ".join(str(text).split())
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def _mentions(value: Any, folder: str) -> bool:
+    if isinstance(value, str):
+        return value == folder or value.startswith(folder + os.sep)
+    if isinstance(value, list):
+        return any(_mentions(v, folder) for v in value)
+    if isinstance(value, dict):
+        return any(_mentions(v, folder) for v in value.values())
+    return False
+
+
+def run_point(notebook: str, out_dir: str, label: str, parameters: dict[str, Any],
+              kernel_name: str = KERNEL_NAME) -> dict[str, Any]:
+    """Execute one point of a sweep; runs in a worker process or on a Dask worker.
+
+    The notebook is executed with papermill into a temporary file in ``out_dir`` and
+    renamed to ``LABEL.ipynb`` once it has run through and written
+    ``parameters["results_path"]``; a notebook that raises is kept as
+    ``LABEL.failed.ipynb``. An interruption removes the temporary file and the results.
+
+    Returns
+    -------
+    dict
+        ``{"label", "status": "ok" | "failed", "error"}``.
+    """
+    import papermill
+    from papermill.exceptions import PapermillExecutionError
+
+    os.environ.setdefault("MPLBACKEND", "Agg")
+    os.environ.setdefault("PYDEVD_DISABLE_FILE_VALIDATION", "1")
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    final, failed = out / f"{label}.ipynb", out / f"{label}.failed.ipynb"
+    results = Path(parameters[RESULTS_PARAMETER])
+    results.unlink(missing_ok=True)   # a stale file from an interrupted run proves nothing
+    point_dir = str(out / label)
+    if any(_mentions(v, point_dir) for k, v in parameters.items() if k != RESULTS_PARAMETER):
+        Path(point_dir).mkdir(exist_ok=True)   # {point_dir} was used
+    fd, tmp_name = tempfile.mkstemp(prefix=f".{label}.", suffix=".tmp.ipynb", dir=out)
+    os.close(fd)
+    tmp = Path(tmp_name)
+    error = ""
+    try:
+        try:
+            # The kernel's working folder goes through nbclient's resources rather than
+            # papermill's cwd=, which os.chdir()s the whole process: unsafe when a Dask
+            # worker runs several points in threads.
+            papermill.execute_notebook(
+                str(notebook), str(tmp), parameters=parameters, kernel_name=kernel_name,
+                progress_bar=False, log_output=False,
+                resources={"metadata": {"path": str(Path(notebook).parent)}},
+                # Quiet the kernel's start-up warning (plain TCP on loopback) on every point.
+                extra_arguments=["--IPKernelApp.log_level=CRITICAL"])
+        except PapermillExecutionError as exc:
+            error = _one_line(f"{exc.ename}: {exc.evalue} (In [{exc.exec_count}])")
+        except Exception as exc:
+            error = _one_line(f"{type(exc).__name__}: {exc}")
+        if not error and not results.is_file():
+            error = f"the notebook did not write {RESULTS_PARAMETER} ({results})"
+        if error:
+            results.unlink(missing_ok=True)
+            if tmp.is_file() and tmp.stat().st_size > 0:
+                os.replace(tmp, failed)
+            return {"label": label, "status": "failed", "error": error}
+        os.replace(tmp, final)
+        failed.unlink(missing_ok=True)
+        return {"label": label, "status": "ok", "error": ""}
+    except BaseException:
+        results.unlink(missing_ok=True)
+        raise
+    finally:
+        tmp.unlink(missing_ok=True)
+
+
+class _Interrupted(BaseException):
+    """SIGINT in a pool worker while a point runs."""
+
+
+# Pool-worker state: a point is running; a SIGINT has arrived.
+_busy = False
+
+
+_interrupted = False
+
+
+def _on_worker_sigint(signum: int, frame: Any) -> None:
+    global _interrupted
+    if not _busy:
+        os._exit(_EXIT_INTERRUPTED)   # idle: nothing to clean up, leave without a traceback
+    if _interrupted:
+        return   # a Ctrl-C reaches a worker twice (terminal, then parent): clean up once
+    _interrupted = True
+    raise _Interrupted
+
+
+def _init_worker() -> None:
+    signal.signal(signal.SIGINT, _on_worker_sigint)
+    threading.Thread(target=_watch_parent, args=(os.getppid(),), daemon=True).start()
+
+
+def _watch_parent(parent: int, every: float = 1.0) -> None:
+    # A sweep killed outright (SIGKILL) would leave its workers running points nobody
+    # collects: stop like on a Ctrl-C once the parent has gone.
+    while os.getppid() == parent:
+        time.sleep(every)
+    os.kill(os.getpid(), signal.SIGINT)
+
+
+def _pool_point(*args: Any) -> dict[str, Any]:
+    global _busy
+    _busy = True
+    try:
+        outcome = run_point(*args)
+    except _Interrupted:
+        outcome = None
+    finally:
+        _busy = False
+    if _interrupted:
+        # The interrupt may surface inside the kernel client as an ordinary error: then
+        # run_point kept a failed notebook that says nothing about the point. Leave at once
+        # rather than return to the pool's loop and start another point.
+        if outcome is not None and outcome["status"] != "ok":
+            (Path(args[1]) / f"{args[2]}.failed.ipynb").unlink(missing_ok=True)
+        os._exit(_EXIT_INTERRUPTED)
+    return outcome
+
+
+def _run_local(tasks: Sequence[tuple[Any, ...]], n_workers: int,
+               on_done: Callable[[dict[str, Any]], None]) -> None:
+    # spawn: a fresh interpreter per worker, so no thread of this process (tqdm's monitor,
+    # a Dask client) is forked half-way.
+    ctx = multiprocessing.get_context("spawn")
+    pool = cf.ProcessPoolExecutor(max_workers=n_workers, mp_context=ctx,
+                                  initializer=_init_worker)
+    futures = {pool.submit(_pool_point, *t): t[2] for t in tasks}
+    try:
+        for fut in cf.as_completed(futures):
+            on_done(_result_of(fut, futures[fut]))
+    except BaseException:
+        # Ctrl-C in a terminal reaches the workers too; a SIGINT sent to this process
+        # alone does not: pass it on so that each worker removes its partial files.
+        for proc in list(getattr(pool, "_processes", {}).values()):
+            with contextlib.suppress(OSError, ValueError):
+                if proc.is_alive():
+                    os.kill(proc.pid, signal.SIGINT)
+        pool.shutdown(wait=True, cancel_futures=True)
+        raise
+    pool.shutdown(wait=True)
+
+
+def _result_of(fut: Any, label: str) -> dict[str, Any]:
+    try:
+        return fut.result()
+    except Exception as exc:   # the worker itself died (killed, out of memory)
+        return {"label": label, "status": "failed",
+                "error": _one_line(f"worker lost: {type(exc).__name__}: {exc}")}
+
+
+def _sees(*paths: str) -> bool:
+    return all(os.path.exists(p) for p in paths)
+
+
+def _check_shared_filesystem(client: Any, notebook: str, out_dir: str) -> None:
+    """Every worker must see the notebook and the output folder at the client's paths."""
+    # Workers joining later (an adaptive cluster) are not checked; a point that cannot
+    # read its notebook there fails with its error in the summary.
+    seen = client.run(_sees, notebook, out_dir)
+    blind = sorted(w for w, ok in seen.items() if not ok)
+    if blind:
+        raise FileNotFoundError(f"workers {blind} do not see {notebook} or {out_dir}: a sweep "
+                                "on a cluster needs a filesystem shared at the same paths")
+
+
+def _run_dask(tasks: Sequence[tuple[Any, ...]], address: str,
+              on_done: Callable[[dict[str, Any]], None]) -> None:
+    from dask.distributed import Client, as_completed
+
+    try:
+        client = Client(address, set_as_default=False)
+    except OSError as exc:
+        raise ConnectionError(f"scheduler = {address!r}: cannot reach the Dask scheduler "
+                              f"({exc}); expected tcp://host:port of a running one") from exc
+    with client:
+        _check_shared_filesystem(client, tasks[0][0], tasks[0][1])
+        futures = {}
+        for t in tasks:
+            fut = client.submit(run_point, *t, pure=False,
+                                key=f"ndva-sweep-{t[2]}-{os.getpid()}-{time.time_ns()}")
+            futures[fut] = t[2]
+        try:
+            for fut in as_completed(list(futures), loop=client.loop):
+                on_done(_result_of(fut, futures[fut]))
+        except BaseException:
+            # A point already running finishes on its worker (and its outputs are whole);
+            # the queued ones are dropped.
+            client.cancel(list(futures))
+            raise
+
+
+def _scalars(path: Path) -> dict[str, Any]:
+    try:
+        data = read_json(path)
+    except (OSError, ValueError):
+        return {}
+    if not isinstance(data, dict):
+        return {}
+    return {k: v for k, v in data.items()
+            if v is None or isinstance(v, (bool, int, float, str))}
+
+
+def _cell(value: Any) -> Any:
+    return json.dumps(value) if isinstance(value, (list, dict)) else value
+
+
+def _duration(nb_path: Path) -> float:
+    try:
+        seconds = read_json(nb_path)["metadata"]["papermill"]["duration"]
+        return round(float(seconds), 1)
+    except (OSError, ValueError, KeyError, TypeError):
+        return math.nan
+
+
+def _summary(spec: SweepSpec, out_dir: Path, outcomes: Mapping[str, dict[str, Any]]
+             ) -> pd.DataFrame:
+    rows, result_keys = [], []
+    for i, point in enumerate(spec.points):
+        label = spec.label(i)
+        outcome = outcomes[label]
+        row: dict[str, Any] = {"point": i}
+        row.update({k: _cell(v) for k, v in point.items()})
+        row.update(status=outcome["status"], error=outcome["error"])
+        if outcome["status"] == "ok":
+            row["duration_s"] = _duration(out_dir / f"{label}.ipynb")
+            scalars = _scalars(out_dir / f"{label}.json")
+            for key, value in scalars.items():
+                if key in point and _same(value, point[key]):
+                    continue   # the notebook echoes a varied parameter
+                column = f"result_{key}" if key in row or key in SUMMARY_COLUMNS else key
+                row[column] = value
+                if column not in result_keys:
+                    result_keys.append(column)
+        rows.append(row)
+    columns = ["point", *spec.vary, "status", "error", "duration_s", *sorted(result_keys)]
+    return pd.DataFrame(rows).reindex(columns=columns)
+
+
+def _same(a: Any, b: Any) -> bool:
+    if isinstance(a, (int, float)) and isinstance(b, (int, float)):
+        return math.isclose(a, b, rel_tol=1e-9, abs_tol=0.0)
+    return _normalised(a) == _normalised(b)
+
+
+def _write_png(fig: Figure, path: Path) -> Path:
+    """Save ``fig`` as a PNG at ``path`` through a temporary file and a rename."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            fig.savefig(fh, format="png", dpi=120)
+        os.replace(tmp, path)
+    finally:
+        Path(tmp).unlink(missing_ok=True)
+    return path
+
+
+def _remove_stale_temporaries(out_dir: Path) -> None:
+    # Left by a run killed with SIGKILL; never under a final name, removed here.
+    for pattern in (".point_*.tmp.ipynb", ".*.tmp"):
+        for p in out_dir.glob(pattern):
+            p.unlink(missing_ok=True)
+
+
+def run_sweep(spec: SweepSpec | str | Path, out_dir: str | Path | None = None,
+              scheduler: str | None = None, n_workers: int | None = None,
+              progress: bool = True) -> pd.DataFrame:
+    """Run every point of a sweep not already done, and write its summary.
+
+    Parameters
+    ----------
+    spec : SweepSpec or path
+        The sweep (a path is read with :func:`load_sweep`).
+    out_dir : str or pathlib.Path, optional
+        Output folder; default ``build/sweeps/NAME`` under the repository root.
+    scheduler : str, optional
+        Address of a Dask scheduler (``tcp://host:port``); default the environment
+        variable ``DASK_SCHEDULER_ADDRESS``; neither: local processes.
+    n_workers : int, optional
+        Local worker processes (default: the number of CPUs); ignored on a cluster.
+    progress : bool
+        Show a tqdm bar counting points (done ones included).
+
+    Returns
+    -------
+    pandas.DataFrame
+        The summary (also in ``OUT/summary.csv``), one row per point. ``attrs`` holds
+        ``n_run`` (points executed now), ``n_reused`` (done before), ``seconds`` and
+        ``scheduler``.
+    """
+    from tqdm.auto import tqdm
+
+    if not isinstance(spec, SweepSpec):
+        spec = load_sweep(spec)
+    out = Path(out_dir).resolve() if out_dir is not None else spec.default_out_dir()
+    out.mkdir(parents=True, exist_ok=True)
+    _remove_stale_temporaries(out)
+    address = scheduler or os.environ.get(SCHEDULER_ENV) or None
+
+    outcomes: dict[str, dict[str, Any]] = {}
+    tasks = []
+    for i in range(spec.n_points):
+        label, params = spec.label(i), spec.parameters(i, out)
+        if _is_complete(out, label, params):
+            outcomes[label] = {"label": label, "status": "ok", "error": ""}
+        else:
+            tasks.append((str(spec.notebook), str(out), label, params, KERNEL_NAME))
+    n_reused = len(outcomes)
+    start = time.perf_counter()
+    bar = tqdm(total=spec.n_points, initial=n_reused, desc=spec.name, unit="point",
+               disable=not progress, file=sys.stderr)
+
+    def on_done(outcome: dict[str, Any]) -> None:
+        outcomes[outcome["label"]] = outcome
+        bar.update(1)
+        if outcome["status"] != "ok":
+            bar.write(f"{spec.name}: {outcome['label']} failed: {outcome['error']}",
+                      file=sys.stderr)
+
+    try:
+        if tasks and address:
+            _run_dask(tasks, address, on_done)
+        elif tasks:
+            workers = n_workers or os.cpu_count() or 1
+            if workers < 1:
+                raise ValueError(f"n_workers = {n_workers!r}: expected a whole number >= 1")
+            _run_local(tasks, min(workers, len(tasks)), on_done)
+    finally:
+        bar.close()
+    df = _summary(spec, out, outcomes)
+    write_text_atomic(out / "summary.csv", df.to_csv(index=False))
+    _write_png(sweep_summary_plot(df, spec), out / "summary.png")
+    df.attrs.update(n_run=len(tasks), n_reused=n_reused, out_dir=str(out),
+                    seconds=round(time.perf_counter() - start, 1),
+                    scheduler=address or f"local processes ({n_workers or os.cpu_count()})")
+    return df
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """``python -m ndva_study.pipeline.sweep SPEC.toml [--scheduler ADDR] [--workers N] [--out DIR]``.
+
+    Exit status: 0 every point ok, 1 some point failed, 2 nothing ran (a bad
+    specification, an unreachable scheduler), 130 interrupted.
+    """
+    parser = argparse.ArgumentParser(
+        prog="python -m ndva_study.pipeline.sweep",
+        description="Run a parameter sweep of a study notebook (one papermill execution "
+                    "per point, resumable). Outputs: build/sweeps/NAME/.")
+    parser.add_argument("spec", help="sweep specification, e.g. data/sweeps/rotor_speed.toml")
+    parser.add_argument("--scheduler", default=None,
+                        help=f"Dask scheduler address tcp://host:port (default: ${SCHEDULER_ENV}"
+                             "; neither: local processes)")
+    parser.add_argument("--workers", type=int, default=None,
+                        help="local worker processes (default: number of CPUs)")
+    parser.add_argument("--out", default=None, help="output folder (default build/sweeps/NAME)")
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    args = parser.parse_args(argv)
+    if args.workers is not None and args.workers < 1:
+        parser.error(f"--workers {args.workers}: expected a whole number >= 1")
+    try:
+        spec = load_sweep(args.spec)
+    except SweepError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return _EXIT_SPEC
+    try:
+        df = run_sweep(spec, out_dir=args.out, scheduler=args.scheduler,
+                       n_workers=args.workers, progress=not args.no_progress)
+    except KeyboardInterrupt:
+        print(f"{spec.name}: interrupted; completed points are kept, rerun to resume",
+              file=sys.stderr)
+        return _EXIT_INTERRUPTED
+    except OSError as exc:   # an unreachable scheduler, workers without the shared files
+        print(f"error: {exc}", file=sys.stderr)
+        return _EXIT_SPEC
+    failed = df[df["status"] != "ok"]
+    out = Path(df.attrs["out_dir"])
+    print(f"{spec.name}: {len(df)} points, {len(df) - len(failed)} ok, {len(failed)} failed "
+          f"({df.attrs['n_run']} run, {df.attrs['n_reused']} done before) in "
+          f"{df.attrs['seconds']} s on {df.attrs['scheduler']} -> {out / 'summary.csv'}")
+    for _, row in failed.iterrows():
+        print(f"  point {row['point']}: {row['error']}", file=sys.stderr)
+    return _EXIT_FAILED if len(failed) else 0
+
+
+if __name__ == "__main__":
+    # Through the package path, so that the pool's spawned workers import the same module.
+    from ndva_study.pipeline.sweep import main as _main
+
+    sys.exit(_main())

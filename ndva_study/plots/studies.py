@@ -1,0 +1,266 @@
+"""Figures of the study's own questions: tuning, the GA, the replication, periodic
+branches, the Pareto front and the optimisers."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import TYPE_CHECKING
+
+import matplotlib as mpl
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+from matplotlib.figure import Figure
+from matplotlib.ticker import NullFormatter, ScalarFormatter
+from numpy.typing import NDArray
+
+from ..frf import linear_amplitudes, receptance
+from ..model import Absorber
+from ..scenario import Scenario
+from .style import COLORS
+
+if TYPE_CHECKING:
+    from ..studies.optimisers import OptimiserComparison
+    from ..studies.pareto import ParetoResult
+
+__all__ = [
+    "frf_plot",
+    "ga_convergence_plot",
+    "measurement_sensitivity_plot",
+    "optimiser_comparison_plot",
+    "pareto_plot",
+    "periodic_branches_plot",
+    "table1_force_plot",
+]
+
+
+def frf_plot(scenario: Scenario, absorbers: Mapping[str, str | Absorber | None],
+             ratio_max: float = 1.6, n: int = 4000) -> Figure:
+    """Exact |X1 k1 / F| over ω/ω_n for linear configurations, with the f_i marked.
+
+    Shows where the excitation harmonics fall on the primary's and the DVA's frequency
+    response: in the reference reading of Table 1 the primary's resonance sits on 2 BPF.
+    """
+    r = np.linspace(0.02, ratio_max, n)
+    w = r * scenario.omega_n
+    fig, ax = plt.subplots(figsize=(7.0, 3.0))
+    for i, (lab, ab) in enumerate(absorbers.items()):
+        ax.semilogy(r, np.abs(receptance(scenario, ab, w)) * scenario.k1, lw=0.9,
+                    color=COLORS[i % len(COLORS)], label=lab)
+    for h, fi in zip(scenario.harmonics, scenario.f, strict=True):
+        x = 2.0 * np.pi * fi / scenario.omega_n
+        ax.axvline(x, color="0.3" if h == scenario.n_blades else "0.75", lw=0.6, ls=":")
+        ax.annotate(f"{h}", (x, 1.0), xycoords=("data", "axes fraction"), ha="center",
+                    va="bottom", fontsize=6)
+    ax.set_xlabel("$\\omega / \\omega_n$  (dotted: rotor harmonics, per rev)")
+    ax.set_ylabel("$|X_1 k_1 / F|$")
+    ax.legend(loc="upper left")
+    fig.tight_layout()
+    return fig
+
+
+def ga_convergence_plot(histories: Mapping[str, Mapping[str, NDArray]]) -> Figure:
+    """Best (solid) and population-mean (dotted) Eq. (12) per generation, one colour a run.
+
+    ``histories`` maps labels to :attr:`ndva_study.design.ga.GAResult.history` dicts
+    (keys ``n_gen``, ``best``, ``mean``; fitness in m, plotted in µm).
+    """
+    fig, ax = plt.subplots(figsize=(7.0, 3.0))
+    cmap = plt.get_cmap("tab10")
+    for i, (label, h) in enumerate(histories.items()):
+        ax.plot(h["n_gen"], 1e6 * np.asarray(h["best"]), color=cmap(i % 10), lw=1.0,
+                label=label)
+        ax.plot(h["n_gen"], 1e6 * np.asarray(h["mean"]), color=cmap(i % 10), lw=0.6, ls=":")
+    ax.set_yscale("log")
+    ax.set_xlabel("generation")
+    ax.set_ylabel("Eq. (12) $I$ (µm)")
+    ax.set_title("best (solid) and population mean (dotted)", loc="left", fontsize=8)
+    ax.legend(ncol=min(len(histories), 5), fontsize=7)
+    fig.tight_layout()
+    return fig
+
+
+def measurement_sensitivity_plot(table, paper: Mapping[str, float]) -> Figure:
+    """The paper's three percentages against record length, per window and transient choice.
+
+    ``table`` is :func:`ndva_study.studies.replication.measurement_sensitivity`'s DataFrame;
+    ``paper`` the reported values (dashed lines).
+    """
+    keys = [("dva_bpf", "DVA at the BPF"), ("ndva_bpf", "NDVA (Table 1) at the BPF"),
+            ("ndva_neighbour", "NDVA (Table 1), best neighbour")]
+    finite = table[np.isfinite(table.record_s)]
+    fig, axes = plt.subplots(1, 3, figsize=(7.5, 2.8), sharey=True)
+    styles = {("included", "boxcar"): ("k", "-"), ("included", "hann"): ("k", "--"),
+              ("skipped", "boxcar"): (COLORS[0], "-"), ("skipped", "hann"): (COLORS[0], "--")}
+    for ax, (key, title) in zip(axes, keys, strict=True):
+        for (tr, w), (c, ls) in styles.items():
+            sub = finite[(finite.transient == tr) & (finite.window == w)]
+            ax.semilogx(sub.record_s, sub[key], color=c, ls=ls, marker="o", ms=3,
+                        label=f"{w}, transient {tr}")
+        ax.axhline(paper[key], color=COLORS[1], lw=1.0, ls=":", label="paper")
+        ax.set_title(title, fontsize=8)
+        ax.set_xlabel("record length (s)")
+        lengths = sorted(set(finite.record_s))
+        ax.xaxis.set_minor_formatter(mpl.ticker.NullFormatter())
+        ax.set_xticks(lengths, [f"{v:g}" for v in lengths])
+    exact = table[~np.isfinite(table.record_s)]
+    if len(exact):
+        axes[0].axhline(float(exact.dva_bpf.iloc[0]), color=COLORS[2], lw=1.0,
+                        label="exact steady state")
+    axes[0].set_ylabel("attenuation (%)")
+    axes[0].legend(fontsize=6, loc="lower right")
+    fig.tight_layout()
+    return fig
+
+
+def table1_force_plot(scan, paper_ndva: float, dva_exact: float) -> Figure:
+    """Table 1 NDVA steady-state attenuation at the BPF and neighbours against F_BPF.
+
+    ``scan`` is :func:`ndva_study.studies.replication.table1_force_scan`'s DataFrame.
+    """
+    fig, ax = plt.subplots(figsize=(7.0, 3.0))
+    ax.semilogx(scan.F_bpf, scan.bpf, "o-", ms=3, color=COLORS[1], label="NDVA (Table 1), BPF")
+    ax.semilogx(scan.F_bpf, scan.below, "-", lw=0.8, color="0.5", label="harmonic below")
+    ax.semilogx(scan.F_bpf, scan.above, "--", lw=0.8, color="0.5", label="harmonic above")
+    ax.axhline(paper_ndva, color=COLORS[1], ls=":", lw=1.0, label="paper, NDVA at BPF")
+    ax.axhline(dva_exact, color=COLORS[0], lw=1.0, label="linear DVA at BPF (any force)")
+    ax.set_xlabel("force amplitude at the BPF, $F_{0,BPF}$ (N)")
+    ax.set_ylabel("steady-state attenuation (%)")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    return fig
+
+
+def _relative_bpf(scenario: Scenario, factors: NDArray, amp_bpf: NDArray) -> NDArray:
+    """BPF amplitude over the primary alone's at the same rotor speed (exact FRF)."""
+    b = scenario.bpf_index
+    alone = np.array([linear_amplitudes(scenario.with_rotor_speed(f), None)[b]
+                      for f in factors])
+    return np.asarray(amp_bpf) / alone
+
+
+def periodic_branches_plot(scenario: Scenario, branches: Mapping[str, object],
+                      continuation=None) -> Figure:
+    """Periodic solutions against rotor speed: branches (solid stable, dashed unstable),
+    folds, and the run-up / run-down of a continuation.
+
+    ``branches`` maps labels to :class:`ndva_study.periodic.Branch`; ``continuation`` is
+    a :func:`ndva_study.periodic.natural_continuation` DataFrame (``direction`` up/down). The
+    y axis is the BPF amplitude of x1 over the primary alone's at the same speed, so 1
+    means no attenuation and values above 1 an amplification.
+    """
+    fig, ax = plt.subplots(figsize=(7.0, 3.4))
+    for i, (label, br) in enumerate(branches.items()):
+        pts = br.points
+        y = _relative_bpf(scenario, pts.factor.to_numpy(), pts.amp_bpf.to_numpy())
+        x = pts.factor.to_numpy()
+        stable = pts.stable.to_numpy(dtype=bool)
+        color = COLORS[(i + 1) % len(COLORS)]
+        for flag, ls in ((True, "-"), (False, "--")):
+            yy = np.where(stable == flag, y, np.nan)
+            # Join each segment to its neighbour so the curve has no gaps at a change.
+            edge = np.flatnonzero(np.diff(stable.astype(int)) != 0)
+            yy[edge + (1 if flag else 0)] = y[edge + (1 if flag else 0)]
+            ax.plot(x, yy, ls, color=color, lw=1.0,
+                    label=f"{label} ({'stable' if flag else 'unstable'})")
+    if continuation is not None:
+        for direction, marker in (("up", "^"), ("down", "v")):
+            c = continuation[continuation.direction == direction]
+            y = _relative_bpf(scenario, c.factor.to_numpy(), c.amp_bpf.to_numpy())
+            ax.plot(c.factor, y, marker, ms=3, mfc="none", mew=0.6, color="k", alpha=0.7,
+                    ls="none", label=f"run-{direction}")
+    ax.axhline(1.0, color="0.5", lw=0.6)
+    ax.set_yscale("log")
+    ax.set_xlabel("rotor speed / nominal")
+    ax.set_ylabel("$A_{BPF}$ / primary alone's")
+    ax.legend(fontsize=6.5, ncol=2)
+    fig.tight_layout()
+    return fig
+
+
+
+def pareto_plot(pareto: ParetoResult, designs: pd.DataFrame | None = None,
+                family: pd.DataFrame | None = None) -> Figure:
+    """The front (attenuation at the BPF vs mean attenuation elsewhere) and named designs.
+
+    ``designs`` from :func:`ndva_study.studies.pareto.place_designs` (markers with labels), ``family`` from
+    :func:`ndva_study.studies.pareto.linear_family` (one line per mass ratio); the grey cloud is every feasible
+    candidate NSGA-II evaluated.
+    """
+    fig, ax = plt.subplots(figsize=(9.0, 4.2))
+    ev = pareto.evaluated[pareto.evaluated["feasible"]]
+    ax.plot(ev["att_mean_other"], ev["att_bpf"], ".", color="0.8", ms=2,
+            label="evaluated (feasible)")
+    fr = pareto.front.sort_values("att_bpf")
+    ax.plot(fr["att_mean_other"], fr["att_bpf"], "o-", color="k", ms=3, lw=1.0,
+            label=f"NSGA-II front ({len(fr)} designs)")
+    if family is not None:
+        for j, (m, g) in enumerate(family.groupby("mu", sort=True)):
+            g = g[g["valid"]].sort_values("r")
+            ax.plot(g["att_mean_other"], g["att_bpf"], ("x", "+", "1")[j % 3],
+                    color=("0.35", "0.6", "0.5")[j % 3], ms=4, mew=0.8,
+                    label=f"linear absorbers, mu = {m:.3g}, r = {g['r'].min():.2g}-"
+                          f"{g['r'].max():.2g}")
+    if designs is not None:
+        markers = ("s", "D", "^", "v", "P", "X")
+        for i, row in enumerate(designs.itertuples(index=False)):
+            ax.plot(row.att_mean_other, row.att_bpf, markers[i % len(markers)],
+                    color=COLORS[i % len(COLORS)], ms=7, mec="k", mew=0.5,
+                    label=f"{row.design} (gap {row.gap:.1f} pp)")
+    ax.set_xlabel("mean attenuation over the other harmonics (%)")
+    ax.set_ylabel("attenuation at the BPF (%)")
+    shown = [fr] + ([designs] if designs is not None else [])
+    x = np.concatenate([d["att_mean_other"].to_numpy(dtype=float) for d in shown])
+    y = np.concatenate([d["att_bpf"].to_numpy(dtype=float) for d in shown])
+    if np.any(np.isfinite(x)):
+        ax.set_xlim(np.nanmin(x) - 4.0, np.nanmax(x) + 3.0)
+        ax.set_ylim(min(np.nanmin(y) - 10.0, -20.0), max(np.nanmax(y) + 8.0, 20.0))
+    ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5))
+    ax.set_title(f"NSGA-II, {pareto.settings.get('pop_size')} x {pareto.settings.get('n_gen')}"
+                 f" = {pareto.n_evals} evaluations; gap: ε-indicator to the front", loc="left",
+                 fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
+def optimiser_comparison_plot(comparison: OptimiserComparison,
+                              reference_fitness: float | None = None) -> Figure:
+    """Best Eq. (12) per run (strip plot with medians) and best-so-far vs evaluations.
+
+    ``reference_fitness`` (m), e.g. our 50 × 50 GA optimum, is drawn dashed.
+    """
+    runs = comparison.runs
+    names = list(dict.fromkeys(runs["optimiser"]))
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(8.0, 3.4), gridspec_kw={"width_ratios": [1, 1.4]})
+    rng = np.random.default_rng(0)  # jitter only
+    for i, name in enumerate(names):
+        y = 1e6 * runs.loc[runs["optimiser"] == name, "best_fitness"].to_numpy(dtype=float)
+        ax.plot(i + rng.uniform(-0.12, 0.12, y.size), y, "o", color=COLORS[i % len(COLORS)],
+                ms=4, alpha=0.8)
+        ax.plot([i - 0.25, i + 0.25], [np.nanmedian(y)] * 2, "k-", lw=1.5)
+        t = comparison.traces[comparison.traces["optimiser"] == name]
+        piv = t.pivot_table(index="n_evals", columns="seed", values="best", aggfunc="last")
+        piv = 1e6 * piv.replace([np.inf], np.nan)
+        bx.plot(piv.index, piv.median(axis=1), color=COLORS[i % len(COLORS)], lw=1.2,
+                label=f"{name} (median)")
+        bx.fill_between(piv.index, piv.min(axis=1), piv.max(axis=1),
+                        color=COLORS[i % len(COLORS)], alpha=0.15, lw=0)
+    for a in (ax, bx):
+        if reference_fitness is not None:
+            a.axhline(1e6 * reference_fitness, color="k", ls="--", lw=0.8)
+    bx.set_yscale("log")
+    bx.yaxis.set_major_formatter(ScalarFormatter())
+    bx.yaxis.set_minor_formatter(NullFormatter())
+    ax.set_xticks(range(len(names)), names)
+    ax.set_ylabel("best Eq. (12) I (µm)")
+    n = int(runs["n_evals"].max())
+    ax.set_title(f"{runs['seed'].nunique()} seeds, <= {n} evaluations each", loc="left",
+                 fontsize=8)
+    bx.set_xlabel("evaluations")
+    bx.set_ylabel("best so far (µm)")
+    bx.legend(fontsize=7)
+    bx.set_title("median and range over seeds" + (
+        "; dashed: GA reference optimum" if reference_fitness is not None else ""),
+        loc="left", fontsize=8)
+    fig.tight_layout()
+    return fig

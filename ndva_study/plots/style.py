@@ -1,0 +1,76 @@
+"""The look every figure shares, and deterministic saving.
+
+:func:`save_figure` writes PNG (for the README and the report), SVG and PDF (for papers)
+with fixed metadata, so a rerun of the same code gives byte-identical files.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Sequence
+from pathlib import Path
+
+import matplotlib as mpl
+from matplotlib.figure import Figure
+
+__all__ = [
+    "COLORS",
+    "FIGURE_FORMATS",
+    "save_figure",
+    "use_style",
+]
+
+FIGURE_FORMATS = ("png", "svg", "pdf")
+
+
+_METADATA = {
+    "png": {"Software": None},
+    "svg": {"Date": None, "Creator": None},
+    "pdf": {"CreationDate": None, "ModDate": None, "Creator": None, "Producer": None},
+}
+
+
+COLORS = ("#1f77b4", "#d62728", "#2ca02c", "#9467bd")
+
+
+def use_style() -> None:
+    """Matplotlib settings shared by every figure of the study (Agg-safe, deterministic)."""
+    mpl.rcParams.update({
+        "svg.hashsalt": "ndva-study",
+        "svg.fonttype": "path",
+        "pdf.fonttype": 42,
+        "figure.dpi": 100,
+        "savefig.dpi": 150,
+        "font.size": 9,
+        "axes.grid": True,
+        "grid.alpha": 0.3,
+        "axes.spines.top": False,
+        "axes.spines.right": False,
+        "legend.frameon": False,
+    })
+
+
+def save_figure(fig: Figure, name: str, figures_dir: str | Path,
+                formats: Sequence[str] = FIGURE_FORMATS) -> list[Path]:
+    """Save ``fig`` as ``figures_dir/name.{png,svg,pdf}`` with fixed metadata.
+
+    Returns the paths written. An empty ``figures_dir`` writes nothing (used by sweeps).
+    """
+    if not str(figures_dir):
+        return []
+    out = Path(figures_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for ext in formats:
+        if ext not in _METADATA:
+            raise ValueError(f"formats: unknown format {ext!r}; expected one of {FIGURE_FORMATS}")
+        p = out / f"{name}.{ext}"
+        # Through a temporary file and a rename, so an interrupted run leaves no torn figure.
+        tmp = out / f".{name}.{ext}.tmp"
+        try:
+            fig.savefig(tmp, format=ext, metadata=_METADATA[ext], bbox_inches="tight")
+            os.replace(tmp, p)
+        finally:
+            tmp.unlink(missing_ok=True)
+        paths.append(p)
+    return paths

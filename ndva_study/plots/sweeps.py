@@ -1,0 +1,236 @@
+"""Figures of sweeps: metrics against a swept parameter, one line per absorber."""
+
+from __future__ import annotations
+
+import itertools
+import json
+import math
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+from matplotlib.figure import Figure
+from matplotlib.ticker import ScalarFormatter
+
+from ..pipeline.sweep_spec import SUMMARY_COLUMNS, SweepSpec
+from ..studies.robustness import swept_variable
+from .style import COLORS
+
+__all__ = [
+    "force_level_plot",
+    "rotor_speed_plot",
+    "sweep_plot",
+    "sweep_summary_plot",
+]
+
+_LABELS = {"att_bpf": "attenuation at BPF (%)", "att_mean": "mean attenuation (%)",
+           "att_mean_other": "mean attenuation, other harmonics (%)"}
+
+
+def sweep_plot(sweep_df: pd.DataFrame, panels: Sequence[str] = ("att_bpf", "fitness"), *,
+               fitness: str = "absolute", threshold: float | None = None,
+               periodic: Mapping[str, pd.DataFrame] | None = None,
+               title: str | None = None) -> Figure:
+    """Metrics of a sweep against its variable, one line per absorber.
+
+    Filled markers: T-periodic steady states; open markers: not periodic, sensitive or
+    not converged (the last period's amplitudes, flagged in ``status``). Eq. (12) is
+    drawn in µm with the primary alone dashed (``fitness="absolute"``) or relative to the
+    primary alone (``"relative"``, invariant to the force scale for a linear system).
+    ``periodic`` maps absorber names to :func:`ndva_study.studies.robustness.periodic_rotor_sweep` tables, drawn as thin
+    lines (up solid, down dotted). The force scale is on a log axis.
+    """
+    by = swept_variable(sweep_df)
+    if fitness not in ("absolute", "relative"):
+        raise ValueError(f"fitness: expected 'absolute' or 'relative', got {fitness!r}")
+    for p in panels:
+        if p not in (*_LABELS, "fitness"):
+            raise ValueError(f"panels: expected names among {[*_LABELS, 'fitness']}, got {p!r}")
+    names = list(dict.fromkeys(sweep_df["absorber"]))
+    fig, axes = plt.subplots(len(panels), 1, figsize=(7.0, 2.4 * len(panels)), sharex=True)
+    axes = np.atleast_1d(axes)
+    scale = 1e6 if fitness == "absolute" else 1.0
+    for ax, p in zip(axes, panels, strict=True):
+        col = p if p != "fitness" else ("fitness" if fitness == "absolute" else "fitness_ratio")
+        for i, name in enumerate(names):
+            g = sweep_df[sweep_df["absorber"] == name].sort_values(by)
+            c = COLORS[i % len(COLORS)] if i < len(COLORS) else plt.get_cmap("tab10")(i % 10)
+            y = g[col].to_numpy(dtype=float) * (scale if col == "fitness" else 1.0)
+            x = g[by].to_numpy(dtype=float)
+            per = g["periodic"].to_numpy(dtype=bool)
+            ax.plot(x, y, color=c, lw=1.0, label=name)
+            ax.plot(x[per], y[per], "o", color=c, ms=3)
+            if np.any(~per):
+                ax.plot(x[~per], y[~per], "o", mfc="none", mec=c, ms=5)
+            q = None if periodic is None else periodic.get(name)
+            if q is not None and col in q.columns:
+                for d, ls in (("up", "-"), ("down", ":")):
+                    qq = q[q["direction"] == d].sort_values("factor")
+                    yy = qq[col].to_numpy(dtype=float) * (scale if col == "fitness" else 1.0)
+                    ax.plot(qq["factor"], yy, ls, color=c, lw=0.6, alpha=0.8)
+        if col == "fitness":
+            g = sweep_df[sweep_df["absorber"] == names[0]].sort_values(by)
+            ax.plot(g[by], g["fitness_none"] * scale, "k--", lw=0.8, label="primary alone")
+            ax.set_ylabel("Eq. (12) I (µm)")
+            ax.set_ylim(bottom=0.0)
+        elif col == "fitness_ratio":
+            ax.axhline(1.0, color="k", ls="--", lw=0.8, label="primary alone")
+            ax.set_ylabel("I / I_none, Eq. (12)")
+            ax.set_ylim(bottom=0.0)
+        else:
+            ax.set_ylabel(_LABELS[col])
+            ax.axhline(0.0, color="k", lw=0.5)
+            if threshold is not None and col == "att_bpf":
+                ax.axhline(threshold, color="0.4", ls=":", lw=0.8,
+                           label=f"{threshold:g} % threshold")
+    if by == "scale":
+        axes[-1].set_xscale("log")
+        axes[-1].xaxis.set_major_formatter(ScalarFormatter())
+        axes[-1].set_xlabel("force scale on every F0_i (-)")
+    else:
+        axes[-1].set_xlabel("rotor-speed factor (-)")
+    handles: dict[str, Any] = {}
+    for ax in axes:
+        for h, lab in zip(*ax.get_legend_handles_labels(), strict=True):
+            handles.setdefault(lab, h)
+    notes = ["dots: T-periodic steady state from rest; open circles: not T-periodic or not "
+             "converged (last period)"]
+    if periodic:
+        notes.append("thin lines: periodic continuation, run-up solid, run-down dotted")
+    top = (0.45 + 0.12 * len(notes)) / fig.get_figheight()
+    fig.tight_layout(rect=(0.0, 0.0, 1.0, 1.0 - top))
+    fig.legend(list(handles.values()), list(handles), loc="upper center", ncol=4, fontsize=7,
+               bbox_to_anchor=(0.5, 1.0))
+    axes[0].set_title((title + "\n" if title else "") + "\n".join(notes), loc="left",
+                      fontsize=6.5)
+    return fig
+
+
+def rotor_speed_plot(sweep_df: pd.DataFrame, *, threshold: float | None = 25.0,
+                     periodic: Mapping[str, pd.DataFrame] | None = None) -> Figure:
+    """Question 1: attenuation at the BPF and Eq. (12) against the rotor-speed factor."""
+    return sweep_plot(sweep_df, ("att_bpf", "fitness"), fitness="absolute",
+                      threshold=threshold, periodic=periodic)
+
+
+def force_level_plot(sweep_df: pd.DataFrame) -> Figure:
+    """Question 2: attenuation at the BPF, mean attenuation and ``I / I_none`` vs scale."""
+    return sweep_plot(sweep_df, ("att_bpf", "att_mean", "fitness"), fitness="relative")
+
+
+
+_MAX_PANELS = 12
+
+
+_STYLES = ("o-", "s--", "^:", "d-.", "v-")
+
+
+def _x_values(series: pd.Series) -> pd.Series:
+    """Abscissa: one-element lists (``seeds = [3]``) as their element."""
+    def scalar(v: Any) -> Any:
+        if isinstance(v, str) and v.startswith("["):
+            items = json.loads(v)
+            return items[0] if len(items) == 1 else v
+        return v
+    return series.map(scalar)
+
+
+# Lines of one quantity: QUANTITY_dva, QUANTITY_ndva, then any other QUANTITY_word.
+_LINE_LABELS = {"dva": "DVA", "ndva": "NDVA", "table1": "NDVA (Table 1)",
+                "none": "no absorber"}
+
+
+def _lines(stem: str, numeric: Sequence[str]) -> list[tuple[str, str]]:
+    words = [c[len(stem) + 1:] for c in numeric if c.startswith(stem + "_")]
+    words = [w for w in words if w and "_" not in w]
+    order = sorted(words, key=lambda w: (w not in ("dva", "ndva"), w != "dva", w))
+    return [(f"{stem}_{w}", _LINE_LABELS.get(w, w)) for w in order]
+
+
+def _panels(df: pd.DataFrame, spec: SweepSpec) -> list[tuple[str, list[tuple[str, str]]]]:
+    """Panels of the summary plot: (title, [(column, label), ...]).
+
+    ``spec.plot_y`` names the quantities; by default every ``X`` with both ``X_dva`` and
+    ``X_ndva`` results, then every other numeric result on its own.
+    """
+    reserved = {*SUMMARY_COLUMNS, *spec.vary}
+    numeric = [c for c in df.columns if c not in reserved
+               and pd.api.types.is_numeric_dtype(df[c]) and not pd.api.types.is_bool_dtype(df[c])
+               and df[c].notna().any()]
+    stems = list(spec.plot_y)
+    if not stems:
+        paired = sorted(c[:-5] for c in numeric
+                        if c.endswith("_ndva") and c[:-5] + "_dva" in numeric)
+        covered = {col for st in paired for col, _ in _lines(st, numeric)}
+        stems = paired + [c for c in numeric if c not in covered]
+    panels = []
+    for stem in stems:
+        lines = _lines(stem, numeric)
+        if stem in numeric:
+            lines = [(stem, stem), *lines] if lines else [(stem, stem)]
+        if lines:
+            panels.append((stem, lines))
+    return panels[:_MAX_PANELS]
+
+
+def _log_axis(ax: Any, x: pd.Series, max_ticks: int = 7) -> None:
+    """Log abscissa ticked at the swept values (0.25, 0.5, 1, 2, 4), not at powers of ten."""
+    from matplotlib.ticker import FixedLocator, FuncFormatter, NullFormatter
+
+    ax.set_xscale("log")
+    values = np.unique(x[x > 0].to_numpy(dtype=float))
+    if len(values):
+        step = math.ceil(len(values) / max_ticks)
+        ax.xaxis.set_major_locator(FixedLocator(values[::step]))
+        ax.xaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:.3g}"))
+        ax.xaxis.set_minor_formatter(NullFormatter())
+
+
+def sweep_summary_plot(df: pd.DataFrame, spec: SweepSpec) -> Figure:
+    """Plot the sweep's results against ``spec.plot_x`` to ``path`` (PNG), atomically.
+
+    One panel per quantity; the ``X_dva``, ``X_ndva`` (and ``X_table1``, ...) results of
+    one quantity ``X`` share a panel. In a grid sweep the other varied parameters give one
+    line each. Failed points are gaps, marked by a dotted line.
+    """
+    from matplotlib.figure import Figure
+
+    ok = df[df["status"] == "ok"].copy()
+    panels = _panels(ok, spec) if len(ok) else []
+    n = max(len(panels), 1)
+    ncols = min(n, 3)
+    nrows = math.ceil(n / ncols)
+    fig = Figure(figsize=(4.2 * ncols, 3.2 * nrows), layout="constrained")
+    axes = fig.subplots(nrows, ncols, squeeze=False).ravel()
+    x_name = spec.plot_x
+    df = df.copy()
+    df["_x"] = _x_values(df[x_name])
+    others = [k for k in spec.vary if k != x_name] if spec.mode == "grid" else []
+    groups = list(df.groupby(others, sort=False)) if others else [((), df)]
+    failed_x = pd.to_numeric(df.loc[df["status"] != "ok", "_x"], errors="coerce").dropna()
+    for ax, (title, lines) in zip(axes, panels, strict=False):
+        for i, xf in enumerate(failed_x):
+            ax.axvline(xf, color="tab:red", ls=":", lw=1, label="failed" if i == 0 else None)
+        for (column, label), style in zip(lines, itertools.cycle(_STYLES), strict=False):
+            for key, group in groups:
+                key = key if isinstance(key, tuple) else (key,)
+                suffix = ", ".join(f"{k}={v}" for k, v in zip(others, key, strict=True))
+                y = group[column].where(group["status"] == "ok")
+                ax.plot(group["_x"], y, style, ms=4,
+                        label=f"{label}, {suffix}" if suffix else label)
+        ax.set_title(title)
+        ax.set_xlabel(x_name)
+        if spec.logx:
+            _log_axis(ax, pd.to_numeric(df["_x"], errors="coerce").dropna())
+        ax.grid(True, alpha=0.3)
+        if len(lines) > 1 or others or len(failed_x):
+            ax.legend(fontsize="small")
+    for ax in axes[len(panels):]:
+        ax.set_axis_off()
+    if not panels:
+        axes[0].text(0.5, 0.5, "no numeric results", ha="center", va="center")
+    n_failed = int((df["status"] != "ok").sum())
+    fig.suptitle(f"sweep {spec.name}: {len(df) - n_failed} ok, {n_failed} failed")
+    return fig

@@ -1,0 +1,438 @@
+"""Does the optimiser matter? The GA against differential evolution and CMA-ES.
+
+Each (optimiser, seed) is one run on Eq. (12) with an equal, counted number of
+evaluations (:func:`run_optimiser`); :func:`compare_optimisers` runs them concurrently
+and evaluates their candidates in shared batches, each run giving what it gives alone.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import threading
+import time
+from collections.abc import Iterable, Sequence
+from concurrent.futures import ThreadPoolExecutor, as_completed
+from dataclasses import dataclass
+from typing import Any
+
+import cma
+import numpy as np
+import pandas as pd
+from numpy.typing import NDArray
+from pymoo.algorithms.soo.nonconvex.ga import GA
+from pymoo.core.problem import Problem
+from pymoo.optimize import minimize
+from scipy.optimize import differential_evolution
+from tqdm import tqdm
+
+from ..design.ga import operator_settings, variation
+from ..design.genes import GENES, GABounds, genes_to_design, load_bounds
+from ..design.objective import Evaluation, evaluate, validate_weights
+from ..scenario import Scenario
+from ..simulate import divergence_limit
+from ..status import Status
+from ._checks import check_count
+from .pareto import _objective_scenario
+
+__all__ = [
+    "OPTIMISERS",
+    "OptimiserComparison",
+    "OptimiserRun",
+    "compare_optimisers",
+    "run_optimiser",
+]
+
+#: Optimisers of question 4.
+OPTIMISERS = ("GA", "DE", "CMA-ES")
+
+
+class _Pool:
+    """Merges the Eq. (12) calls of concurrent runs (threads) into one batched evaluation.
+
+    Each run's thread hands its candidates to :meth:`evaluate` and waits; when every
+    active run is waiting, the last to arrive evaluates all of them in one call of
+    :func:`ndva_study.design.objective.evaluate` and wakes the others. Large batches keep both
+    cores busy (a batch of 20 candidates waits for its slowest row), and the result of a
+    row does not depend on which rows share its batch, so every run gives what it gives
+    alone.
+    """
+
+    def __init__(self, scenario: Scenario, weights: NDArray, k_eff_margin: float) -> None:
+        self.scenario, self.weights, self.k_eff_margin = scenario, weights, k_eff_margin
+        self._cond = threading.Condition()
+        self._pending: dict[int, NDArray] = {}
+        self._results: dict[int, Any] = {}
+        self._active = 0
+        self.n_batches = 0
+
+    def join(self) -> int:
+        """Register a run (before any run starts); returns its key."""
+        with self._cond:
+            self._active += 1
+            return self._active - 1
+
+    def leave(self) -> None:
+        """A run has finished: it will not call :meth:`evaluate` again."""
+        with self._cond:
+            self._active -= 1
+            self._flush_if_ready()
+
+    def evaluate(self, key: int, X: NDArray) -> Evaluation:
+        with self._cond:
+            self._pending[key] = X
+            self._flush_if_ready()
+            while key not in self._results:
+                self._cond.wait()
+            out = self._results.pop(key)
+        if isinstance(out, BaseException):
+            raise out
+        return out
+
+    def _flush_if_ready(self) -> None:
+        if not self._pending or len(self._pending) < self._active:
+            return
+        keys = list(self._pending)
+        sizes = [self._pending[k].shape[0] for k in keys]
+        try:
+            ev = evaluate(np.vstack([self._pending[k] for k in keys]), self.scenario,
+                          self.weights, k_eff_margin=self.k_eff_margin)
+            start = 0
+            for k, n in zip(keys, sizes, strict=True):
+                sl = slice(start, start + n)
+                self._results[k] = Evaluation(**{f.name: getattr(ev, f.name)[sl]
+                                                 for f in dataclasses.fields(ev)})
+                start += n
+        except Exception as exc:  # every waiting run must learn of it, not hang
+            for k in keys:
+                self._results[k] = exc
+        self.n_batches += 1
+        self._pending.clear()
+        self._cond.notify_all()
+
+
+class _Counted:
+    """Eq. (12) over gene rows, counting every candidate and keeping the best feasible."""
+
+    def __init__(self, scenario: Scenario, bounds: GABounds, weights: NDArray,
+                 pool: _Pool | None = None) -> None:
+        self.scenario, self.bounds, self.weights = scenario, bounds, weights
+        self.penalty = divergence_limit(scenario)
+        self.pool = pool
+        self.key = -1 if pool is None else pool.join()
+        self.n_evals = 0
+        self.best = math.inf
+        self.best_genes = np.full(4, np.nan)
+        self.trace: list[tuple[int, float]] = []
+        self.status_counts = np.zeros(len(Status), dtype=np.int64)
+
+    def __call__(self, genes: NDArray) -> tuple[Evaluation, NDArray]:
+        genes = np.atleast_2d(np.asarray(genes, dtype=float))
+        X = genes_to_design(genes, self.scenario, self.bounds.a3_sign)
+        if self.pool is None:
+            ev = evaluate(X, self.scenario, self.weights, k_eff_margin=self.bounds.k_eff_margin)
+        else:
+            ev = self.pool.evaluate(self.key, X)
+        feasible = ev.valid & (ev.k_eff_g <= 0) & self.bounds.contains(genes)
+        for i in range(genes.shape[0]):  # best-so-far in evaluation order
+            self.n_evals += 1
+            if feasible[i] and ev.fitness[i] < self.best:
+                self.best, self.best_genes = float(ev.fitness[i]), genes[i].copy()
+            self.trace.append((self.n_evals, self.best))
+        self.status_counts += np.bincount(ev.status, minlength=len(Status))
+        return ev, feasible
+
+    def penalised(self, genes: NDArray) -> NDArray:
+        """Eq. (12), or the penalty plus ``log(1 + G0)`` of the k_eff violation if infeasible."""
+        ev, feasible = self(genes)
+        # log1p keeps violations of any size distinct (a clipped one would look flat).
+        g0 = np.log1p(np.maximum(np.nan_to_num(ev.k_eff_g, nan=1e300, posinf=1e300), 0.0))
+        return np.where(feasible, ev.fitness, self.penalty + g0)
+
+
+class _CountedProblem(Problem):
+    """:class:`ndva_study.design.ga.NDVAProblem` on a :class:`_Counted` objective."""
+
+    def __init__(self, objective: _Counted) -> None:
+        b = objective.bounds
+        super().__init__(n_var=4, n_obj=1, n_ieq_constr=2, xl=b.xl, xu=b.xu)
+        self.objective = objective
+
+    def _evaluate(self, x, out, *args, **kwargs):
+        ev, _ = self.objective(x)
+        g0 = np.where(np.isfinite(ev.k_eff_g), ev.k_eff_g, 1e6)
+        out["F"] = np.where(ev.valid, ev.fitness, self.objective.penalty)[:, None]
+        out["G"] = np.column_stack([g0, np.where(ev.valid, 0.0, 1.0)])
+
+
+def _run_ga(obj: _Counted, seed: int, budget: int, population: int) -> dict[str, Any]:
+    n_gen = budget // population
+    algorithm = GA(pop_size=population, **variation())
+    minimize(_CountedProblem(obj), algorithm, ("n_gen", n_gen), seed=seed, verbose=False)
+    return {"pop_size": population, "n_gen": n_gen, **operator_settings()}
+
+
+def _run_de(obj: _Counted, seed: int, budget: int, population: int) -> dict[str, Any]:
+    n = len(GENES)
+    mult = max(1, population // n)
+    pop = mult * n
+    maxiter = budget // pop - 1
+
+    def f(x: NDArray) -> NDArray:  # scipy's vectorised call: x has shape (n_var, S)
+        return obj.penalised(np.asarray(x, dtype=float).T)
+
+    b = obj.bounds
+    differential_evolution(f, list(zip(b.xl, b.xu, strict=True)), maxiter=maxiter,
+                           popsize=mult, tol=0.0, atol=0.0, polish=False,
+                           rng=np.random.default_rng(seed), vectorized=True,
+                           updating="deferred", init="latinhypercube")
+    return {"popsize": mult, "population": pop, "maxiter": maxiter, "strategy": "best1bin",
+            "mutation": [0.5, 1.0], "recombination": 0.7, "init": "latinhypercube",
+            "polish": False, "tol": 0.0}
+
+
+def _run_cmaes(obj: _Counted, seed: int, budget: int, popsize: int,
+               sigma0: float = 0.3) -> dict[str, Any]:
+    b = obj.bounds
+    rng = np.random.default_rng(seed)
+    x0 = rng.uniform(0.0, 1.0, len(GENES))
+
+    def randn(*shape: int) -> NDArray:  # cma's sampler, on our seeded Generator
+        return rng.standard_normal(shape)
+
+    # The budget stops the run, as tol = 0 does for DE: a flat start (every candidate
+    # equally penalised) must not end it.
+    es = cma.CMAEvolutionStrategy(x0, sigma0, {
+        "bounds": [0.0, 1.0], "popsize": popsize, "randn": randn, "maxfevals": budget,
+        "tolfun": 0.0, "tolfunhist": 0.0, "tolflatfitness": 10**9, "tolx": 0.0,
+        "verbose": -9, "verb_log": 0, "verb_disp": 0})
+    span = b.xu - b.xl
+    while not es.stop() and obj.n_evals + popsize <= budget:
+        U = np.asarray(es.ask(), dtype=float)
+        es.tell(list(U), obj.penalised(b.xl + U * span).tolist())
+    return {"popsize": popsize, "sigma0": sigma0, "x0": x0.tolist(),
+            "coordinates": "genes scaled to [0, 1] over the box", "stop": dict(es.stop())}
+
+
+_RUNNERS = {"GA": _run_ga, "DE": _run_de, "CMA-ES": _run_cmaes}
+
+
+@dataclass(frozen=True, eq=False)
+class OptimiserRun:
+    """One seeded optimiser run on Eq. (12) with a counted evaluation budget.
+
+    Attributes
+    ----------
+    optimiser : str
+    seed : int
+    best_fitness : float
+        Best feasible Eq. (12) among all evaluated candidates (m); NaN if none.
+    best_genes, best_X : ndarray, shape (4,)
+        Its genes and design ``(m2, a1, a3, a5)``.
+    n_evals : int
+        Candidates evaluated (counted at the objective).
+    trace : ndarray, shape (n_evals, 2)
+        ``(evaluations so far, best feasible Eq. (12) so far)``.
+    wall_time : float
+        Seconds (run alone; in :func:`compare_optimisers` the runs share the time).
+    settings : dict
+    status_counts : dict
+    """
+
+    optimiser: str
+    seed: int
+    best_fitness: float
+    best_genes: NDArray
+    best_X: NDArray
+    n_evals: int
+    trace: NDArray
+    wall_time: float
+    settings: dict[str, Any]
+    status_counts: dict[str, int]
+
+
+def _check_run(optimiser: str, seed: Any, budget: Any, population: Any,
+               cma_popsize: Any) -> tuple[int, int, int, int]:
+    if optimiser not in OPTIMISERS:
+        raise ValueError(f"optimiser: expected one of {list(OPTIMISERS)}, got {optimiser!r}")
+    seed = check_count(seed, "seed", 0)
+    population = check_count(population, "population", 4)
+    cma_popsize = check_count(cma_popsize, "cma_popsize", 2)
+    budget = check_count(budget, "budget", 1)
+    need = cma_popsize if optimiser == "CMA-ES" else population // 4 * 4
+    if budget < need:
+        raise ValueError(f"budget: expected at least one population ({need} evaluations) for "
+                         f"{optimiser}, got {budget}")
+    return seed, budget, population, cma_popsize
+
+
+def _execute(optimiser: str, obj: _Counted, seed: int, budget: int, population: int,
+             cma_popsize: int) -> OptimiserRun:
+    t0 = time.perf_counter()
+    size = cma_popsize if optimiser == "CMA-ES" else population
+    try:
+        settings = _RUNNERS[optimiser](obj, seed, budget, size)
+    finally:
+        if obj.pool is not None:
+            obj.pool.leave()
+    wall = time.perf_counter() - t0
+    s, bounds = obj.scenario, obj.bounds
+    genes = obj.best_genes
+    X = (genes_to_design(genes, s, bounds.a3_sign)[0] if np.all(np.isfinite(genes))
+         else np.full(4, np.nan))
+    settings = {**settings, "budget": budget, "max_windows": s.max_windows,
+                "bounds": bounds.as_dict()}
+    counts = {st.slug: int(obj.status_counts[st]) for st in Status}
+    best = obj.best if math.isfinite(obj.best) else math.nan
+    return OptimiserRun(optimiser, seed, best, genes, X, obj.n_evals,
+                        np.array(obj.trace, dtype=float).reshape(-1, 2), wall, settings,
+                        counts)
+
+
+def run_optimiser(optimiser: str, scenario: Scenario, seed: int, budget: int = 500, *,
+                  bounds: GABounds | None = None, population: int = 20, cma_popsize: int = 10,
+                  max_windows: int | None = 6) -> OptimiserRun:
+    """One seeded run of ``"GA"``, ``"DE"`` or ``"CMA-ES"`` on Eq. (12), equal weights.
+
+    All three search the GA's genes in its box (:func:`ndva_study.design.genes.load_bounds`)
+    through one counting objective (every candidate evaluated on the batched steady-state
+    path is counted, whole populations at a time), and report the best feasible Eq. (12)
+    they evaluated (positive tangent stiffness, Eq. (8), and a periodic steady state).
+
+    * ``"GA"``: pymoo's GA with the operators of :func:`ndva_study.design.ga.run_ga`,
+      ``population`` individuals, ``budget // population`` generations; infeasible
+      candidates via pymoo's constraints.
+    * ``"DE"``: :func:`scipy.optimize.differential_evolution` (best1bin, Latin-hypercube
+      start, no polishing, ``tol = atol = 0`` so it uses its whole budget), vectorised
+      with deferred updating, ``population // 4 × 4`` individuals and
+      ``budget // population - 1`` generations after the first; infeasible candidates get
+      the penalty ``divergence_limit`` (m) plus ``log(1 + G0)`` of their k_eff violation
+      (:func:`ndva_study.design.objective.k_eff_constraint`).
+    * ``"CMA-ES"``: the ``cma`` package in genes scaled to [0, 1] over the box (bounds by
+      its transformation), a seeded random start, ``sigma0 = 0.3``, ``cma_popsize``
+      candidates per iteration drawn from a seeded numpy Generator, its stopping
+      tolerances off, stopped before a generation would exceed the budget; the same
+      penalty as DE.
+
+    Parameters
+    ----------
+    max_windows : int or None
+        Steady-state windows before a candidate counts as not periodic (default 6, as
+        :func:`ndva_study.design.ga.run_ga`); None keeps the scenario's.
+
+    Returns
+    -------
+    OptimiserRun
+
+    Raises
+    ------
+    ValueError
+        On an unknown optimiser, a negative seed, or a budget smaller than one population.
+    """
+    seed, budget, population, cma_popsize = _check_run(optimiser, seed, budget, population,
+                                                       cma_popsize)
+    bounds = load_bounds() if bounds is None else bounds
+    s = _objective_scenario(scenario, max_windows)
+    obj = _Counted(s, bounds, validate_weights(None, s))
+    return _execute(optimiser, obj, seed, budget, population, cma_popsize)
+
+
+@dataclass(frozen=True, eq=False)
+class OptimiserComparison:
+    """Optimisers over seeds at an equal evaluation budget (issue item 5).
+
+    Attributes
+    ----------
+    runs : pandas.DataFrame
+        One row per (optimiser, seed): ``best_fitness`` (m), ``n_evals``, ``feasible``,
+        the genes and ``m2, a1, a3, a5`` of the best design, and the counts of evaluation
+        statuses (``n_ok``, ``n_not_converged``, ``n_k_eff_nonpositive``, ...).
+    traces : pandas.DataFrame
+        Long table ``optimiser, seed, n_evals, best`` (best feasible Eq. (12) so far, m).
+    settings : dict
+        Per optimiser, the settings of its runs.
+    wall_time : float
+        Seconds for all runs together.
+    n_batches : int
+        Batched evaluation calls they shared.
+    """
+
+    runs: pd.DataFrame
+    traces: pd.DataFrame
+    settings: dict[str, Any]
+    wall_time: float = math.nan
+    n_batches: int = 0
+
+    @property
+    def summary(self) -> pd.DataFrame:
+        """Per optimiser: min, median, max of the best Eq. (12) (m) and of evaluations."""
+        g = self.runs.groupby("optimiser", sort=False)
+        return pd.DataFrame({
+            "n_runs": g.size(), "n_feasible": g["feasible"].sum(),
+            "best_min": g["best_fitness"].min(), "best_median": g["best_fitness"].median(),
+            "best_max": g["best_fitness"].max(),
+            "n_evals_min": g["n_evals"].min(), "n_evals_max": g["n_evals"].max(),
+        })
+
+
+def compare_optimisers(scenario: Scenario, seeds: Iterable[int] = range(10),
+                       budget: int = 500, *, optimisers: Sequence[str] = OPTIMISERS,
+                       bounds: GABounds | None = None, population: int = 20,
+                       cma_popsize: int = 10, max_windows: int | None = 6,
+                       progress: bool = False) -> OptimiserComparison:
+    """GA, differential evolution and CMA-ES on Eq. (12) at an equal budget, over seeds.
+
+    Each (optimiser, seed) is one :func:`run_optimiser` with ``budget`` counted
+    evaluations (default 500: GA 20 × 25 generations, DE 20 × (1 + 24), CMA-ES 10 × 50).
+    The runs go concurrently, one thread each, and their candidates are evaluated
+    together in shared batches (see :class:`_Pool`); each run's result is the same as
+    alone. 30 runs of 500 take about a minute on 2 cores.
+
+    Returns
+    -------
+    OptimiserComparison
+        ``.runs``, ``.traces`` and ``.summary`` (min / median / max per optimiser).
+
+    Raises
+    ------
+    ValueError
+        On no seeds, a negative seed, an unknown optimiser or a budget below one population.
+    """
+    seeds = [check_count(s, "seeds", 0) for s in seeds]
+    if not seeds:
+        raise ValueError("seeds: expected at least one seed, got none")
+    optimisers = list(optimisers)
+    if not optimisers:
+        raise ValueError("optimisers: expected at least one name, got none")
+    for o in optimisers:
+        if o not in OPTIMISERS:
+            raise ValueError(f"optimisers: expected names among {list(OPTIMISERS)}, got {o!r}")
+        _check_run(o, 0, budget, population, cma_popsize)
+    bounds = load_bounds() if bounds is None else bounds
+    s = _objective_scenario(scenario, max_windows)
+    w = validate_weights(None, s)
+    pool = _Pool(s, w, bounds.k_eff_margin)
+    jobs = [(o, seed, _Counted(s, bounds, w, pool)) for o in optimisers for seed in seeds]
+    t0 = time.perf_counter()
+    with ThreadPoolExecutor(max_workers=len(jobs)) as ex:
+        futures = [ex.submit(_execute, o, obj, seed, int(budget), int(population),
+                             int(cma_popsize)) for o, seed, obj in jobs]
+        for _ in tqdm(as_completed(futures), total=len(futures), desc="runs",
+                      disable=not progress):
+            pass
+        results = [f.result() for f in futures]
+    wall = time.perf_counter() - t0
+    rows, traces, settings = [], [], {}
+    for r in results:
+        rows.append({"optimiser": r.optimiser, "seed": r.seed, "best_fitness": r.best_fitness,
+                     "n_evals": r.n_evals, "feasible": bool(np.isfinite(r.best_fitness)),
+                     **dict(zip(GENES, map(float, r.best_genes), strict=True)),
+                     **dict(zip(("m2", "a1", "a3", "a5"), map(float, r.best_X), strict=True)),
+                     **{f"n_{k}": v for k, v in r.status_counts.items()}})
+        traces.append(pd.DataFrame({"optimiser": r.optimiser, "seed": r.seed,
+                                    "n_evals": r.trace[:, 0].astype(np.int64),
+                                    "best": r.trace[:, 1]}))
+        settings.setdefault(r.optimiser, {k: v for k, v in r.settings.items()
+                                          if k not in ("x0", "stop")})
+    return OptimiserComparison(pd.DataFrame(rows), pd.concat(traces, ignore_index=True),
+                               settings, wall, pool.n_batches)

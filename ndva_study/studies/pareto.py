@@ -1,0 +1,257 @@
+"""The trade-off the paper names: attenuation at the BPF against attenuation elsewhere.
+
+NSGA-II (:func:`pareto_front`) over the GA's genes and box maximises both objectives;
+:func:`place_designs` and :func:`linear_family` put named designs and linear absorbers
+on the same plane, and :func:`pareto_gap` measures how far each lies from the front.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import pandas as pd
+from numpy.typing import ArrayLike, NDArray
+from pymoo.algorithms.moo.nsga2 import NSGA2
+from pymoo.core.problem import Problem
+from pymoo.optimize import minimize
+
+from ..design.ga import operator_settings, variation
+from ..design.genes import GENES, GABounds, design_to_genes, genes_to_design, load_bounds
+from ..design.objective import evaluate
+from ..model import as_absorbers
+from ..scenario import Scenario
+from ..simulate import steady_state_batch
+from ..spectrum import attenuation_ratio
+from ..status import Status
+from ._checks import check_count, positive_grid
+
+__all__ = [
+    "DEFAULT_TUNING_RATIOS",
+    "ParetoResult",
+    "TradeOffProblem",
+    "linear_family",
+    "pareto_front",
+    "pareto_gap",
+    "place_designs",
+]
+
+#: Tuning ratios of the linear-absorber family on the Pareto plot (the GA box of r).
+DEFAULT_TUNING_RATIOS = np.linspace(0.7, 1.3, 61)
+
+
+def _objective_scenario(scenario: Scenario, max_windows: int | None) -> Scenario:
+    return scenario if max_windows is None else dataclasses.replace(
+        scenario, max_windows=int(max_windows))
+
+
+def _primary_alone(scenario: Scenario) -> NDArray:
+    return steady_state_batch(scenario, np.ones((1, 5)), has_absorber=False).amplitudes[0]
+
+
+def _design_table(scenario: Scenario, X: NDArray, A0: NDArray, bounds: GABounds | None,
+                  not_converged: str = "reject") -> pd.DataFrame:
+    """Objectives of design rows X: attenuation at the BPF and over the other harmonics."""
+    k_margin = 0.0 if bounds is None else bounds.k_eff_margin
+    ev = evaluate(X, scenario, not_converged=not_converged, not_periodic=not_converged,
+                  k_eff_margin=k_margin)
+    att = attenuation_ratio(ev.amplitudes, A0)
+    b = scenario.bpf_index
+    genes = design_to_genes(X, scenario)
+    df = pd.DataFrame({
+        **{g: genes[:, j] for j, g in enumerate(GENES)},
+        **{v: X[:, j] for j, v in enumerate(("m2", "a1", "a3", "a5"))},
+        "att_bpf": att[:, b], "att_mean_other": np.mean(np.delete(att, b, axis=1), axis=1),
+        "att_mean": np.mean(att, axis=1),
+        "fitness": np.where(ev.valid, ev.fitness, np.nan),
+        "status": [Status(int(s)).label for s in ev.status], "valid": ev.valid,
+        "feasible": ev.valid & (ev.k_eff_g <= 0), "stroke": ev.stroke,
+    })
+    return df
+
+
+class TradeOffProblem(Problem):
+    """pymoo problem: maximise attenuation at the BPF and mean attenuation elsewhere.
+
+    Genes, box and constraints as :class:`ndva_study.design.ga.NDVAProblem`: ``G0`` the
+    positive tangent stiffness of Eq. (8), ``G1`` a valid (periodic) steady state. The
+    objectives are ``-att_bpf`` and ``-att_mean_other`` (%), where ``att_mean_other`` is
+    the mean attenuation over every harmonic but the BPF; an invalid candidate gets the
+    finite penalty 1e6 on both. Every evaluated candidate is kept in :attr:`archive`.
+    """
+
+    penalty = 1e6
+
+    def __init__(self, scenario: Scenario, bounds: GABounds, A0: NDArray) -> None:
+        super().__init__(n_var=4, n_obj=2, n_ieq_constr=2, xl=bounds.xl, xu=bounds.xu)
+        self.scenario, self.ga_bounds, self.A0 = scenario, bounds, A0
+        self.archive: list[pd.DataFrame] = []
+
+    def _evaluate(self, x, out, *args, **kwargs):
+        X = genes_to_design(x, self.scenario, self.ga_bounds.a3_sign)
+        ev = evaluate(X, self.scenario, k_eff_margin=self.ga_bounds.k_eff_margin)
+        att = attenuation_ratio(ev.amplitudes, self.A0)
+        b = self.scenario.bpf_index
+        F = np.column_stack([-att[:, b], -np.mean(np.delete(att, b, axis=1), axis=1)])
+        ok = ev.valid & np.all(np.isfinite(F), axis=1)
+        out["F"] = np.where(ok[:, None], F, self.penalty)
+        g0 = np.where(np.isfinite(ev.k_eff_g), ev.k_eff_g, 1e6)
+        out["G"] = np.column_stack([g0, np.where(ok, 0.0, 1.0)])
+        self.archive.append(pd.DataFrame({
+            **{g: x[:, j] for j, g in enumerate(GENES)},
+            "att_bpf": -F[:, 0], "att_mean_other": -F[:, 1],
+            "feasible": ok & (g0 <= 0),
+            "status": [Status(int(s)).label for s in ev.status]}))
+
+
+@dataclass(frozen=True, eq=False)
+class ParetoResult:
+    """The NSGA-II front of attenuation at the BPF against attenuation elsewhere.
+
+    Attributes
+    ----------
+    front : pandas.DataFrame
+        The non-dominated feasible designs of the final population, by increasing
+        ``att_bpf``: genes ``mu, r, log_x3, log_x5``; ``m2, a1, a3, a5`` (kg, N/m, N/m³,
+        N/m⁵); ``att_bpf``, ``att_mean_other``, ``att_mean`` (%); ``fitness`` (Eq. (12)
+        with equal weights, m); ``status``; ``stroke`` (m).
+    evaluated : pandas.DataFrame
+        Every candidate evaluated: genes, ``att_bpf``, ``att_mean_other``, ``feasible``,
+        ``status`` (a cloud for the plot).
+    A0 : ndarray
+        Primary alone's x1 amplitudes (m), the attenuation reference.
+    n_evals : int
+    wall_time : float
+        Seconds.
+    settings : dict
+    scenario : Scenario
+        The scenario the objectives were evaluated in (``max_windows`` applied).
+    """
+
+    front: pd.DataFrame
+    evaluated: pd.DataFrame
+    A0: NDArray
+    n_evals: int
+    wall_time: float
+    settings: dict[str, Any] = field(default_factory=dict)
+    scenario: Scenario | None = None
+
+
+def pareto_front(scenario: Scenario, *, pop_size: int = 40, n_gen: int = 30, seed: int = 0,
+                 bounds: GABounds | None = None, max_windows: int | None = 6,
+                 verbose: bool = False) -> ParetoResult:
+    """NSGA-II of attenuation at the BPF against mean attenuation elsewhere (issue item 4).
+
+    Both objectives are maximised (pymoo minimises their negatives) over the GA's genes
+    and box (:func:`ndva_study.design.genes.load_bounds`) with its constraints: positive
+    tangent stiffness, Eq. (8), and a periodic steady state (not-converged or failed
+    candidates are infeasible, as in the GA). pymoo's NSGA-II with the GA's operators
+    (SBX crossover, eta 15, prob 0.9; polynomial mutation, eta 20; duplicates
+    eliminated). Budget ``pop_size × n_gen`` evaluations (default 40 × 30 = 1200, a few
+    seconds on 2 cores). Deterministic for a given seed.
+
+    Parameters
+    ----------
+    max_windows : int or None
+        Steady-state windows before a candidate counts as not periodic (default 6, as
+        :func:`ndva_study.design.ga.run_ga`); None keeps the scenario's.
+
+    Returns
+    -------
+    ParetoResult
+    """
+    pop_size = check_count(pop_size, "pop_size", 2)
+    n_gen = check_count(n_gen, "n_gen")
+    seed = check_count(seed, "seed", 0)
+    bounds = load_bounds() if bounds is None else bounds
+    s = _objective_scenario(scenario, max_windows)
+    A0 = _primary_alone(s)
+    problem = TradeOffProblem(s, bounds, A0)
+    algorithm = NSGA2(pop_size=pop_size, **variation())
+    t0 = time.perf_counter()
+    res = minimize(problem, algorithm, ("n_gen", n_gen), seed=seed, verbose=verbose)
+    wall = time.perf_counter() - t0
+    evaluated = pd.concat(problem.archive, ignore_index=True)
+    if res.X is None:
+        front = _design_table(s, np.empty((0, 4)), A0, bounds)
+    else:
+        genes = np.atleast_2d(np.asarray(res.X, dtype=float))
+        front = _design_table(s, genes_to_design(genes, s, bounds.a3_sign), A0, bounds)
+        front = front.sort_values("att_bpf", kind="stable").reset_index(drop=True)
+    settings = {"algorithm": "pymoo NSGA2", "pop_size": pop_size, "n_gen": n_gen,
+                "seed": seed, **operator_settings(),
+                "objectives": ["-att_bpf", "-att_mean_other"], "bounds": bounds.as_dict(),
+                "max_windows": s.max_windows}
+    return ParetoResult(front, evaluated, A0, int(res.algorithm.evaluator.n_eval), wall,
+                        settings, s)
+
+
+def place_designs(pareto: ParetoResult, absorbers: Mapping[str, Any]) -> pd.DataFrame:
+    """The two objectives of named absorbers in the front's scenario, to place on it.
+
+    Designs need not lie in the GA box (the linear DVA has ``a3 = a5 = 0``); they are
+    evaluated like the front (periodic steady state from rest, same primary-alone
+    reference). Columns as :attr:`ParetoResult.front`, plus ``design`` and ``gap``
+    (:func:`pareto_gap`).
+    """
+    s = pareto.scenario
+    abs_ = as_absorbers(s, absorbers)
+    X = np.array([[a.m2, a.a1, a.a3, a.a5] for a in abs_.values()])
+    df = _design_table(s, X, pareto.A0, None, not_converged="keep")
+    df.insert(0, "design", list(abs_))
+    df["gap"] = pareto_gap(pareto.front, df)
+    return df
+
+
+def linear_family(pareto: ParetoResult, r: ArrayLike = DEFAULT_TUNING_RATIOS,
+                  mu: ArrayLike | None = None) -> pd.DataFrame:
+    """Linear absorbers (``a3 = a5 = 0``) over a tuning-ratio sweep, for the front's plot.
+
+    ``a1 = m2 (2π BPF r)²`` with ``m2 = mu m1``; ``mu`` defaults to the scenario's mass
+    ratio and the largest mass ratio on the front (the front's designs tend to use the
+    heaviest absorber the box allows, and a fair comparison uses the same mass).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns of :attr:`ParetoResult.front` with ``mu`` and ``r`` set, plus ``gap``.
+    """
+    s = pareto.scenario
+    rr = positive_grid(r, "r", np.array([1.0]))
+    if mu is None:
+        mus = [s.mu] + ([float(pareto.front["mu"].max())] if len(pareto.front) else [])
+    else:
+        mus = list(positive_grid(mu, "mu", np.array([s.mu])))
+    frames = []
+    w = 2.0 * math.pi * s.BPF
+    for m in dict.fromkeys(round(v, 12) for v in mus):
+        m2 = m * s.m1
+        X = np.column_stack([np.full(rr.size, m2), m2 * (rr * w) ** 2, np.zeros(rr.size),
+                             np.zeros(rr.size)])
+        df = _design_table(s, X, pareto.A0, None, not_converged="keep")
+        df["mu"], df["r"] = m, rr
+        frames.append(df)
+    out = pd.concat(frames, ignore_index=True)
+    out["gap"] = pareto_gap(pareto.front, out)
+    return out
+
+
+def pareto_gap(front: pd.DataFrame, points: pd.DataFrame) -> NDArray:
+    """Additive ε-indicator of each point against the front (percentage points).
+
+    ``gap = max_q min(q_bpf - p_bpf, q_other - p_other)`` over the front's points q: the
+    smallest attenuation that, added to both of the point's objectives, leaves no front
+    point dominating it. Positive: the point is dominated by that many percentage points
+    in both objectives; zero or negative: it lies on or beyond the front.
+    """
+    if len(front) == 0:
+        return np.full(len(points), math.nan)
+    q = front[["att_bpf", "att_mean_other"]].to_numpy(dtype=float)
+    p = points[["att_bpf", "att_mean_other"]].to_numpy(dtype=float)
+    diff = q[None, :, :] - p[:, None, :]
+    return np.max(np.min(diff, axis=2), axis=1)

@@ -1,0 +1,276 @@
+"""Measuring the paper's three percentages our way, and what moves them.
+
+The paper reports three percentages (Section 4, Fig. 7): the DVA's 67.1 % attenuation at
+the BPF, the NDVA's 55.4 % there, and "up to 67 %" at the harmonic next to it. They come
+from a whole-record FFT of a simulation from rest whose force amplitudes, record length
+and window the paper does not give. This module gives the exact steady-state DVA value
+(:func:`dva_bpf_attenuation_exact`), measures how the measurement's choices move the
+numbers (:func:`measurement_sensitivity`), scans the Table 1 NDVA's force level
+(:func:`table1_force_scan`) and searches the unreported parameters for the values that
+best reproduce all three at once (:func:`calibrate`).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+from numpy.typing import NDArray
+
+from ..frf import linear_amplitudes
+from ..model import Absorber, absorber_for
+from ..paper import REPORTED, table1_absorber
+from ..scenario import Scenario
+from ..simulate import record_batch, steady_state_batch
+from ..spectrum import amplitude_spectrum, attenuation_ratio
+from ..status import Status
+
+__all__ = [
+    "CalibrationResult",
+    "calibrate",
+    "crossings",
+    "dva_bpf_attenuation_exact",
+    "dva_damping_for_attenuation",
+    "force_profile",
+    "measurement_sensitivity",
+    "paper_measures",
+    "table1_force_scan",
+]
+
+
+def dva_bpf_attenuation_exact(scenario: Scenario) -> float:
+    """Steady-state attenuation (%) of the linear DVA at the BPF, exact from the FRF.
+
+    ``100 (1 - |X1_DVA(BPF)| / |X1_alone(BPF)|)``: independent of the force amplitudes,
+    record length and window, it depends only on Table 1's ratios and damping.
+    """
+    A = linear_amplitudes(scenario, "linear")
+    A0 = linear_amplitudes(scenario, "none")
+    return float(attenuation_ratio(A, A0)[scenario.bpf_index])
+
+
+def dva_damping_for_attenuation(scenario: Scenario, target: float = REPORTED["dva_bpf"]) -> float:
+    """The absorber damping ratio zeta2 at which the BPF-tuned DVA attenuates ``target`` %.
+
+    Attenuation at the tuned frequency falls monotonically with zeta2 (the notch fills
+    in), so a bracketing root finder on the exact FRF gives the unique value, or NaN if
+    ``target`` cannot be reached for zeta2 in (1e-6, 1).
+    """
+    from scipy.optimize import brentq
+
+    def gap(z: float) -> float:
+        return dva_bpf_attenuation_exact(dataclasses.replace(scenario, zeta2=z)) - target
+
+    lo, hi = 1e-6, 1.0
+    if gap(lo) * gap(hi) > 0:
+        return float("nan")
+    return float(brentq(gap, lo, hi, xtol=1e-10))
+
+
+def force_profile(scenario: Scenario, F_bpf: float, r_2bpf: float, r_other: float) -> NDArray:
+    """Force amplitudes F0 (N): ``F_bpf`` at the BPF, ``r_2bpf F_bpf`` at 2 BPF, ``r_other
+    F_bpf`` at every other harmonic — the three-number family the calibration searches."""
+    h = scenario.harmonics
+    F0 = np.full(h.size, r_other * F_bpf)
+    F0[h == scenario.n_blades] = F_bpf
+    F0[h == 2 * scenario.n_blades] = r_2bpf * F_bpf
+    return F0
+
+
+def _neighbours(scenario: Scenario) -> list[int]:
+    b = scenario.bpf_index
+    return [i for i in (b - 1, b + 1) if 0 <= i < scenario.f.size]
+
+
+def _measures(scenario: Scenario, att_dva: NDArray, att_ndva: NDArray) -> dict[str, float]:
+    b = scenario.bpf_index
+    return {"dva_bpf": float(att_dva[b]), "ndva_bpf": float(att_ndva[b]),
+            "ndva_neighbour": float(max(att_ndva[i] for i in _neighbours(scenario)))}
+
+
+def _bins(x1: NDArray, scenario: Scenario, n: int, n_skip: int, window: str) -> NDArray:
+    """Amplitudes at f_i of samples ``x1[n_skip:n]`` (nearest FFT bin, window-corrected)."""
+    freq, amp = amplitude_spectrum(x1[n_skip:n], scenario.dt, window)
+    return amp[np.rint(scenario.f / freq[1]).astype(np.int64)]
+
+
+@dataclass(frozen=True)
+class _Records:
+    x_none: NDArray
+    x_dva: NDArray
+    x_ndva: NDArray
+    ok: bool
+
+
+def _records(scenario: Scenario, ndva: Absorber, t_end: float) -> _Records:
+    dva = absorber_for(scenario, "linear")
+    P = np.array([[a.m2, a.zeta2, a.a1, a.a3, a.a5] for a in (dva, ndva)])
+    _, X1, _, status = record_batch(scenario, P, t_end)
+    _, X0, _, s0 = record_batch(scenario, P[:1], t_end, has_absorber=False)
+    return _Records(X0[0], X1[0], X1[1], bool(np.all(status == Status.OK) and s0[0] == Status.OK))
+
+
+def paper_measures(scenario: Scenario, ndva: Absorber | None = None, *,
+                   t_end: float | None = None, t_start: float = 0.0,
+                   window: str = "boxcar") -> dict[str, float]:
+    """The paper's three percentages measured our way from records started at rest.
+
+    Returns ``{"dva_bpf", "ndva_bpf", "ndva_neighbour"}`` (%), the attenuation at the BPF
+    of the DVA and the NDVA, and the NDVA's larger attenuation at the two harmonics next
+    to the BPF; each from the FFT of x1 over ``[t_start, t_end]`` with ``window``.
+    """
+    ndva = table1_absorber(scenario) if ndva is None else ndva
+    t_end = scenario.t_end if t_end is None else t_end
+    r = _records(scenario, ndva, t_end)
+    n = r.x_none.size - 1
+    skip = int(round(t_start / scenario.dt))
+    A0, A1, A2 = (_bins(x, scenario, n, skip, window) for x in (r.x_none, r.x_dva, r.x_ndva))
+    return _measures(scenario, attenuation_ratio(A1, A0), attenuation_ratio(A2, A0))
+
+
+def measurement_sensitivity(scenario: Scenario, ndva: Absorber | None = None, *,
+                            t_ends: Sequence[float] = (2.0, 5.0, 10.0, 20.0, 40.0, 80.0),
+                            windows: Sequence[str] = ("boxcar", "hann"),
+                            skip_transient: Sequence[bool] = (False, True)) -> pd.DataFrame:
+    """How record length, start-up transient and window move the paper's three numbers.
+
+    For each record length, window and choice of keeping or skipping the first half of
+    the record (the start-up transient), the three percentages of :func:`paper_measures`.
+    A last row gives the exact steady state of the DVA from the FRF.
+    """
+    ndva = table1_absorber(scenario) if ndva is None else ndva
+    r = _records(scenario, ndva, max(t_ends))
+    rows = []
+    for T in t_ends:
+        n = int(round(T / scenario.dt))
+        for skip in skip_transient:
+            # Skipping keeps the last whole periods of the second half of the record.
+            n_per = scenario.steps_per_period
+            n_skip = n - (n // 2 // n_per) * n_per if skip else 0
+            for w in windows:
+                A0, A1, A2 = (_bins(x, scenario, n, n_skip, w)
+                              for x in (r.x_none, r.x_dva, r.x_ndva))
+                m = _measures(scenario, attenuation_ratio(A1, A0), attenuation_ratio(A2, A0))
+                rows.append({"record_s": T, "transient": "skipped" if skip else "included",
+                             "window": w, **m})
+    exact = attenuation_ratio(linear_amplitudes(scenario, "linear"),
+                              linear_amplitudes(scenario, "none"))[scenario.bpf_index]
+    rows.append({"record_s": np.inf, "transient": "none (exact FRF)", "window": "-",
+                 "dva_bpf": float(exact), "ndva_bpf": np.nan, "ndva_neighbour": np.nan})
+    return pd.DataFrame(rows)
+
+
+def table1_force_scan(scenario: Scenario,
+                      scales: Sequence[float] = tuple(np.geomspace(0.02, 2.0, 41))) -> pd.DataFrame:
+    """Steady-state attenuation (%) of the Table 1 NDVA at the BPF and its neighbours
+    against a common scale of every force amplitude (the level the paper does not give).
+
+    Columns: scale, F_bpf (N), bpf, below, above (the harmonics next to the BPF), stroke
+    (m), status. At vanishing force the NDVA is its linear part ``a1 x``, so ``bpf`` tends
+    to the linear DVA's value.
+    """
+    t1 = table1_absorber(scenario)
+    P = np.array([[t1.m2, t1.zeta2, t1.a1, t1.a3, t1.a5]])
+    b = scenario.bpf_index
+    rows = []
+    for g in scales:
+        s = scenario.with_force_scale(g)
+        res = steady_state_batch(s, P)
+        A0 = linear_amplitudes(s, None)
+        att = attenuation_ratio(res.amplitudes[0], A0)
+        rows.append({"scale": float(g), "F_bpf": float(s.F0[b]), "bpf": float(att[b]),
+                     "below": float(att[b - 1]) if b > 0 else np.nan,
+                     "above": float(att[b + 1]) if b + 1 < att.size else np.nan,
+                     "stroke": float(res.stroke[0]), "status": Status(int(res.status[0])).label})
+    return pd.DataFrame(rows)
+
+
+def crossings(x: Sequence[float], y: Sequence[float], target: float) -> list[float]:
+    """Where the piecewise-linear curve ``y(x)`` crosses ``target`` (log-linear in x > 0)."""
+    x = np.log(np.asarray(x, dtype=float))
+    y = np.asarray(y, dtype=float) - target
+    out = []
+    for i in range(x.size):
+        if y[i] == 0.0:
+            out.append(float(np.exp(x[i])))
+        elif (i + 1 < x.size and np.isfinite(y[i]) and np.isfinite(y[i + 1])
+              and y[i] * y[i + 1] < 0):
+            out.append(float(np.exp(x[i] - y[i] * (x[i + 1] - x[i]) / (y[i + 1] - y[i]))))
+    return out
+
+
+@dataclass(frozen=True)
+class CalibrationResult:
+    """Every point of the calibration grid, best first, and a verdict on uniqueness.
+
+    ``table`` columns: F_bpf (N), r_2bpf, r_other, record_s, window, the three measures
+    (%), and ``residual`` (percentage points, RMS over the three). ``near_best`` holds the
+    rows within ``tolerance`` of the best residual; the match is unique when they share
+    one value of every searched parameter.
+    """
+
+    table: pd.DataFrame
+    tolerance: float
+
+    @property
+    def best(self) -> pd.Series:
+        return self.table.iloc[0]
+
+    @property
+    def near_best(self) -> pd.DataFrame:
+        t = self.table
+        return t[t["residual"] <= t["residual"].iloc[0] + self.tolerance]
+
+    @property
+    def unique(self) -> bool:
+        nb = self.near_best
+        return all(nb[c].nunique() == 1 for c in ("F_bpf", "r_2bpf", "r_other", "record_s",
+                                                   "window"))
+
+
+def calibrate(scenario: Scenario, ndva: Absorber | None = None, *,
+              F_bpf: Sequence[float] = (125.0, 250.0, 500.0, 1000.0, 2000.0, 4000.0, 8000.0),
+              r_2bpf: Sequence[float] = (0.0, 0.1, 0.25, 0.5, 1.0),
+              r_other: Sequence[float] = (0.03, 0.1, 0.3, 1.0),
+              t_ends: Sequence[float] = (2.0, 5.0, 10.0, 20.0, 40.0),
+              windows: Sequence[str] = ("boxcar", "hann"),
+              target: Mapping[str, float] = REPORTED, tolerance: float = 1.0) -> CalibrationResult:
+    """Search the parameters the paper does not report for the best match to its numbers.
+
+    A full grid over the force profile (:func:`force_profile`: BPF amplitude, 2 BPF and
+    other-harmonic ratios), the record length and the FFT window; each point is measured
+    as the paper did (whole record from rest). Records are simulated once per force
+    profile at the longest length and cut, since a record from rest is a prefix of any
+    longer one. ``r_other`` must stay positive: with no force at the neighbouring
+    harmonics their "attenuation" would be a ratio of leakage.
+    """
+    if min(r_other) <= 0:
+        raise ValueError(f"r_other: expected positive ratios, got {list(r_other)}")
+    ndva = table1_absorber(scenario) if ndva is None else ndva
+    keys = list(target)
+    goal = np.array([target[k] for k in keys])
+    rows = []
+    for Fb in F_bpf:
+        for r2 in r_2bpf:
+            for ro in r_other:
+                s = dataclasses.replace(scenario, F0=force_profile(scenario, Fb, r2, ro))
+                r = _records(s, ndva, max(t_ends))
+                for T in t_ends:
+                    n = int(round(T / s.dt))
+                    for w in windows:
+                        if r.ok:
+                            A0, A1, A2 = (_bins(x, s, n, 0, w)
+                                          for x in (r.x_none, r.x_dva, r.x_ndva))
+                            m = _measures(s, attenuation_ratio(A1, A0),
+                                          attenuation_ratio(A2, A0))
+                        else:
+                            m = dict.fromkeys(keys, np.nan)
+                        ours = np.array([m[k] for k in keys])
+                        res = float(np.sqrt(np.mean((ours - goal) ** 2)))
+                        rows.append({"F_bpf": Fb, "r_2bpf": r2, "r_other": ro,
+                                     "record_s": T, "window": w, **m, "residual": res})
+    table = pd.DataFrame(rows).sort_values("residual", kind="stable", na_position="last")
+    return CalibrationResult(table.reset_index(drop=True), tolerance)
