@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 from pathlib import Path
@@ -9,8 +10,12 @@ from typing import Any
 
 import pytest
 
-from ndva_study import Scenario, load_scenario, reference_scenario_path
+from ndva_study import Absorber, Scenario, absorber_for, load_scenario, reference_scenario_path
+from ndva_study.paper import table1_absorber
+from ndva_study.periodic import find_coexisting
 from ndva_study.simulate import random_candidates
+from ndva_study.spectrum import steady_state
+from ndva_study.studies import pareto, robustness
 
 
 @pytest.fixture(scope="session")
@@ -69,3 +74,89 @@ def write_scenario(tmp_path: Path):
 def _random_candidates_fixture():
     """:func:`random_candidates` as a fixture."""
     return random_candidates
+
+
+# -- shared scenarios, absorbers and computed tables ------------------------------------
+
+@pytest.fixture(scope="session")
+def ref(reference: Scenario) -> Scenario:
+    """The reference scenario (the name most test modules use)."""
+    return reference
+
+
+@pytest.fixture(scope="session")
+def cheap(ref):
+    """A cheaper steady-state procedure for GA runs (same physics; coarser step,
+    shorter windows)."""
+    return dataclasses.replace(ref, steps_per_period=256,
+                               window_periods=4, max_windows=4, steady_rtol=1e-3,
+                               name="cheap")
+
+
+@pytest.fixture(scope="session")
+def absorbers(ref):
+    """The BPF-tuned DVA, the Table 1 NDVA and a milder NDVA (not the shipped GA results,
+    so the tests do not depend on a result file)."""
+    return {"DVA": absorber_for(ref, "linear"), "Table 1 NDVA": table1_absorber(ref),
+            "mild NDVA": Absorber(1.2 * ref.m2, ref.zeta2, 1.1 * ref.k2, -2.0e9, 1.0e14)}
+
+
+@pytest.fixture(scope="session")
+def rotor(ref, absorbers):
+    return robustness.rotor_speed_robustness(ref, absorbers, [0.95, 0.99, 1.0, 1.01, 1.05])
+
+
+@pytest.fixture(scope="session")
+def force(ref, absorbers):
+    return robustness.force_level_sweep(ref, absorbers, [1e-3, 0.1, 1.0, 3.0])
+
+
+@pytest.fixture(scope="session")
+def front(cheap):
+    return pareto.pareto_front(cheap, pop_size=12, n_gen=4, seed=3, max_windows=None)
+
+
+@pytest.fixture(scope="session")
+def coexisting(ref):
+    return find_coexisting(ref, "nonlinear", n_starts=24, seed=0)
+
+
+@pytest.fixture(name="dop853_steady_state", scope="session")
+def _dop853_steady_state_fixture():
+    """The study's steady-state procedure on scipy's DOP853 (rtol 1e-10): the independent
+    time route, as a function ``(scenario, absorber) -> SteadyState`` that asserts "ok"."""
+    def steady(scenario, absorber):
+        """The study's steady-state procedure on scipy's DOP853: the independent time route."""
+        res = steady_state(scenario, absorber, method="reference", solver="DOP853", rtol=1e-10,
+                           atol=1e-14)
+        assert res.converged
+        return res
+
+    return steady
+
+
+# -- sweep specifications ---------------------------------------------------------------
+
+SWEEP_NOTEBOOK = Path(__file__).resolve().parent / "data" / "sweep_square.ipynb"
+
+
+@pytest.fixture(name="write_spec", scope="session")
+def _write_spec_fixture():
+    """Write a sweep specification ``name.toml`` into a folder: ``(folder, text, name)``."""
+    def write_spec(folder: Path, text: str, name: str = "test") -> Path:
+        path = folder / f"{name}.toml"
+        path.write_text(text, encoding="utf-8")
+        return path
+
+    return write_spec
+
+
+@pytest.fixture(name="square_spec", scope="session")
+def _square_spec_fixture(write_spec):
+    """A specification over ``tests/data/sweep_square.ipynb``: ``(folder, vary, fixed, extra)``."""
+
+    def square_spec(folder: Path, vary: str, fixed: str = "", extra: str = "") -> Path:
+        return write_spec(folder, f'notebook = "{SWEEP_NOTEBOOK}"\n{extra}\n[fixed]\n{fixed}\n'
+                                  f"[vary]\n{vary}\n")
+
+    return square_spec

@@ -126,3 +126,10 @@ def test_the_nonlinear_terms_matter_for_the_reference_ndva(reference):
     nl = steady_state(reference, "nonlinear").amplitudes
     lin = linear_amplitudes(reference, "linear")
     assert np.max(np.abs(nl / lin - 1.0)) > 0.05
+
+
+def test_receptance_of_a_vanishing_absorber_is_the_primary_alone(reference):
+    s = reference
+    w = np.array([10.0, 100.0])
+    h = receptance_2dof(w, s.m1, s.k1, s.c1, 1e-12, s.k2, 0.0)
+    np.testing.assert_allclose(h, receptance_1dof(w, s.m1, s.k1, s.c1), rtol=1e-9, atol=0)

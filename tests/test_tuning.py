@@ -18,14 +18,11 @@ from scipy.optimize import brentq, minimize, minimize_scalar
 from ndva_study import tuning
 from ndva_study.frf import receptance, receptance_2dof
 from ndva_study.model import absorber_for
-from ndva_study.scenario import load_scenario, provenance_table, reference_scenario_path
+from ndva_study.scenario import provenance_table
 
 MU = 0.055
 
 
-@pytest.fixture(scope="module")
-def ref():
-    return load_scenario(reference_scenario_path())
 
 
 def H(Omega, f, zeta, zeta1=0.0, mu=MU):

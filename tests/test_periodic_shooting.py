@@ -1,6 +1,6 @@
-"""Periodic steady states by shooting (ndva_study.periodic), checked against independent truths:
-the exact linear FRF, the eigenvalues of the linear state matrix, long time integration on the
-fast path, and scipy's adaptive integrator for periodicity, monodromy and stability."""
+"""Periodic steady states by shooting (ndva_study.periodic.shooting) against independent
+truths: the exact linear FRF, the eigenvalues of the linear state matrix, scipy's DOP853
+for periodicity, monodromy and stability."""
 
 from __future__ import annotations
 
@@ -15,32 +15,16 @@ from ndva_study import (
     absorber_for,
     harmonic_amplitudes,
     linear_amplitudes,
-    load_scenario,
-    reference_scenario_path,
-    steady_state,
 )
 from ndva_study.model import equations_of_motion
 from ndva_study.periodic import (
     PeriodicSolution,
-    arclength_branch,
     find_coexisting,
     linear_guess,
     monodromy,
-    natural_continuation,
     periodic_orbit,
-    solve_harmonic_balance,
     solve_periodic,
 )
-
-
-@pytest.fixture(scope="module")
-def ref():
-    return load_scenario(reference_scenario_path())
-
-
-@pytest.fixture(scope="module")
-def coexisting(ref):
-    return find_coexisting(ref, "nonlinear", n_starts=24, seed=0)
 
 
 def _flow_reference(scenario, absorber, y0, periods=1.0, n_eval=None):
@@ -58,9 +42,6 @@ def _scales(y0):
     sx = max(abs(y0[0]), abs(y0[2]))
     sv = max(abs(y0[1]), abs(y0[3]))
     return np.array([sx, sv, sx, sv])
-
-
-# -- linear DVA: exact truths ---------------------------------------------------
 
 
 def test_linear_dva_periodic_amplitudes_equal_exact_frf(ref):
@@ -96,21 +77,11 @@ def test_linear_guess_is_the_periodic_state_of_the_linear_dva(ref):
     np.testing.assert_allclose(yT / _scales(y0), y0 / _scales(y0), atol=1e-7)
 
 
-# -- nonlinear: agreement with time integration ----------------------------------
-
-
-def _steady_dop853(scenario, absorber):
-    """The study's steady-state procedure on scipy's DOP853: the independent time route."""
-    res = steady_state(scenario, absorber, method="reference", solver="DOP853", rtol=1e-10,
-                       atol=1e-14)
-    assert res.converged
-    return res
-
-
 @pytest.mark.parametrize("force_scale", [1.0, 2.0])
-def test_ndva_periodic_solution_agrees_with_long_time_integration(ref, force_scale):
+def test_ndva_periodic_solution_agrees_with_long_time_integration(dop853_steady_state, ref,
+                                                                  force_scale):
     s = ref.with_force_scale(force_scale)
-    long = _steady_dop853(s, "nonlinear")
+    long = dop853_steady_state(s, "nonlinear")
     sol = solve_periodic(s, "nonlinear")
     assert sol.converged and sol.residual < 1e-9
     # RK4 at 512 steps per period against DOP853: 6e-5 on the 8/rev resonance.
@@ -118,9 +89,10 @@ def test_ndva_periodic_solution_agrees_with_long_time_integration(ref, force_sca
     assert sol.stroke == pytest.approx(long.stroke, rel=2e-4)
 
 
-def test_hardening_absorber_periodic_solution_agrees_with_long_time_integration(ref):
+def test_hardening_absorber_periodic_solution_agrees_with_long_time_integration(
+        dop853_steady_state, ref):
     ab = Absorber(ref.m2, ref.zeta2, ref.a1, a3=2e9, a5=0.0)
-    long = _steady_dop853(ref, ab)
+    long = dop853_steady_state(ref, ab)
     sol = solve_periodic(ref, ab, guess="linear")
     assert sol.converged
     np.testing.assert_allclose(sol.amplitudes, long.amplitudes, rtol=2e-4)
@@ -156,52 +128,6 @@ def test_monodromy_matches_finite_differences_of_an_independent_integrator(ref):
     D = np.diag(sc)
     Dinv = np.diag(1.0 / sc)
     np.testing.assert_allclose(Dinv @ Phi @ D, Dinv @ fd @ D, atol=2e-3)
-
-
-# -- harmonic balance (AFT): the frequency-domain route, no time stepping -------------
-
-
-def test_harmonic_balance_of_the_linear_dva_is_the_exact_frf(ref):
-    hb = solve_harmonic_balance(ref, "linear")
-    assert hb.converged
-    np.testing.assert_allclose(hb.amplitudes, linear_amplitudes(ref, "linear"), rtol=1e-10)
-
-
-def test_harmonic_balance_of_the_ndva_agrees_with_time_integration_and_shooting(ref):
-    hb = solve_harmonic_balance(ref, "nonlinear")
-    assert hb.converged and hb.residual < 1e-9
-    # Two routes that share no code: frequency domain against DOP853 in time.
-    long = _steady_dop853(ref, "nonlinear")
-    np.testing.assert_allclose(hb.amplitudes, long.amplitudes, rtol=1e-7)
-    shot = solve_periodic(ref, "nonlinear")
-    np.testing.assert_allclose(hb.amplitudes, shot.amplitudes, rtol=2e-4)
-    assert hb.stable == shot.stable
-    np.testing.assert_allclose(np.abs(hb.floquet), np.abs(shot.floquet), rtol=1e-6)
-
-
-def test_harmonic_balance_confirms_the_large_stroke_coexisting_solution(coexisting):
-    large = coexisting.solutions[-1]
-    ref = load_scenario(reference_scenario_path())
-    hb = solve_harmonic_balance(ref, "nonlinear", start=large)
-    assert hb.converged
-    np.testing.assert_allclose(hb.amplitudes, large.amplitudes, rtol=5e-3)
-    assert hb.stroke == pytest.approx(large.stroke, rel=5e-3)
-
-
-def test_harmonic_balance_failure_is_reported_and_bad_input_named(ref):
-    # from the linearised response, at twice the force, the solver stalls (Newton from the
-    # state reached from rest succeeds: test_ndva_periodic_solution_agrees_...[2.0])
-    hb = solve_harmonic_balance(ref.with_force_scale(2.0), "nonlinear", H=11)
-    assert isinstance(hb, PeriodicSolution)
-    assert not hb.converged and not hb.stable
-    assert "not converged" in hb.message
-    with pytest.raises(ValueError, match="H"):
-        solve_harmonic_balance(ref, "nonlinear", H=5)
-    with pytest.raises(ValueError, match="n_samples"):
-        solve_harmonic_balance(ref, "nonlinear", H=33, n_samples=64)
-
-
-# -- stability and coexistence ----------------------------------------------------
 
 
 def test_attractor_reached_from_rest_has_all_multipliers_inside_unit_circle(ref):
@@ -246,57 +172,6 @@ def test_unstable_solution_perturbation_grows_as_its_multiplier(ref):
     assert growth > 1.0
 
 
-def test_rotor_speed_sweep_shows_hysteresis(ref):
-    df = natural_continuation(ref, "nonlinear", [0.93, 0.935, 0.94, 0.945, 0.95], "both")
-    assert list(df["direction"]) == ["up"] * 5 + ["down"] * 5
-    assert df["converged"].all()
-    up = df[df.direction == "up"].set_index("factor")
-    down = df[df.direction == "down"].set_index("factor")
-    # the run-up stays on the small-stroke branch until its fold, then jumps
-    assert up.loc[0.945, "jump"]
-    assert up.loc[0.945, "stroke"] > 1.5 * up.loc[0.94, "stroke"]
-    # the run-down stays on the large-stroke branch: two stable states at one speed
-    for f in (0.93, 0.935, 0.94):
-        assert up.loc[f, "stable"] and down.loc[f, "stable"]
-        assert down.loc[f, "stroke"] > 1.5 * up.loc[f, "stroke"]
-    assert (df["max_floquet"][df["stable"]] < 1.0).all()
-    assert {"amp_bpf", "fitness", "A_4", "A_11"} <= set(df.columns)
-
-
-def test_arclength_branch_turns_at_the_fold_where_the_sweep_jumps(ref):
-    b = arclength_branch(ref, "nonlinear", (0.93, 0.95), direction="up")
-    df = b.points
-    assert b.message.startswith("left factor_range")
-    assert len(b.folds) == 1
-    # the natural sweep of test_rotor_speed_sweep_shows_hysteresis jumps between 0.94 and 0.945
-    assert 0.94 < b.folds[0] < 0.945
-    i = int(np.flatnonzero(df["fold"])[0])
-    # saddle-node: stable before the turning point, one real multiplier > 1 after it
-    assert df["stable"].iloc[:i - 1].all()
-    after = df.iloc[i + 1:]
-    assert (~after["stable"]).all() and (after["instability"] == "fold").all()
-    # the saddle segment returns to 0.93 as a third solution, between the two stable ones
-    sweep = natural_continuation(ref, "nonlinear", [0.93, 0.95], "both")
-    lo = sweep[(sweep.factor == 0.93) & (sweep.direction == "up")]["stroke"].item()
-    hi = sweep[(sweep.factor == 0.93) & (sweep.direction == "down")]["stroke"].item()
-    saddle = df["stroke"].iloc[-1]
-    assert df["factor"].iloc[-1] < 0.93
-    assert lo < saddle < hi
-    assert df["residual"].max() < 1e-9
-
-
-def test_branch_rejects_bad_input(ref):
-    with pytest.raises(ValueError, match="factor_range"):
-        arclength_branch(ref, "nonlinear", (1.1, 0.9))
-    with pytest.raises(ValueError, match="direction"):
-        arclength_branch(ref, "nonlinear", (0.9, 1.1), direction="left")
-    with pytest.raises(ValueError, match="start_factor"):
-        arclength_branch(ref, "nonlinear", (0.9, 1.1), start_factor=1.5)
-
-
-# -- failure reporting and bad input -------------------------------------------------
-
-
 def test_non_converging_newton_is_reported_not_raised(ref):
     sol = solve_periodic(ref, "nonlinear", guess="linear", max_iter=1)
     assert isinstance(sol, PeriodicSolution)
@@ -324,35 +199,6 @@ def test_bad_input_names_the_field(ref, kwargs, field):
     kwargs = {"absorber": "nonlinear", **kwargs}
     with pytest.raises(ValueError, match=field):
         solve_periodic(ref, **kwargs)
-
-
-def test_bad_sweep_input_names_the_field(ref):
-    with pytest.raises(ValueError, match="direction"):
-        natural_continuation(ref, "nonlinear", [0.9, 1.0], "sideways")
-    with pytest.raises(ValueError, match="factors"):
-        natural_continuation(ref, "nonlinear", [-1.0, 1.0], "up")
-    with pytest.raises(ValueError, match="n_starts"):
-        find_coexisting(ref, "nonlinear", n_starts=0)
-
-
-def test_hysteresis_finds_where_run_up_and_run_down_disagree():
-    import pandas as pd
-
-    from ndva_study.periodic import hysteresis
-
-    factors = np.round(np.arange(0.90, 1.001, 0.01), 2)
-    up = np.ones(factors.size)
-    down = np.where((factors >= 0.93) & (factors <= 0.95), 2.0, 1.0)
-    cont = pd.DataFrame({"factor": np.r_[factors, factors[::-1]],
-                         "direction": ["up"] * factors.size + ["down"] * factors.size,
-                         "amp_bpf": np.r_[up, down[::-1]]})
-    h = hysteresis(cont, rtol=0.05)
-    assert (h.lo, h.hi, h.max_ratio) == (0.93, 0.95, 2.0)
-    assert h.factors == (0.93, 0.94, 0.95)
-    same = hysteresis(cont.assign(amp_bpf=1.0))
-    assert np.isnan(same.lo) and same.max_ratio == 1.0
-    with pytest.raises(ValueError, match="direction='both'"):
-        hysteresis(cont[cont.direction == "up"])
 
 
 def test_diagnose_names_the_period_doubling_of_a_rejected_design(ref):

@@ -1,4 +1,5 @@
-"""Replication report: the paper's numbers, measured our way, against independent truths."""
+"""The paper's numbers measured our way (ndva_study.studies.replication), against closed
+forms and the exact FRF."""
 
 from __future__ import annotations
 
@@ -8,9 +9,7 @@ import numpy as np
 import pytest
 
 from ndva_study import paper
-from ndva_study.frf import receptance_1dof, receptance_2dof
 from ndva_study.studies import replication as R
-from ndva_study.studies import verdicts
 
 
 def test_dva_attenuation_at_the_bpf_from_a_direct_2x2_solve(reference):
@@ -85,17 +84,3 @@ def test_calibration_grid_is_complete_sorted_and_rejects_zero_neighbour_forces(r
     assert best.residual == pytest.approx(np.sqrt(np.mean((ours - goal) ** 2)))
     with pytest.raises(ValueError, match="r_other"):
         R.calibrate(reference, r_other=(0.0, 0.1))
-
-
-def test_verdicts_follow_their_thresholds():
-    assert verdicts.verdict_for(67.1, 66.0) == "reproduced"
-    assert verdicts.verdict_for(67.1, 60.0) == "partly"
-    assert verdicts.verdict_for(67.1, 52.0) == "not reproduced"
-    assert verdicts.verdict_for(67.1, float("nan")) == "not checkable"
-
-
-def test_receptances_used_by_the_report_agree(reference):
-    s = reference
-    w = np.array([10.0, 100.0])
-    h = receptance_2dof(w, s.m1, s.k1, s.c1, 1e-12, s.k2, 0.0)
-    np.testing.assert_allclose(h, receptance_1dof(w, s.m1, s.k1, s.c1), rtol=1e-9, atol=0)

@@ -1,0 +1,139 @@
+"""The pymoo GA (ndva_study.design.ga): finite penalties, seeded determinism, improvement,
+result files written whole, and every saved design checked on DOP853."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import os
+from pathlib import Path
+
+import numpy as np
+import pytest
+from pymoo.algorithms.soo.nonconvex.ga import FitnessSurvival
+from pymoo.core.evaluator import Evaluator
+from pymoo.core.population import Population
+
+from ndva_study import design as O
+from ndva_study import io as R
+from ndva_study.model import Absorber
+from ndva_study.spectrum import steady_state
+
+TABLE1_A = (2.21e5, -8.1e9, 2.45e14)
+
+
+
+
+def test_invalid_candidates_get_finite_penalty_and_violation_in_pymoo(ref):
+    b = O.load_bounds()
+    table1 = O.design_to_genes([ref.m2, *TABLE1_A], ref)[0]
+    genes = np.array([
+        table1,
+        [0.05, 1.0, 0.0, 0.5],           # log_x5 - log_x3 > 0.087: k_eff < 0
+        [math.nan, 1.0, 0.0, 0.0],
+        [-0.05, 1.0, 0.0, 0.0],          # m2 < 0
+        [0.05, 2000.0, 0.0, 0.0],        # absurdly stiff: diverges
+    ])
+    problem = O.NDVAProblem(ref, b)
+    out = problem.evaluate(genes, return_as_dictionary=True)
+    F, G = out["F"][:, 0], out["G"]
+    assert np.all(np.isfinite(F)) and np.all(np.isfinite(G))
+    cv = np.maximum(G, 0).sum(axis=1)
+    assert cv[0] == 0 and np.all(cv[1:] > 0)
+    assert np.all(F[1:] > 1e3 * F[0])
+    # pymoo's own survival ranks the valid design first.
+    pop = Population.new(X=genes)
+    Evaluator().eval(problem, pop)
+    best = FitnessSurvival().do(problem, pop, n_survive=1)
+    np.testing.assert_array_equal(best[0].X, table1)
+
+
+@pytest.fixture(scope="module")
+def tiny_runs(cheap):
+    kw = dict(pop_size=10, n_gen=6, verbose=False)
+    return O.run_ga(cheap, 11, **kw), O.run_ga(cheap, 11, **kw), O.run_ga(cheap, 12, **kw)
+
+
+def test_ga_is_deterministic_under_a_seed(tiny_runs):
+    a, b, c = tiny_runs
+    np.testing.assert_array_equal(a.best_X, b.best_X)
+    assert a.best_fitness == b.best_fitness
+    for k in a.history:
+        np.testing.assert_array_equal(a.history[k], b.history[k])
+    assert not np.array_equal(a.best_X, c.best_X)  # the seed does matter
+
+
+def test_ga_improves_on_its_initial_population(tiny_runs, cheap):
+    r = tiny_runs[0]
+    best = r.history["best"]
+    assert best[-1] < best[0]
+    assert np.all(np.diff(best[np.isfinite(best)]) <= 0)  # elitist: never worse
+    assert r.best_feasible and r.best_status == "ok"
+    assert r.best_fitness == best[-1] == O.fitness([r.best_X], cheap)[0]
+    assert r.n_evals == r.history["n_evals"][-1] <= 10 * 6
+    assert sum(r.status_counts.values()) == r.n_evals
+    assert O.load_bounds().contains(r.best_genes)[0]
+
+
+def test_ga_rejects_bad_settings(cheap):
+    with pytest.raises(ValueError, match="pop_size"):
+        O.run_ga(cheap, 0, pop_size=0, verbose=False)
+    with pytest.raises(ValueError, match="seed"):
+        O.run_ga(cheap, -1, verbose=False)
+
+
+def test_result_round_trips_through_json(tiny_runs, tmp_path):
+    r = tiny_runs[0]
+    path = O.write_ga_result(r, tmp_path / "ga.json")
+    back = O.read_ga_result(path)
+    for f in dataclasses.fields(O.GAResult):
+        x, y = getattr(r, f.name), getattr(back, f.name)
+        if isinstance(x, np.ndarray):
+            np.testing.assert_array_equal(x, y)
+        elif f.name == "history":
+            assert x.keys() == y.keys()
+            for k in x:
+                np.testing.assert_array_equal(x[k], y[k])
+        elif f.name == "settings":
+            assert json.dumps(R.to_jsonable(x), sort_keys=True) == json.dumps(y, sort_keys=True)
+        elif f.name == "wall_time":  # not saved: a rerun must give the same file
+            assert math.isnan(y)
+        else:
+            assert x == y or (isinstance(x, float) and math.isnan(x) and math.isnan(y))
+    d = json.loads(path.read_text())
+    assert d["settings"]["pop_size"] == 10 and d["seed"] == 11 and "numpy" in d["versions"]
+    assert "wall_time" not in d
+
+
+def test_failed_write_leaves_old_file_intact(tiny_runs, tmp_path, monkeypatch):
+    path = tmp_path / "ga.json"
+    path.write_text("old", encoding="utf-8")
+
+    def broken_fsync(fd):
+        raise OSError("disk full")
+
+    monkeypatch.setattr(R.os, "fsync", broken_fsync)
+    with pytest.raises(OSError, match="disk full"):
+        O.write_ga_result(tiny_runs[0], path)
+    assert path.read_text(encoding="utf-8") == "old"
+    assert os.listdir(tmp_path) == ["ga.json"]  # no temporary file left behind
+
+
+_RESULTS = Path(__file__).resolve().parent.parent / "data" / "results"
+
+
+@pytest.mark.parametrize("name", sorted(p.name for p in _RESULTS.glob("ga_*.json")
+                                        if "best_X" in json.loads(p.read_text())))
+def test_every_saved_design_is_a_reproducible_steady_state_under_dop853(ref, name):
+    # Independent of the fast RK4 path the GA used: scipy's DOP853 at rtol 1e-10 through
+    # the same procedure (settling, windows, one-period return, twin run from a perturbed
+    # start) must find the saved optimum T-periodic and reproducible.
+    r = O.read_ga_result(_RESULTS / name)
+    assert r.best_feasible and r.best_status == "ok"
+    m2, a1, a3, a5 = r.best_X
+    res = steady_state(ref, Absorber(m2, ref.zeta2, a1, a3, a5), method="reference",
+                       solver="DOP853", rtol=1e-10, atol=1e-14)
+    assert res.status == "ok", (name, res.status, res.return_residual, res.growth)
+    if r.settings["measurement"] == "steady":   # a record GA saves whole-record amplitudes
+        np.testing.assert_allclose(res.amplitudes, r.best_amplitudes, rtol=5e-4)

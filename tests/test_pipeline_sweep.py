@@ -1,0 +1,173 @@
+"""Sweeps: specification checks before anything runs, local and Dask runs, failures, resume.
+
+The runs execute the tiny notebooks in ``tests/data/`` (``sweep_square.ipynb``: squares
+and cubes, raises on demand; ``sweep_slow.ipynb``: sleeps, counts its runs), so what each
+point must write is known in closed form. Kernel starts cost seconds: 3 points a run.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from ndva_study import paths
+from ndva_study.pipeline.sweep import main, run_sweep
+
+DATA = paths.ROOT / "tests" / "data"
+SLOW = DATA / "sweep_slow.ipynb"
+
+POINTS = [(1.0, [0]), (2.0, [1, 2]), (3.0, [3])]
+
+
+def _square_sweep_spec(square_spec, folder: Path) -> Path:
+    xs = ", ".join(str(x) for x, _ in POINTS)
+    seeds = ", ".join(str(s) for _, s in POINTS)
+    return square_spec(folder, f"x = [{xs}]\nseeds = [{seeds}]",
+                       fixed='label = "{point_dir}"\nfail_at = 2.0', extra='[plot]\nx = "x"')
+
+
+@pytest.fixture(scope="module")
+def local_run(tmp_path_factory, square_spec):
+    """A 3-point sweep on 2 local processes whose middle point raises."""
+    folder = tmp_path_factory.mktemp("local")
+    spec = _square_sweep_spec(square_spec, folder)
+    out = folder / "out"
+    status = main([str(spec), "--out", str(out), "--workers", "2", "--no-progress"])
+    return spec, out, status
+
+
+def test_local_sweep_writes_points_summary_and_plot(local_run):
+    _, out, _ = local_run
+    for label in ("point_000", "point_002"):
+        assert (out / f"{label}.ipynb").is_file()
+        assert (out / f"{label}.json").is_file()
+    executed = json.loads((out / "point_002.ipynb").read_text())
+    assert executed["metadata"]["papermill"]["parameters"]["x"] == 3.0
+    assert not list(out.glob(".*"))   # no temporary file left
+    df = pd.read_csv(out / "summary.csv")
+    assert list(df["point"]) == [0, 1, 2]
+    assert list(df["x"]) == [x for x, _ in POINTS]
+    assert list(df["seeds"]) == [json.dumps(s) for _, s in POINTS]
+    ok = df[df["status"] == "ok"]
+    assert list(ok["square_dva"]) == [x**2 for x in (1.0, 3.0)]
+    assert list(ok["square_ndva"]) == [x**3 for x in (1.0, 3.0)]
+    assert list(ok["n_times_x"]) == [2 * x for x in (1.0, 3.0)]
+    assert list(ok["n_seeds"]) == [1, 1]
+    # {point_dir}: the point's own folder, made for it.
+    assert list(ok["label"]) == [str(out / "point_000"), str(out / "point_002")]
+    assert sorted(p.name for p in out.iterdir() if p.is_dir()) == [
+        "point_000", "point_001", "point_002"]
+    assert set(ok["cwd"]) == {str(DATA)}   # each kernel ran in the notebook's folder
+    png = (out / "summary.png").read_bytes()
+    assert png[:8] == b"\x89PNG\r\n\x1a\n"
+    assert len(png) > 10_000
+
+
+def test_failing_point_is_recorded_and_the_rest_complete(local_run):
+    _, out, status = local_run
+    assert status == 1
+    df = pd.read_csv(out / "summary.csv", keep_default_na=False)
+    assert list(df["status"]) == ["ok", "failed", "ok"]
+    assert "RuntimeError: failing on purpose at x = 2.0" in df.loc[1, "error"]
+    assert df.loc[0, "error"] == df.loc[2, "error"] == ""
+    assert (out / "point_001.failed.ipynb").is_file()
+    assert not (out / "point_001.ipynb").exists()
+    assert not (out / "point_001.json").exists()
+
+
+def test_rerun_retries_only_the_failed_point(local_run):
+    spec, out, _ = local_run
+    before = {p.name: p.stat().st_mtime_ns for p in out.glob("point_00[02].*")}
+    df = run_sweep(spec, out_dir=out, n_workers=1, progress=False)
+    assert df.attrs["n_run"] == 1
+    assert df.attrs["n_reused"] == 2
+    assert list(df["status"]) == ["ok", "failed", "ok"]
+    assert {p.name: p.stat().st_mtime_ns for p in out.glob("point_00[02].*")} == before
+
+
+def test_dask_local_cluster_gives_the_same_summary(local_run, tmp_path, monkeypatch):
+    from dask.distributed import LocalCluster
+
+    spec, out, _ = local_run
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=False, protocol="tcp",
+                      host="127.0.0.1", scheduler_port=0, dashboard_address=None) as cluster:
+        # The environment variable alone sends the sweep to the cluster.
+        monkeypatch.setenv("DASK_SCHEDULER_ADDRESS", cluster.scheduler_address)
+        df = run_sweep(spec, out_dir=tmp_path / "dask", progress=False)
+        assert df.attrs["scheduler"] == cluster.scheduler_address
+    local = pd.read_csv(out / "summary.csv")
+    distributed = pd.read_csv(tmp_path / "dask" / "summary.csv")
+    assert list(distributed["label"].dropna()) == [
+        str(tmp_path / "dask" / "point_000"), str(tmp_path / "dask" / "point_002")]
+    same = [c for c in local.columns if c not in ("duration_s", "label")]
+    pd.testing.assert_frame_equal(local[same], distributed[same])
+    assert (tmp_path / "dask" / "point_002.ipynb").is_file()
+
+
+def test_interrupted_sweep_resumes_without_redoing_finished_points(write_spec, tmp_path):
+    counter = tmp_path / "counter.txt"
+    spec = write_spec(tmp_path, f'notebook = "{SLOW}"\n[fixed]\ndelay = 1.0\n'
+                                f'counter_path = "{counter}"\n[vary]\nx = [0.0, 1.0, 2.0]\n')
+    out = tmp_path / "out"
+    cmd = [sys.executable, "-m", "ndva_study.pipeline.sweep", str(spec), "--out", str(out),
+           "--workers", "1", "--no-progress"]
+    # A session of its own, so that the SIGINT reaches the sweep and its workers as a
+    # Ctrl-C in a terminal does, and nothing else.
+    proc = subprocess.Popen(cmd, start_new_session=True, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL)
+    try:
+        deadline = time.monotonic() + 120
+        while not (out / "point_000.ipynb").exists() and proc.poll() is None:
+            assert time.monotonic() < deadline, "no point completed in 120 s"
+            time.sleep(0.1)
+        os.killpg(proc.pid, signal.SIGINT)
+        status = proc.wait(timeout=60)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
+    assert status != 0
+    done = sorted(p.stem for p in out.glob("point_*.ipynb"))
+    assert "point_000" in done
+    assert len(done) < 3, "the sweep finished before the interrupt: nothing was tested"
+    # Nothing partial: no temporary file, no results without their notebook.
+    assert not list(out.glob(".*"))
+    assert sorted(p.stem for p in out.glob("point_*.json")) == done
+    mtimes = {label: (out / f"{label}.ipynb").stat().st_mtime_ns for label in done}
+    # What a SIGKILL would leave: a temporary notebook and results without a notebook.
+    (out / ".point_002.abc123.tmp.ipynb").write_text("{")
+    (out / "point_002.json").write_text('{"twice_x": -1.0}')
+
+    assert main([str(spec), "--out", str(out), "--workers", "1", "--no-progress"]) == 0
+    runs = [float(line) for line in counter.read_text().split()]
+    assert sorted(set(runs)) == [0.0, 1.0, 2.0]
+    for label in done:
+        assert runs.count(float(label[-3:])) == 1, label
+        assert (out / f"{label}.ipynb").stat().st_mtime_ns == mtimes[label]
+    df = pd.read_csv(out / "summary.csv")
+    assert list(df["status"]) == ["ok"] * 3
+    assert list(df["twice_x"]) == [0.0, 2.0, 4.0]
+    assert not list(out.glob(".*"))
+    assert not any(math.isnan(d) for d in df["duration_s"])
+    assert not [p for p in out.iterdir() if p.is_dir()]   # no {point_dir} used, none made
+
+
+def test_unreachable_scheduler_is_reported_and_nothing_runs(square_spec, tmp_path, capsys):
+    import dask
+
+    spec = _square_sweep_spec(square_spec, tmp_path)
+    with dask.config.set({"distributed.comm.timeouts.connect": "1s"}):
+        status = main([str(spec), "--out", str(tmp_path / "out"), "--no-progress",
+                       "--scheduler", "tcp://127.0.0.1:9"])
+    assert status == 2
+    assert "tcp://127.0.0.1:9" in capsys.readouterr().err
+    assert not list((tmp_path / "out").glob("point_*"))

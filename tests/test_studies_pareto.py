@@ -1,0 +1,69 @@
+"""The NSGA-II trade-off (ndva_study.studies.pareto): determinism, dominance, re-evaluation, the
+linear family against the exact DVA, the gap on constructed points."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from ndva_study import design as O
+from ndva_study.frf import linear_amplitudes
+from ndva_study.model import Absorber
+from ndva_study.spectrum import attenuation_ratio
+from ndva_study.studies import pareto
+from ndva_study.studies.replication import dva_bpf_attenuation_exact
+
+
+def test_nsga2_is_deterministic_under_a_seed(cheap, front):
+    again = pareto.pareto_front(cheap, pop_size=12, n_gen=4, seed=3, max_windows=None)
+    pd.testing.assert_frame_equal(front.front, again.front)
+    assert front.n_evals == again.n_evals <= 12 * 4
+
+
+def test_nsga2_front_is_feasible_and_non_dominated(front):
+    fr = front.front
+    assert len(fr) >= 2
+    assert fr["feasible"].all() and (fr["status"] == "ok").all()
+    bounds = O.load_bounds()
+    assert bounds.contains(fr[list(O.GENES)].to_numpy()).all()
+    F = fr[["att_bpf", "att_mean_other"]].to_numpy()
+    for i in range(len(F)):
+        for j in range(len(F)):
+            dominates = np.all(F[j] >= F[i]) and np.any(F[j] > F[i])
+            assert not dominates, (i, j)
+
+
+def test_front_objectives_re_evaluate_from_the_designs(front):
+    X = front.front[["m2", "a1", "a3", "a5"]].to_numpy()
+    ev = O.evaluate(X, front.scenario)
+    att = attenuation_ratio(ev.amplitudes, front.A0)
+    np.testing.assert_allclose(att[:, front.scenario.bpf_index], front.front["att_bpf"],
+                               rtol=1e-12)
+
+
+def test_linear_family_at_the_bpf_tuning_is_the_exact_dva(ref, front):
+    # The family in the full reference procedure (the cheap one is not settled enough for
+    # a 0.5 % comparison), against the exact primary-alone amplitudes.
+    full = pareto.ParetoResult(front.front, front.evaluated, linear_amplitudes(ref, None), 0,
+                          0.0, {}, ref)
+    fam = pareto.linear_family(full, r=[0.9, 1.0, 1.1], mu=[ref.mu])
+    for r, att in zip(fam["r"], fam["att_bpf"], strict=True):
+        dva = Absorber(ref.m2, ref.zeta2, ref.m2 * (2 * math.pi * ref.BPF * r) ** 2)
+        exact = attenuation_ratio(linear_amplitudes(ref, dva),
+                                  linear_amplitudes(ref, None))[ref.bpf_index]
+        assert att == pytest.approx(exact, rel=5e-3), r
+    assert fam.loc[fam["r"] == 1.0, "att_bpf"].iloc[0] == pytest.approx(
+        dva_bpf_attenuation_exact(ref), rel=5e-3)
+    placed = pareto.place_designs(full, {"DVA": "linear"})  # k2 = a1 of r = 1 to 7 digits
+    assert placed["att_bpf"].iloc[0] == pytest.approx(
+        fam.loc[fam["r"] == 1.0, "att_bpf"].iloc[0], rel=1e-5)
+
+
+def test_pareto_gap_on_constructed_points():
+    front = pd.DataFrame({"att_bpf": [60.0, 10.0], "att_mean_other": [5.0, 15.0]})
+    pts = pd.DataFrame({"att_bpf": [57.0, 10.0, 70.0, 8.0],
+                        "att_mean_other": [4.0, 15.0, 1.0, 10.0]})
+    np.testing.assert_allclose(pareto.pareto_gap(front, pts), [1.0, 0.0, -10.0, 2.0])
