@@ -1,6 +1,3 @@
-
-__all__ = [
-]
 """The study's questions, one module each.
 
 * :mod:`~ndva_study.studies.replication` — the paper's three percentages measured our way,
