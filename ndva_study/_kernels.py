@@ -146,8 +146,8 @@ def window_status(w, change, change_prev, residual, residual_first, periodic_tol
 
 @njit(cache=True)
 def _steady_one(m1, c1, k1, m2, zeta2, a1, a3, a5, has_abs, Fh, N, dt, n_settle, M,
-                max_windows, rtol, atol, periodic_tol, delta, growth_limit, harm, cos_t, sin_t,
-                xmax, amps):
+                max_windows, rtol, atol, periodic_tol, delta, growth_limit, stop_sensitive, harm,
+                cos_t, sin_t, xmax, amps):
     """One absorber: settle, then windows of M periods until :func:`window_status` decides.
 
     Each window ends with one period over which the complex DFT of x1 at the harmonics,
@@ -156,7 +156,9 @@ def _steady_one(m1, c1, k1, m2, zeta2, a1, a3, a5, has_abs, Fh, N, dt, n_settle,
     absorber until the two merge or their separation at a period boundary exceeds
     ``growth_limit`` times ``delta``: the start-up transient is then chaotic, and a
     response the windows find T-periodic is ``SENSITIVE`` instead of ``OK`` (one that is
-    not periodic keeps that verdict, a property of the attractor it reached).
+    not periodic keeps that verdict, a property of the attractor it reached). With
+    ``stop_sensitive`` the row stops at the separation with ``SENSITIVE``: for a caller
+    that rejects every response but ``OK`` the rest of the run cannot change its fate.
     Returns (status, windows used, largest |x_rel| in the last window, largest omega*dt,
     return residual of the last window, change of the last window, largest growth of the
     twin's separation); ``amps`` receives the x1 amplitude at each harmonic of the last
@@ -242,6 +244,8 @@ def _steady_one(m1, c1, k1, m2, zeta2, a1, a3, a5, has_abs, Fh, N, dt, n_settle,
             sep = max(abs(x1 - t1), abs(x2 - t2)) / delta
             if sep > growth:
                 growth = sep
+            if sep > growth_limit and stop_sensitive:
+                return SENSITIVE, w + 1, stroke, math.sqrt(wmax2) * dt, residual, change, growth
             if sep > growth_limit or sep < _MERGED:
                 # Either verdict on the transient is final: chaotic, or merged for good.
                 twin = False
@@ -277,7 +281,7 @@ def _steady_one(m1, c1, k1, m2, zeta2, a1, a3, a5, has_abs, Fh, N, dt, n_settle,
 
 @njit(cache=True, parallel=True)
 def steady_batch(m1, c1, k1, P, has_abs, Fh, N, dt, n_settle, M, max_windows, rtol, atol,
-                 periodic_tol, delta, growth_limit, harm, xmax):
+                 periodic_tol, delta, growth_limit, stop_sensitive, harm, xmax):
     """Steady-state x1 amplitudes for a batch of absorbers.
 
     ``P`` has rows ``(m2, zeta2, a1, a3, a5)``; ``n_settle`` the settling periods per row.
@@ -301,7 +305,8 @@ def steady_batch(m1, c1, k1, P, has_abs, Fh, N, dt, n_settle, M, max_windows, rt
         s, w, st, wd, r, c, g = _steady_one(m1, c1, k1, P[i, 0], P[i, 1], P[i, 2], P[i, 3],
                                             P[i, 4], has_abs, Fh, N, dt, n_settle[i], M,
                                             max_windows, rtol, atol, periodic_tol, delta,
-                                            growth_limit, harm, cos_t, sin_t, xmax, amps[i])
+                                            growth_limit, stop_sensitive, harm, cos_t, sin_t,
+                                            xmax, amps[i])
         status[i] = s
         windows[i] = w
         stroke[i] = st

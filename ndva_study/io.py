@@ -20,8 +20,8 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["package_versions", "read_json", "read_toml", "to_jsonable", "write_json_atomic",
-           "write_text_atomic"]
+__all__ = ["dump_toml", "package_versions", "read_json", "read_toml", "to_jsonable",
+           "write_json_atomic", "write_text_atomic"]
 
 _PACKAGES = ("ndva_study", "numpy", "scipy", "numba", "pymoo", "pandas", "matplotlib")
 
@@ -105,3 +105,44 @@ def read_toml(path: str | Path, error: type[Exception], what: str) -> dict[str, 
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise error(f"{path}: not valid TOML ({exc})") from None
+
+
+def _toml_value(v: Any) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, str):
+        return json.dumps(v, ensure_ascii=False)
+    if isinstance(v, (int, np.integer)):
+        return str(int(v))
+    if isinstance(v, (float, np.floating)):
+        if not math.isfinite(v):
+            raise ValueError(f"dump_toml: expected finite numbers, got {v!r}")
+        return repr(float(v))
+    if isinstance(v, (list, tuple, np.ndarray)):
+        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+    raise TypeError(f"dump_toml: cannot write {type(v).__name__} {v!r} as TOML")
+
+
+def dump_toml(doc: dict[str, Any], header: str = "") -> str:
+    """TOML text of a document of tables of scalars, strings and lists (one level deep).
+
+    Parameters
+    ----------
+    doc : dict
+        ``{table: {key: value}}``; values are bools, numbers, strings or lists of them.
+    header : str
+        Comment lines written first (each prefixed with ``#``).
+
+    Returns
+    -------
+    str
+        Text that :func:`tomllib.loads` reads back to ``doc``.
+    """
+    out = [f"# {line}".rstrip() for line in header.splitlines()]
+    if out:
+        out.append("")
+    for table, rec in doc.items():
+        out.append(f"[{table}]")
+        out.extend(f"{k} = {_toml_value(v)}" for k, v in rec.items())
+        out.append("")
+    return "\n".join(out)

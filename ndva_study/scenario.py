@@ -103,6 +103,8 @@ class Scenario:
         and not a reproducible steady state.
     name : str
         A label for tables and plots.
+    statement : str
+        What the reading behind this scenario assumes, in a sentence (``[scenario]`` table).
     provenance : dict
         Per-key provenance records as read from the file (empty for scenarios built in code).
     """
@@ -130,6 +132,7 @@ class Scenario:
     start_perturbation: float = 1e-10
     sensitivity_limit: float = 1e3
     name: str = "scenario"
+    statement: str = field(default="", repr=False)
     provenance: dict[str, dict[str, Any]] = field(default_factory=dict, repr=False)
 
     def __post_init__(self) -> None:
@@ -240,7 +243,8 @@ class Scenario:
 
 
 _VALUE_FIELDS = tuple(
-    fl.name for fl in dataclasses.fields(Scenario) if fl.name not in ("name", "provenance")
+    fl.name for fl in dataclasses.fields(Scenario)
+    if fl.name not in ("name", "statement", "provenance")
 )
 _FLOAT_FIELDS = (
     "m1", "k1", "zeta1", "m2", "k2", "zeta2", "a1", "a3", "a5", "t_end",
@@ -451,7 +455,12 @@ def scenario_from_dict(doc: dict[str, Any], origin: str = "<dict>") -> Scenario:
     for key in _INT_FIELDS:
         if key in values and isinstance(values[key], float) and values[key].is_integer():
             values[key] = int(values[key])
-    return Scenario(**values, name=str(meta.get("name", Path(origin).stem)), provenance=prov)
+    unknown = sorted(set(meta) - {"name", "statement"})
+    if unknown:
+        raise ScenarioError(f"{origin}: [scenario] has an unknown key {unknown[0]!r}; expected "
+                            f"'name' and 'statement'")
+    return Scenario(**values, name=str(meta.get("name", Path(origin).stem)),
+                    statement=str(meta.get("statement", "")), provenance=prov)
 
 
 def provenance_table(scenario: Scenario) -> list[dict[str, str]]:

@@ -239,7 +239,7 @@ class BatchSteadyState:
 
 
 def steady_state_batch(scenario: Scenario, P: ArrayLike, *, has_absorber: bool = True,
-                       chunk: int = 1024) -> BatchSteadyState:
+                       chunk: int = 1024, stop_sensitive: bool = False) -> BatchSteadyState:
     """Fast path: periodic steady-state x1 amplitudes for many absorbers at once.
 
     Each row is integrated from rest with fixed-step RK4, the transient of
@@ -275,6 +275,10 @@ def steady_state_batch(scenario: Scenario, P: ArrayLike, *, has_absorber: bool =
         False simulates the primary alone (P is then ignored except for its length).
     chunk : int
         Rows per compiled call, which bounds memory whatever n is.
+    stop_sensitive : bool
+        Stop a row as soon as its twin separates (status 6 then says nothing of the
+        attractor it would reach): for callers that reject everything but status 0, such
+        as the optimisers.
 
     Returns
     -------
@@ -308,7 +312,7 @@ def steady_state_batch(scenario: Scenario, P: ArrayLike, *, has_absorber: bool =
                 has_absorber, Fh, N, dt, np.ascontiguousarray(settle[rows]),
                 scenario.window_periods, scenario.max_windows, scenario.steady_rtol,
                 scenario.steady_atol, scenario.periodic_tol, scenario.start_perturbation,
-                scenario.sensitivity_limit, harm, xmax,
+                scenario.sensitivity_limit, bool(stop_sensitive), harm, xmax,
             )
             amps[rows], status[rows], windows[rows], stroke[rows] = a, s, w, st
             residual[rows], change[rows], growth[rows] = r, c, g

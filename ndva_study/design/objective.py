@@ -212,7 +212,10 @@ def evaluate(X: ArrayLike, scenario: Scenario, weights: ArrayLike | None = None,
     for start in range(0, run.size, int(chunk)):
         rows = run[start:start + int(chunk)]
         P = candidate_params(X[rows], scenario.zeta2)
-        b = steady_state_batch(scenario, P, chunk=int(chunk))
+        # Only status ok counts unless not-periodic responses are kept for display, so a
+        # chaotic start-up may end the row at once.
+        b = steady_state_batch(scenario, P, chunk=int(chunk),
+                               stop_sensitive=not_periodic == "reject")
         amps[rows], status[rows], stroke[rows] = b.amplitudes, b.status, b.stroke
         if measurement == "record":
             a, s = record_amplitudes_batch(scenario, P, chunk=min(int(chunk), 64))

@@ -1,233 +1,612 @@
-"""The verdict on each of the paper's statements, with the reason."""
+"""The verdict on each statement of the paper: one small function per claim.
+
+What each claim measures and its thresholds are data (``data/claims.toml``,
+:func:`load_claims`); the measurements of one reading are gathered once
+(:func:`gather_evidence`) into an :class:`Evidence`, and each claim's function turns the
+evidence and its :class:`Claim` into a :class:`Verdict`. The verdicts compare the paper
+with designs of its equal absorber mass: the BPF-tuned DVA, the Table 1 NDVA and our GA
+at ``m2/m1 = 0.055``; the free-mass GA is shown beside them. A number that comes from a
+GA is a :class:`Spread` over its seeds, and a verdict uses its median.
+"""
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+import math
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from types import MappingProxyType
+from typing import Any
 
 import numpy as np
 import pandas as pd
 
+from ..design.comparison import compare_designs
+from ..design.ga import GAResult
+from ..errors import DataError
+from ..io import read_toml
 from ..paper import REPORTED, TABLE1, table1_absorber
+from ..paths import CLAIMS
 from ..scenario import Scenario
 from ..spectrum import amplitude_spectrum
 from .replication import (
-    CalibrationResult,
     _neighbours,
     _records,
-    calibrate,
     crossings,
     dva_bpf_attenuation_exact,
     dva_damping_for_attenuation,
-    measurement_sensitivity,
+    paper_measures,
     table1_force_scan,
 )
 
 __all__ = [
+    "JUDGES",
     "VERDICTS",
+    "Claim",
+    "Evidence",
+    "Spread",
+    "Verdict",
+    "claims_table",
+    "gather_evidence",
+    "judge",
+    "load_claims",
     "replication_table",
     "verdict_for",
 ]
 
 VERDICTS = ("reproduced", "partly", "not reproduced", "not checkable")
 
+#: Design names in the evidence tables.
+DVA, TABLE1_NDVA = "DVA", "Table 1 NDVA"
+
 
 def verdict_for(paper: float, ours: float, close: float = 2.0, near: float = 10.0) -> str:
-    """Verdict on a percentage: within ``close`` points reproduced, within ``near`` partly."""
+    """Verdict on a number: within ``close`` of the paper reproduced, within ``near`` partly.
+
+    Parameters
+    ----------
+    paper : float
+        The paper's value.
+    ours : float
+        Ours, in the same unit; NaN gives "not checkable".
+    close, near : float
+        Largest differences (same unit) for "reproduced" and "partly".
+    """
     if not np.isfinite(ours):
         return "not checkable"
     gap = abs(ours - paper)
     return "reproduced" if gap <= close else "partly" if gap <= near else "not reproduced"
 
 
-def _row(claim_id: str, claim: str, paper: str, ours: str, verdict: str,
-         reason: str) -> dict[str, str]:
-    if verdict not in VERDICTS:
-        raise ValueError(f"verdict: {verdict!r}; expected one of {VERDICTS}")
-    return {"id": claim_id, "claim": claim, "paper": paper, "ours": ours, "verdict": verdict,
-            "reason": reason}
+def _judged(flags: Sequence[bool]) -> str:
+    return "reproduced" if all(flags) else "partly" if any(flags) else "not reproduced"
 
 
-def replication_table(scenario: Scenario, ga_X: Sequence[float],
-                      ga_relative_X: Sequence[float] | None = None,
-                      calibration: CalibrationResult | None = None,
-                      ga_spread: Mapping[str, Mapping[str, float]] | None = None,
-                      effective: float = 10.0) -> pd.DataFrame:
-    """One row per quantitative statement and conclusion of the paper, with our verdict.
+@dataclass(frozen=True)
+class Claim:
+    """One statement of the paper and how the study judges it (``data/claims.toml``).
+
+    Parameters
+    ----------
+    id : str
+        Short identifier (``"R-dva-bpf"``, ``"C1"``, ...).
+    statement : str
+        What the paper says, in brief.
+    paper : str
+        The paper's value or "yes".
+    metric : str
+        What the study measures for it.
+    criterion : str
+        When it counts as reproduced, in words.
+    thresholds : mapping of str to float
+        The numbers the criterion names (``close``, ``near``, ``effect``, ``margin``,
+        ``effective``; units as the metric's).
+    """
+
+    id: str
+    statement: str
+    paper: str
+    metric: str
+    criterion: str
+    thresholds: Mapping[str, float]
+
+
+def load_claims(path: str | Path = CLAIMS) -> dict[str, Claim]:
+    """The claims of ``data/claims.toml``, in file order.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The claims file.
+
+    Raises
+    ------
+    DataError
+        Naming the claim for a missing text field, a non-numeric threshold, or a claim
+        without a judging function in :data:`JUDGES`.
+    """
+    doc = read_toml(path, DataError, "claims file")
+    texts = ("statement", "paper", "metric", "criterion")
+    out = {}
+    for cid, rec in doc.items():
+        missing = [k for k in texts if not str(rec.get(k, "")).strip()]
+        if missing:
+            raise DataError(f"{path}: [{cid}] needs {missing[0]!r}")
+        th = {k: v for k, v in rec.items() if k not in texts}
+        bad = [k for k, v in th.items() if isinstance(v, bool) or not isinstance(v, (int, float))]
+        if bad:
+            raise DataError(f"{path}: [{cid}] {bad[0]} = {th[bad[0]]!r}; expected a number")
+        if cid not in JUDGES:
+            raise DataError(f"{path}: [{cid}]: no judging function; expected one of "
+                            f"{sorted(JUDGES)}")
+        out[cid] = Claim(cid, *(str(rec[k]) for k in texts),
+                         MappingProxyType({k: float(v) for k, v in th.items()}))
+    return out
+
+
+@dataclass(frozen=True)
+class Spread:
+    """A number over GA seeds: its min, median and max (same unit as the number).
+
+    Parameters
+    ----------
+    min, median, max : float
+        Over the seeds; NaN without seeds.
+    """
+
+    min: float
+    median: float
+    max: float
+
+    @classmethod
+    def of(cls, values: Sequence[float]) -> Spread:
+        """The spread of ``values`` (NaN entries ignored).
+
+        Parameters
+        ----------
+        values : sequence of float
+            One value per seed.
+        """
+        v = np.asarray(values, dtype=float)
+        v = v[np.isfinite(v)]
+        if v.size == 0:
+            return cls(math.nan, math.nan, math.nan)
+        return cls(float(v.min()), float(np.median(v)), float(v.max()))
+
+    def text(self, fmt: str = ".1f", unit: str = "") -> str:
+        """``"median (min..max)"`` in ``fmt``, with ``unit`` after the median.
+
+        Parameters
+        ----------
+        fmt : str
+            A format spec for each number.
+        unit : str
+            Appended to the median (``" %"``, ``" N/m"``).
+        """
+        if f"{self.min:{fmt}}" == f"{self.max:{fmt}}":
+            return f"{self.median:{fmt}}{unit}"
+        return f"{self.median:{fmt}}{unit} ({self.min:{fmt}}..{self.max:{fmt}})"
+
+
+@dataclass(frozen=True, eq=False)
+class Evidence:
+    """Everything the claims of one reading are judged on, measured once.
+
+    Attributes
+    ----------
+    scenario : Scenario
+        The reading's scenario.
+    attenuation : pandas.DataFrame
+        Steady-state attenuation (%) per harmonic (rows, by order) for ``"DVA"``,
+        ``"Table 1 NDVA"`` and every GA seed (``"equal seed0"``, ``"free seed3"``, ...).
+    record_attenuation : pandas.DataFrame
+        The paper's whole-record measurement (%) for the DVA and the Table 1 NDVA.
+    designs : pandas.DataFrame
+        One row per design: ``m2, a1, a3, a5`` (kg, N/m, N/m³, N/m⁵), ``fitness`` (Eq. (12),
+        m), ``status``, ``stroke`` (m), ``variant`` (``"equal"``, ``"free"`` or ``""``).
+    measures : mapping of str to float
+        Scalars: ``dva_exact`` (%), ``zeta_for_paper`` (-), ``record_dva_bpf``,
+        ``record_ndva_bpf``, ``record_ndva_neighbour`` (%), ``peak_ratio`` (-),
+        ``side_ratio`` (-), ``side_f`` (Hz), ``scan_peak`` (%), ``scan_peak_F`` (N).
+    crossings : tuple of float
+        Forces at the BPF (N) at which the Table 1 NDVA reaches the paper's 55.4 %.
+    """
+
+    scenario: Scenario
+    attenuation: pd.DataFrame
+    record_attenuation: pd.DataFrame
+    designs: pd.DataFrame
+    measures: Mapping[str, float]
+    crossings: tuple[float, ...]
+
+    def seeds(self, variant: str) -> list[str]:
+        """The design names of one GA variant's seeds.
+
+        Parameters
+        ----------
+        variant : {"equal", "free"}
+            The equal-mass or the free-mass GA.
+        """
+        return list(self.designs.index[self.designs["variant"] == variant])
+
+    def over_seeds(self, variant: str, metric: Callable[[str], float]) -> Spread:
+        """``metric`` of every seed of a GA variant, as a :class:`Spread`.
+
+        Parameters
+        ----------
+        variant : {"equal", "free"}
+            The equal-mass or the free-mass GA.
+        metric : callable
+            Design name -> number.
+        """
+        return Spread.of([metric(d) for d in self.seeds(variant)])
+
+
+def gather_evidence(scenario: Scenario, ga_equal: Sequence[GAResult],
+                    ga_free: Sequence[GAResult] = ()) -> Evidence:
+    """Measure, once, everything the claims of one reading need.
 
     Parameters
     ----------
     scenario : Scenario
-        The study's scenario (the reference one for the report).
-    ga_X : sequence of 4 floats
-        Our GA optimum ``(m2, a1, a3, a5)`` of Eq. (12) with the paper's equal weights.
-    ga_relative_X : sequence of 4 floats, optional
-        Our GA optimum with relative weights (:func:`ndva_study.design.objective.normalised_weights`);
-        the conclusions are then judged for both, "partly" when only one bears them out.
-    calibration : CalibrationResult, optional
-        From :func:`calibrate`; computed when not given.
-    ga_spread : mapping, optional
-        ``{"a1": {"min": ..., "max": ...}, ...}`` over GA seeds, quoted in the reasons.
-    effective : float
-        Attenuation (%) above which an absorber counts as effective at a harmonic.
+        The reading's scenario.
+    ga_equal : sequence of GAResult
+        Our GA at the paper's absorber mass, one result per seed.
+    ga_free : sequence of GAResult
+        Our GA with the mass free, one result per seed (shown beside the verdicts).
 
     Returns
     -------
-    pandas.DataFrame
-        Columns id, claim, paper, ours, verdict (one of :data:`VERDICTS`), reason.
+    Evidence
     """
-    from ..design.comparison import compare_designs
-
     s = scenario
-    b = s.bpf_index
-    nbrs = _neighbours(s)
-    low = [i for i, h in enumerate(s.harmonics) if h <= s.n_blades // 2]
     t1 = table1_absorber(s)
-    m2, a1, a3, a5 = (float(v) for v in ga_X)
-    designs = {"DVA": [s.m2, s.k2, 0.0, 0.0], "GA": [m2, a1, a3, a5],
-               "T1": [t1.m2, t1.a1, t1.a3, t1.a5]}
-    if ga_relative_X is not None:
-        designs["GArel"] = [float(v) for v in ga_relative_X]
-    st = compare_designs(s, designs).attenuation
-    gas = [k for k in ("GA", "GArel") if k in designs]
-    ga_names = {"GA": "GA NDVA", "GArel": "GA NDVA (relative weights)"}
-
-    def judged(flags: list[bool]) -> str:
-        return "reproduced" if all(flags) else "partly" if any(flags) else "not reproduced"
-
-    calibration = calibrate(s) if calibration is None else calibration
-    best = calibration.best
-    sens = measurement_sensitivity(s)
-    rec = sens[sens.record_s.isin([s.t_end]) & (sens.transient == "included")]
-    rec_box = rec[rec.window == "boxcar"].iloc[0]
-    exact_dva = dva_bpf_attenuation_exact(s)
-    scan = table1_force_scan(s)
-    ndva_forces = crossings(scan.F_bpf, scan.bpf, REPORTED["ndva_bpf"])
-    at_ref = float(st["T1"].iloc[b])
-    ndva_verdict = (verdict_for(REPORTED["ndva_bpf"], at_ref)
-                    if verdict_for(REPORTED["ndva_bpf"], at_ref) == "reproduced"
-                    else "partly" if ndva_forces else "not reproduced")
-    zeta_needed = dva_damping_for_attenuation(s)
-    spread = ""
-    if ga_spread:
-        spread = "; over GA seeds " + ", ".join(
-            f"{k} {v['min']:.3g}..{v['max']:.3g}" for k, v in ga_spread.items()
-            if k in ("m2", "a1", "a3", "a5") and v)
-    calib = (f"best calibration (F_BPF {best.F_bpf:g} N, 2BPF ratio {best.r_2bpf:g}, others "
-             f"{best.r_other:g}, {best.record_s:g} s, {best.window}) gives "
-             f"{best.dva_bpf:.1f} / {best.ndva_bpf:.1f} / {best.ndva_neighbour:.1f} %, "
-             f"RMS residual {best.residual:.1f} points, "
-             f"{'unique' if calibration.unique else 'not unique'}")
-    rows = [
-        _row("T1-mu", "Mass ratio m2/m1", "0.055", f"{m2 / s.m1:.3f} (GA)",
-             verdict_for(5.5, 100 * m2 / s.m1, 0.2, 1.0),
-             "m2 is a GA variable in the paper but Table 1 lists 0.055 for both absorbers; we "
-             f"use 0.055 for the DVA and Table 1 NDVA and let our GA choose it{spread}. Eq. (12) "
-             "has no mass penalty, so the GA favours heavier absorbers within its bounds."),
-        _row("T1-r", "Frequency ratio omega_DVA/omega_n", "0.5",
-             f"{s.omega_dva / s.omega_n:.3f}", "not checkable",
-             "An input: with the DVA tuned to the BPF it fixes omega_n = 2 BPF, which puts the "
-             "primary's resonance on the 8/rev harmonic in our reading."),
-        _row("T1-zeta", "Damping ratio (primary and DVA)", "0.005",
-             f"{s.zeta1:g} / {s.zeta2:g}", "not checkable", "An input, used as given."),
-        _row("T1-a1", "Optimised a1 (NDVA)", "2.21e5 N/m", f"{a1:.3g} N/m",
-             verdict_for(0.0, 100 * (a1 / TABLE1['a1'] - 1), 5.0, 25.0),
-             "Our m2 is derived from Table 1's a1 (sqrt(a1/m2) = BPF), so Table 1's a1 is tuned "
-             f"by construction; our GA's small-amplitude frequency sqrt(a1/m2) is "
-             f"{np.sqrt(a1 / m2) / (2 * np.pi * s.BPF):.3f} BPF."),
-        _row("T1-a3", "Optimised a3 (NDVA)", "-8.1e9 N/m^3", f"{a3:.3g} N/m^3",
-             verdict_for(0.0, 100 * (a3 / TABLE1['a3'] - 1), 10.0, 50.0),
-             "The GA optimum depends on the unreported force amplitudes (the stroke sets how "
-             "much a3 and a5 matter) and on the GA bounds; compare fitness, not coefficients."),
-        _row("T1-a5", "Optimised a5 (NDVA)", "2.45e14 N/m^5", f"{a5:.3g} N/m^5",
-             verdict_for(0.0, 100 * (a5 / TABLE1['a5'] - 1), 10.0, 50.0),
-             "As for a3."),
-        _row("R-dva-bpf", "DVA attenuation at the BPF", "67.1 %",
-             f"{exact_dva:.1f} % (steady state, exact FRF); {rec_box.dva_bpf:.1f} % "
-             f"(whole {s.t_end:g} s record)",
-             verdict_for(REPORTED["dva_bpf"], exact_dva),
-             "The steady-state value depends only on Table 1's ratios and damping, not on the "
-             f"unreported forces: 67.1 % would need zeta2 = {zeta_needed:.4f} instead of "
-             f"{s.zeta2:g}. Whole-record FFTs from rest move it by tens of points with record "
-             f"length and window; {calib}."),
-        _row("R-ndva-bpf", "NDVA (Table 1) attenuation at the BPF", "55.4 %",
-             f"{st['T1'].iloc[b]:.1f} % (steady state, F_BPF = {s.F0[b]:g} N)",
-             ndva_verdict,
-             "Depends on the force level, which the paper does not give: the Table 1 spring "
-             "softens over the stroke the BPF force drives; at vanishing force it is the "
-             f"linear DVA ({exact_dva:.1f} %), it peaks at {scan.bpf.max():.1f} % for "
-             f"F_BPF = {scan.F_bpf[scan.bpf.idxmax()]:.0f} N and falls beyond. " + (
-                 "The paper's 55.4 % is reached in the steady state at F_BPF = " +
-                 " and ".join(f"{v:.0f} N" for v in ndva_forces) +
-                 " (the DVA's value does not depend on the force)."
-                 if ndva_forces else "No force level reaches 55.4 %.")),
-        _row("R-ndva-next", "NDVA attenuation at the harmonic next to the BPF", "up to 67 %",
-             ", ".join(f"{max(st[k].iloc[i] for i in nbrs):.1f} % ({name})" for k, name in
-                       (("T1", "Table 1"), *((g, ga_names[g]) for g in gas))),
-             "reproduced" if max(st["T1"].iloc[i] for i in nbrs) >= REPORTED["ndva_neighbour"] - 2
-             else "partly" if any(max(st[g].iloc[i] for i in nbrs) >= REPORTED["ndva_neighbour"] - 2
-                                  for g in gas) else "not reproduced",
-             "The Table 1 NDVA does not notch the BPF's neighbours in the steady state; an NDVA "
-             "optimised for it can (relative weights put the absorber's effective frequency "
-             "on a neighbour), at the price of the BPF. Whole-record FFT values there are "
-             "dominated by leakage of the transient."),
-    ]
+    designs: dict[str, Any] = {DVA: [s.m2, s.k2, 0.0, 0.0],
+                               TABLE1_NDVA: [t1.m2, t1.a1, t1.a3, t1.a5]}
+    variant = {DVA: "", TABLE1_NDVA: ""}
+    for name, runs in (("equal", ga_equal), ("free", ga_free)):
+        for r in runs:
+            key = f"{name} seed{r.seed}"
+            designs[key] = r.best_X
+            variant[key] = name
+    comp = compare_designs(s, designs)
+    att = comp.attenuation.drop(columns=["F0"]).set_index("harmonic")
+    summary = comp.summary.assign(variant=[variant[k] for k in comp.summary.index])
+    rec = compare_designs(s, {DVA: designs[DVA], TABLE1_NDVA: designs[TABLE1_NDVA]},
+                          measurement="record").attenuation.drop(columns=["F0"]).set_index(
+                              "harmonic")
+    paper_way = paper_measures(s, t1)
     r = _records(s, t1, s.t_end)
     peak_ratio = float(np.max(np.abs(r.x_ndva)) / np.max(np.abs(r.x_dva)))
     freq, spec_dva = amplitude_spectrum(r.x_dva[:-1], s.dt)
     _, spec_t1 = amplitude_spectrum(r.x_ndva[:-1], s.dt)
+    b = s.bpf_index
     # Between the BPF's lower neighbour and the BPF, away from both harmonic bins.
     band = (freq > s.f[b - 1] + 0.1 * s.f_rot) & (freq < s.f[b] - 0.1 * s.f_rot)
     ratio_band = spec_t1[band] / spec_dva[band]
-    side = float(np.max(ratio_band))
-    f_side = float(freq[band][np.argmax(ratio_band)])
-    rows += [
-        _row("F5", "Fig. 5: no significant reduction of the overall amplitude in the time "
-             "history", "yes", f"max|x1| over the {s.t_end:g} s record: Table 1 NDVA / DVA = "
-             f"{peak_ratio:.2f}", "reproduced" if abs(peak_ratio - 1.0) < 0.15 else
-             "not reproduced",
-             "The record's envelope is set by the 8/rev response and the start-up transient, "
-             "which neither absorber changes much."),
-        _row("F6", "Fig. 6: the NDVA spectrum rises just beside the BPF", "yes",
-             f"whole-record FFT between {s.f[b - 1]:.1f} and {s.f[b]:.1f} Hz: Table 1 NDVA up "
-             f"to {side:.1f} x the DVA's (at {f_side:.1f} Hz)", "reproduced" if side > 2.0 else
-             "not reproduced",
-             "The softening spring's own free oscillation, below the BPF, rings through the "
-             "record from rest: a transient peak between harmonics, not a harmonic response."),
-    ]
-    around = [b, *nbrs]
-    dva_around = float(np.mean(st["DVA"].iloc[around]))
-    dva_eff = [int(h) for h, v in zip(s.harmonics, st["DVA"], strict=True) if v > effective]
-    eff = {g: [int(h) for h, v in zip(s.harmonics, st[g], strict=True) if v > effective]
-           for g in gas}
-    arounds = {g: float(np.mean(st[g].iloc[around])) for g in gas}
-    worst = {k: float(st[k].min()) for k in ("DVA", "T1", *gas)}
-    rows += [
-        _row("C1", "Conclusion 1: the NDVA outperforms the DVA near and around its target",
-             "yes", "mean over BPF and neighbours: " + ", ".join(
-                 f"{ga_names[g]} {arounds[g]:.1f} %" for g in gas) + f", DVA {dva_around:.1f} %",
-             judged([arounds[g] > dva_around + 1.0 for g in gas]),
-             "Steady-state attenuation at the BPF and its two neighbours. With the paper's "
-             "equal weights the GA spends the absorber on the primary's 8/rev resonance."),
-        _row("C2", "Conclusion 2: DVA effective only at its tuned frequency; NDVA over a wider "
-             "range", "yes", f"harmonics above {effective:g} %: DVA {dva_eff}, " + ", ".join(
-                 f"{ga_names[g]} {eff[g]}" for g in gas),
-             judged([len(eff[g]) > len(dva_eff) for g in gas]),
-             "With the primary's resonance on 8/rev, the DVA also detunes that resonance, so "
-             "it is not effective at its tuned frequency only."),
-        _row("C3", "Conclusion 3: neither absorber helps at low frequencies", "yes",
-             "largest |attenuation| at harmonics " + ", ".join(
-                 str(int(s.harmonics[i])) for i in low) + "/rev: " + ", ".join(
-                 f"{n} {max(abs(st[k].iloc[i]) for i in low):.1f} %" for k, n in
-                 (("DVA", "DVA"), *((g, ga_names[g]) for g in gas))),
-             judged([max(abs(st[k].iloc[i]) for i in low) < effective for k in ("DVA", *gas)]),
-             "Far below both the absorber and the primary resonances an absorber of a few "
-             "percent of the mass changes the response by a few percent at most."),
-        _row("C4", "Conclusion 4: secondary peaks call for careful optimisation", "yes",
-             "most amplified harmonic: " + ", ".join(
-                 f"{n} {worst[k]:.1f} %" for k, n in
-                 (("T1", "Table 1"), *((g, ga_names[g]) for g in gas), ("DVA", "DVA"))),
-             judged([worst[g] < -1.0 for g in ("T1", *gas)]),
-             "An absorber amplifies the harmonics just above its coupled resonances; the "
-             "Pareto front of notebook 06 quantifies the trade-off."),
-    ]
+    scan = table1_force_scan(s)
+    measures = {
+        "dva_exact": dva_bpf_attenuation_exact(s),
+        "zeta_for_paper": dva_damping_for_attenuation(s),
+        "record_dva_bpf": paper_way["dva_bpf"], "record_ndva_bpf": paper_way["ndva_bpf"],
+        "record_ndva_neighbour": paper_way["ndva_neighbour"],
+        "peak_ratio": peak_ratio, "side_ratio": float(np.max(ratio_band)),
+        "side_f": float(freq[band][np.argmax(ratio_band)]),
+        "scan_peak": float(scan.bpf.max()), "scan_peak_F": float(scan.F_bpf[scan.bpf.idxmax()]),
+    }
+    return Evidence(s, att, rec, summary, MappingProxyType(measures),
+                    tuple(crossings(scan.F_bpf, scan.bpf, REPORTED["ndva_bpf"])))
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """The study's verdict on one claim in one reading.
+
+    Parameters
+    ----------
+    id : str
+        The claim's identifier.
+    ours : str
+        What we measure, in words and numbers (GA numbers as median (min..max)).
+    verdict : str
+        One of :data:`VERDICTS`.
+    reason : str
+        Why, in a sentence or two.
+    free_mass : str
+        The free-mass GA's number, shown beside the verdict ("" where it does not apply).
+    """
+
+    id: str
+    ours: str
+    verdict: str
+    reason: str
+    free_mass: str = ""
+
+    def __post_init__(self) -> None:
+        if self.verdict not in VERDICTS:
+            raise ValueError(f"verdict: {self.verdict!r}; expected one of {VERDICTS}")
+
+
+# -- the measures the claims share ---------------------------------------------------------
+
+def _at(ev: Evidence, design: str, harmonic: int) -> float:
+    return float(ev.attenuation.loc[harmonic, design])
+
+
+def _neighbour_best(ev: Evidence, design: str) -> float:
+    s = ev.scenario
+    return max(_at(ev, design, int(s.harmonics[i])) for i in _neighbours(s))
+
+
+def _around(ev: Evidence, design: str) -> float:
+    s = ev.scenario
+    rows = [int(s.harmonics[i]) for i in (s.bpf_index, *_neighbours(s))]
+    return float(np.mean([_at(ev, design, h) for h in rows]))
+
+
+def _effective(ev: Evidence, design: str, limit: float) -> list[int]:
+    return [int(h) for h, v in ev.attenuation[design].items() if v > limit]
+
+
+def _low(ev: Evidence) -> list[int]:
+    s = ev.scenario
+    return [int(h) for h in s.harmonics if h <= s.n_blades // 2]
+
+
+def _median_seed(ev: Evidence, variant: str, key: Callable[[str], float]) -> str | None:
+    """The seed whose ``key`` is the median (the lower of the two middle ones)."""
+    seeds = sorted(ev.seeds(variant), key=key)
+    return seeds[(len(seeds) - 1) // 2] if seeds else None
+
+
+def _coefficient(ev: Evidence, variant: str, name: str) -> Spread:
+    return ev.over_seeds(variant, lambda d: float(ev.designs.loc[d, name]))
+
+
+# -- one function per claim ------------------------------------------------------------------
+
+def _t1_mu(ev: Evidence, c: Claim) -> Verdict:
+    s = ev.scenario
+    mu = ev.over_seeds("free", lambda d: float(ev.designs.loc[d, "m2"]) / s.m1)
+    paper = TABLE1["mu"]
+    v = (verdict_for(0.0, mu.median / paper - 1.0, c.thresholds["close"], c.thresholds["near"])
+         if ev.seeds("free") else "not checkable")
+    return Verdict(c.id, f"{paper:g} (equal-mass GA, by construction)", v,
+                   "Table 1 lists 0.055 for both absorbers and the paper compares them at the "
+                   "same mass, so the equal-mass GA keeps it; with the mass free, Eq. (12), which "
+                   "has no mass penalty, drives the GA to a heavier absorber.",
+                   f"{mu.text('.3f')} (free-mass GA)")
+
+
+def _input(ev: Evidence, c: Claim) -> Verdict:
+    s = ev.scenario
+    value = (f"{s.omega_dva / s.omega_n:.3f}" if c.id == "T1-r"
+             else f"{s.zeta1:g} / {s.zeta2:g}")
+    return Verdict(c.id, value, "not checkable",
+                   "An input of the reading, not a result; other values are other readings.")
+
+
+def _coefficient_claim(ev: Evidence, c: Claim, name: str, power: int) -> Verdict:
+    paper = TABLE1[name]
+    coef = _coefficient(ev, "equal", name)
+    free = _coefficient(ev, "free", name)
+    unit = {"a1": "N/m", "a3": "N/m^3", "a5": "N/m^5"}[name]
+
+    def effect(d: str) -> float:
+        x = float(ev.designs.loc[d, "stroke"])
+        return abs(float(ev.designs.loc[d, name])) * x**power / float(ev.designs.loc[d, "a1"])
+
+    ours = f"{coef.text('.3g', ' ' + unit)} (equal-mass GA)"
+    if power:
+        eff = ev.over_seeds("equal", effect)
+        if not eff.median >= c.thresholds["effect"]:
+            return Verdict(c.id, ours, "not checkable",
+                           f"At the stroke our equal-mass GA optimum reaches, this term adds "
+                           f"{100 * eff.median:.1f} % of the linear force (median over seeds): "
+                           f"below {100 * c.thresholds['effect']:g} %, it does nothing there, "
+                           "so its value is not determined by the optimisation.",
+                           f"{free.text('.3g', ' ' + unit)} (free-mass GA)")
+    v = verdict_for(0.0, coef.median / paper - 1.0, c.thresholds["close"], c.thresholds["near"])
+    reason = ("Our m2 is derived from Table 1's a1 (sqrt(a1/m2) = BPF), so Table 1's a1 is "
+              "tuned to the BPF by construction; the GA's depends on what Eq. (12) rewards."
+              if name == "a1" else
+              "The optimum depends on the unreported forces (the stroke sets how much the term "
+              "matters) and on the GA's bounds: compare fitness, not coefficients.")
+    return Verdict(c.id, ours, v, reason, f"{free.text('.3g', ' ' + unit)} (free-mass GA)")
+
+
+def _dva_bpf(ev: Evidence, c: Claim) -> Verdict:
+    m = ev.measures
+    s = ev.scenario
+    v = verdict_for(REPORTED["dva_bpf"], m["dva_exact"], c.thresholds["close"],
+                    c.thresholds["near"])
+    return Verdict(c.id, f"{m['dva_exact']:.1f} % (steady state, exact FRF); "
+                         f"{m['record_dva_bpf']:.1f} % (whole {s.t_end:g} s record)", v,
+                   "The steady-state value depends only on the mass ratio, the frequency ratio "
+                   f"and the damping, not on the unreported forces: 67.1 % would need zeta2 = "
+                   f"{m['zeta_for_paper']:.4f} instead of {s.zeta2:g}. A whole-record FFT from "
+                   "rest moves it by tens of points with the record's length and window.")
+
+
+def _ndva_bpf(ev: Evidence, c: Claim) -> Verdict:
+    s = ev.scenario
+    m = ev.measures
+    ours = _at(ev, TABLE1_NDVA, s.n_blades)
+    order = ours < m["dva_exact"]
+    gap = abs(ours - REPORTED["ndva_bpf"])
+    close, near = c.thresholds["close"], c.thresholds["near"]
+    v = ("reproduced" if gap <= close and order else
+         "partly" if (gap <= near and order) or gap <= close else "not reproduced")
+    where = ("; the paper's 55.4 % is reached at F_BPF = " +
+             " and ".join(f"{f:.0f} N" for f in ev.crossings) if ev.crossings
+             else "; no force level reaches 55.4 %")
+    return Verdict(c.id, f"{ours:.1f} % (steady state, F_BPF = {s.F0[s.bpf_index]:g} N); "
+                         f"DVA {m['dva_exact']:.1f} %", v,
+                   "Depends on the force level, which the paper does not give: the Table 1 "
+                   "spring softens over the stroke the BPF force drives. At vanishing force it "
+                   f"is the DVA; it peaks at {m['scan_peak']:.1f} % for F_BPF = "
+                   f"{m['scan_peak_F']:.0f} N{where}. The paper has it below the DVA's; here it is "
+                   f"{'below' if order else 'above'}.")
+
+
+def _ndva_next(ev: Evidence, c: Claim) -> Verdict:
+    t1 = _neighbour_best(ev, TABLE1_NDVA)
+    ga = ev.over_seeds("equal", lambda d: _neighbour_best(ev, d))
+    free = ev.over_seeds("free", lambda d: _neighbour_best(ev, d))
+    goal = REPORTED["ndva_neighbour"] - c.thresholds["close"]
+    v = "reproduced" if t1 >= goal else "partly" if ga.median >= goal else "not reproduced"
+    return Verdict(c.id, f"{t1:.1f} % (Table 1 NDVA), {ga.text(unit=' %')} (equal-mass GA)",
+                   v, "The Table 1 NDVA, tuned to the BPF, does not notch its neighbours in the "
+                      "steady state; in the paper's whole-record measurement the values there "
+                      "are leakage of the start-up transient.",
+                   f"{free.text(unit=' %')} (free-mass GA)" if ev.seeds("free") else "")
+
+
+def _f5(ev: Evidence, c: Claim) -> Verdict:
+    ratio = ev.measures["peak_ratio"]
+    v = "reproduced" if abs(ratio - 1.0) <= c.thresholds["close"] else "not reproduced"
+    return Verdict(c.id, f"max|x1| over the {ev.scenario.t_end:g} s record: Table 1 NDVA / DVA"
+                         f" = {ratio:.2f}", v,
+                   "The record's envelope is set by its largest harmonic and the start-up "
+                   "transient, which a BPF absorber changes little.")
+
+
+def _f6(ev: Evidence, c: Claim) -> Verdict:
+    m = ev.measures
+    s = ev.scenario
+    b = s.bpf_index
+    v = "reproduced" if m["side_ratio"] > c.thresholds["close"] else "not reproduced"
+    return Verdict(c.id, f"whole-record FFT between {s.f[b - 1]:.1f} and {s.f[b]:.1f} Hz: "
+                         f"Table 1 NDVA up to {m['side_ratio']:.1f} x the DVA's (at "
+                         f"{m['side_f']:.1f} Hz)", v,
+                   "The softening spring's own free oscillation, below the BPF, rings through "
+                   "the record from rest: a transient between harmonics, not a harmonic response.")
+
+
+def _c1(ev: Evidence, c: Claim) -> Verdict:
+    dva = _around(ev, DVA)
+    t1 = _around(ev, TABLE1_NDVA)
+    ga = ev.over_seeds("equal", lambda d: _around(ev, d))
+    free = ev.over_seeds("free", lambda d: _around(ev, d))
+    margin = c.thresholds["margin"]
+    v = _judged([t1 > dva + margin, ga.median > dva + margin])
+    return Verdict(c.id, f"mean over the BPF and its neighbours: Table 1 NDVA {t1:.1f} %, "
+                         f"equal-mass GA {ga.text(unit=' %')}, DVA {dva:.1f} %", v,
+                   "Steady-state attenuation at the BPF and its two neighbours. With the paper's "
+                   "equal weights the GA spends the absorber on the largest harmonic, wherever "
+                   "that is.", f"{free.text(unit=' %')} (free-mass GA)" if ev.seeds("free") else "")
+
+
+def _c2(ev: Evidence, c: Claim) -> Verdict:
+    limit = c.thresholds["effective"]
+    dva = _effective(ev, DVA, limit)
+    t1 = _effective(ev, TABLE1_NDVA, limit)
+    med = _median_seed(ev, "equal", lambda d: len(_effective(ev, d, limit)))
+    ga = _effective(ev, med, limit) if med else []
+    only_bpf = dva == [ev.scenario.n_blades]
+    wider = max(len(t1), len(ga)) > len(dva)
+    v = _judged([only_bpf, wider])
+    return Verdict(c.id, f"harmonics above {limit:g} %: DVA {dva}, Table 1 NDVA {t1}, "
+                         f"equal-mass GA (median seed) {ga}", v,
+                   "Where the primary's resonance sits on a harmonic, the DVA also detunes "
+                   "that resonance, so it is not effective at its tuned frequency only.")
+
+
+def _c3(ev: Evidence, c: Claim) -> Verdict:
+    low = _low(ev)
+    limit = c.thresholds["effective"]
+
+    def worst(table: pd.DataFrame, design: str) -> float:
+        return max(abs(float(table.loc[h, design])) for h in low)
+
+    dva, t1 = worst(ev.attenuation, DVA), worst(ev.attenuation, TABLE1_NDVA)
+    ga = ev.over_seeds("equal", lambda d: worst(ev.attenuation, d))
+    rec = max(worst(ev.record_attenuation, DVA), worst(ev.record_attenuation, TABLE1_NDVA))
+    v = _judged([dva < limit, t1 < limit, ga.median < limit])
+    return Verdict(c.id, f"largest |attenuation| at {', '.join(map(str, low))}/rev: DVA "
+                         f"{dva:.1f} %, Table 1 NDVA {t1:.1f} %, equal-mass GA "
+                         f"{ga.text(unit=' %')}; in the paper's whole-record measurement "
+                         f"{rec:.1f} %", v,
+                   "Far below the absorber's and the primary's resonances an absorber of a few "
+                   "per cent of the mass changes the response little. Measured the paper's "
+                   "way, from a record started at rest, the low harmonics are swamped by "
+                   "leakage of the start-up transient.")
+
+
+def _c4(ev: Evidence, c: Claim) -> Verdict:
+    t1 = float(ev.attenuation[TABLE1_NDVA].min())
+    ga = ev.over_seeds("equal", lambda d: float(ev.attenuation[d].min()))
+    return Verdict(c.id, f"most amplified harmonic: Table 1 NDVA {t1:.1f} %, equal-mass GA "
+                         f"{ga.text(unit=' %')}", "not checkable",
+                   "Advice rather than a finding: every absorber amplifies the harmonics just "
+                   "above its coupled resonances; the Pareto front of notebook 06 quantifies "
+                   "the trade-off instead.")
+
+
+#: The judging function of each claim of ``data/claims.toml``.
+JUDGES: Mapping[str, Callable[[Evidence, Claim], Verdict]] = MappingProxyType({
+    "T1-mu": _t1_mu, "T1-r": _input, "T1-zeta": _input,
+    "T1-a1": lambda ev, c: _coefficient_claim(ev, c, "a1", 0),
+    "T1-a3": lambda ev, c: _coefficient_claim(ev, c, "a3", 2),
+    "T1-a5": lambda ev, c: _coefficient_claim(ev, c, "a5", 4),
+    "R-dva-bpf": _dva_bpf, "R-ndva-bpf": _ndva_bpf, "R-ndva-next": _ndva_next,
+    "F5": _f5, "F6": _f6, "C1": _c1, "C2": _c2, "C3": _c3, "C4": _c4,
+})
+
+
+def judge(evidence: Evidence, claims: Mapping[str, Claim] | None = None) -> list[Verdict]:
+    """The verdict on every claim, from one reading's evidence.
+
+    Parameters
+    ----------
+    evidence : Evidence
+        From :func:`gather_evidence`.
+    claims : mapping of str to Claim, optional
+        Default :func:`load_claims`.
+    """
+    claims = load_claims() if claims is None else claims
+    return [JUDGES[cid](evidence, claim) for cid, claim in claims.items()]
+
+
+def claims_table(claims: Mapping[str, Claim] | None = None) -> pd.DataFrame:
+    """What each claim measures and when it counts as reproduced, for the reader.
+
+    Parameters
+    ----------
+    claims : mapping of str to Claim, optional
+        Default :func:`load_claims`.
+    """
+    claims = load_claims() if claims is None else claims
+    return pd.DataFrame([{"id": c.id, "claim": c.statement, "paper": c.paper,
+                          "metric": c.metric, "criterion": c.criterion}
+                         for c in claims.values()]).set_index("id")
+
+
+def replication_table(scenario: Scenario, ga_equal: Sequence[GAResult],
+                      ga_free: Sequence[GAResult] = (),
+                      claims: Mapping[str, Claim] | None = None) -> pd.DataFrame:
+    """One row per statement of the paper with our verdict, for one reading.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The reading's scenario.
+    ga_equal : sequence of GAResult
+        The GA at the paper's absorber mass, one per seed.
+    ga_free : sequence of GAResult
+        The GA with the mass free, one per seed.
+    claims : mapping of str to Claim, optional
+        Default :func:`load_claims`.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``id, claim, paper, ours, verdict, reason, free_mass``.
+    """
+    claims = load_claims() if claims is None else claims
+    rows = []
+    for v in judge(gather_evidence(scenario, ga_equal, ga_free), claims):
+        c = claims[v.id]
+        rows.append({"id": v.id, "claim": c.statement, "paper": c.paper, "ours": v.ours,
+                     "verdict": v.verdict, "reason": v.reason, "free_mass": v.free_mass})
     return pd.DataFrame(rows)
