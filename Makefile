@@ -9,7 +9,7 @@ export PYDEVD_DISABLE_FILE_VALIDATION := 1
 NOTEBOOKS := $(sort $(wildcard notebooks/[0-9][0-9]_*.ipynb))
 SWEEP ?= rotor_speed
 
-.PHONY: env figures test unit nbval lint bench sweep lab clean
+.PHONY: env figures test unit nbval lint bench sweep lab explore report browser clean
 
 env: $(STAMP)
 
@@ -42,9 +42,13 @@ bench: $(STAMP)
 sweep: $(STAMP)
 	$(PY) -m ndva_study.sweep data/sweeps/$(SWEEP).toml $(SWEEP_ARGS)
 
+# JupyterLab on notebooks/ and the live explorer (Voila): 127.0.0.1, a token in the URL
+# they print. LAB_ARGS / EXPLORE_ARGS pass more server options, e.g. --no-browser.
 lab: $(STAMP)
-	$(PY) -m pip install --quiet --disable-pip-version-check -r environment-lab.txt
-	$(VENV)/bin/jupyter lab notebooks
+	$(PY) -m ndva_study.serve lab $(LAB_ARGS)
+
+explore: $(STAMP)
+	$(PY) -m ndva_study.serve explore $(EXPLORE_ARGS)
 
 clean:
 	rm -rf build .pytest_cache .ruff_cache

@@ -12,24 +12,66 @@ Usage: ``python -m ndva_study.run_notebooks notebooks/01_model.ipynb [...] [-p n
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import time
+import uuid
 from pathlib import Path
 from typing import Any
 
 import nbformat
 import papermill as pm
+from traitlets.config import Config
 
 from .results import write_text_atomic
 
-__all__ = ["execute_notebook", "main", "notebook_parameters", "strip_volatile_metadata"]
+__all__ = ["execute_notebook", "local_kernel_config", "main", "notebook_parameters",
+           "strip_volatile_metadata"]
 
 _VOLATILE_CELL_KEYS = ("execution", "papermill")
+# Widget models get fresh random ids on every run; their saved state is no result.
+_VOLATILE_NOTEBOOK_KEYS = ("papermill", "widgets")
+#: How the study's kernels talk to their client. Every kernel it starts (make figures,
+#: sweeps, nbval) runs on the machine of the process that starts it, so Unix-domain
+#: sockets in Jupyter's runtime folder replace TCP ports: nothing listens on the network,
+#: and ipykernel's warning about unencrypted TCP has no cause.
+KERNEL_TRANSPORT = "ipc"
+
+
+_MAX_SOCKET_PATH = 100   # Unix-domain socket paths are limited to 107 bytes on Linux
+
+
+def local_kernel_config() -> Config:
+    """Traitlets configuration for one kernel started on this machine (IPC transport).
+
+    Pass it as ``config=`` to :func:`papermill.execute_notebook` (it reaches nbclient's
+    kernel manager) or to a :class:`jupyter_client.KernelManager`; use a new one for each
+    kernel. The sockets get an absolute, unique path prefix in Jupyter's runtime folder:
+    jupyter_client's default prefix is relative, and a kernel started in another working
+    folder than its client would then listen where the client does not look.
+
+    Raises
+    ------
+    ValueError
+        If Jupyter's runtime folder (``JUPYTER_RUNTIME_DIR``) is too long a path for a
+        Unix-domain socket.
+    """
+    from jupyter_core.paths import jupyter_runtime_dir
+    from jupyter_core.utils import ensure_dir_exists
+
+    runtime = jupyter_runtime_dir()
+    prefix = os.path.join(runtime, f"ndva-{uuid.uuid4().hex}")
+    if len(prefix) + 3 > _MAX_SOCKET_PATH:
+        raise ValueError(f"JUPYTER_RUNTIME_DIR: {runtime!r} is too long for kernel sockets; "
+                         f"expected a folder path of at most {_MAX_SOCKET_PATH - 41} characters")
+    ensure_dir_exists(runtime, mode=0o700)
+    return Config({"KernelManager": {"transport": KERNEL_TRANSPORT, "ip": prefix}})
 
 
 def strip_volatile_metadata(nb: nbformat.NotebookNode) -> nbformat.NotebookNode:
-    """Remove run timestamps and durations from a notebook (in place; returned)."""
-    nb.metadata.pop("papermill", None)
+    """Remove run timestamps, durations and widget state from a notebook (in place; returned)."""
+    for key in _VOLATILE_NOTEBOOK_KEYS:
+        nb.metadata.pop(key, None)
     for cell in nb.cells:
         for key in _VOLATILE_CELL_KEYS:
             cell.metadata.pop(key, None)
@@ -62,7 +104,8 @@ def execute_notebook(path: str | Path, parameters: dict[str, Any] | None = None,
     try:
         pm.execute_notebook(str(path), str(tmp), parameters=parameters or {},
                             kernel_name="python3", cwd=str(path.parent),
-                            progress_bar=progress, log_output=False)
+                            progress_bar=progress, log_output=False,
+                            config=local_kernel_config())
         nb = strip_volatile_metadata(nbformat.read(tmp, as_version=4))
         write_text_atomic(output, nbformat.writes(nb) + "\n")
     finally:

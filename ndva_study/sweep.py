@@ -566,6 +566,8 @@ def run_point(notebook: str, out_dir: str, label: str, parameters: dict[str, Any
     import papermill
     from papermill.exceptions import PapermillExecutionError
 
+    from .run_notebooks import local_kernel_config
+
     os.environ.setdefault("MPLBACKEND", "Agg")
     os.environ.setdefault("PYDEVD_DISABLE_FILE_VALIDATION", "1")
     out = Path(out_dir)
@@ -589,8 +591,7 @@ def run_point(notebook: str, out_dir: str, label: str, parameters: dict[str, Any
                 str(notebook), str(tmp), parameters=parameters, kernel_name=kernel_name,
                 progress_bar=False, log_output=False,
                 resources={"metadata": {"path": str(Path(notebook).parent)}},
-                # Quiet the kernel's start-up warning (plain TCP on loopback) on every point.
-                extra_arguments=["--IPKernelApp.log_level=CRITICAL"])
+                config=local_kernel_config())
         except PapermillExecutionError as exc:
             error = _one_line(f"{exc.ename}: {exc.evalue} (In [{exc.exec_count}])")
         except Exception as exc:

@@ -9,7 +9,12 @@ from pathlib import Path
 import nbformat
 import pytest
 
-from ndva_study.run_notebooks import execute_notebook, main, strip_volatile_metadata
+from ndva_study.run_notebooks import (
+    execute_notebook,
+    local_kernel_config,
+    main,
+    strip_volatile_metadata,
+)
 
 DATA = Path(__file__).parent / "data"
 
@@ -58,3 +63,53 @@ def test_unknown_parameters_are_refused_before_running(tmp_path, capsys):
     assert main([str(nb_path), "-p", "rotor_speed", "1.1"]) == 2
     assert "unknown parameter rotor_speed=1.1" in capsys.readouterr().err
     assert nb_path.read_bytes() == before
+
+
+def test_strip_volatile_metadata_removes_widget_state():
+    nb = nbformat.v4.new_notebook()
+    nb.metadata["widgets"] = {"application/vnd.jupyter.widget-state+json": {"state": {}}}
+    nb.metadata["kernelspec"] = {"name": "python3"}
+    strip_volatile_metadata(nb)
+    assert dict(nb.metadata) == {"kernelspec": {"name": "python3"}}
+
+
+def test_kernels_run_over_ipc_without_the_tcp_warning(tmp_path, capfd):
+    nb_path = tmp_path / "square.ipynb"
+    shutil.copy(DATA / "sweep_square.ipynb", nb_path)
+    execute_notebook(nb_path, {"x": 2.0, "results_path": str(tmp_path / "out.json")})
+    err = capfd.readouterr().err
+    assert "without encryption" not in err, err
+    assert json.loads((tmp_path / "out.json").read_text())["square_dva"] == pytest.approx(4.0)
+
+
+def test_local_kernel_config_gives_absolute_unique_ipc_sockets(tmp_path, monkeypatch):
+    from jupyter_client.manager import KernelManager
+
+    a, b = local_kernel_config(), local_kernel_config()
+    assert a.KernelManager.transport == "ipc"
+    assert Path(a.KernelManager.ip).is_absolute()
+    assert a.KernelManager.ip != b.KernelManager.ip
+    # The client and the kernel in different working folders still meet on the sockets.
+    (tmp_path / "kernel_cwd").mkdir()
+    monkeypatch.chdir(tmp_path)
+    km = KernelManager(kernel_name="python3", config=a)
+    km.start_kernel(cwd=str(tmp_path / "kernel_cwd"))
+    try:
+        kc = km.client()
+        kc.start_channels()
+        try:
+            kc.wait_for_ready(timeout=60)
+            assert km.transport == "ipc"
+            assert Path(f"{a.KernelManager.ip}-{km.shell_port}").is_socket()
+        finally:
+            kc.stop_channels()
+    finally:
+        km.shutdown_kernel(now=True)
+    assert not list(tmp_path.rglob("*ipc*"))
+    assert not Path(f"{a.KernelManager.ip}-{km.shell_port}").exists()
+
+
+def test_local_kernel_config_refuses_a_runtime_folder_too_long_for_sockets(monkeypatch):
+    monkeypatch.setenv("JUPYTER_RUNTIME_DIR", "/tmp/" + "r" * 120)
+    with pytest.raises(ValueError, match=r"JUPYTER_RUNTIME_DIR: '/tmp/r+' is too long"):
+        local_kernel_config()
