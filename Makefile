@@ -24,17 +24,17 @@ $(STAMP): environment.txt pyproject.toml
 figures: $(STAMP)
 	$(PY) -m ndva_study.run_notebooks $(NOTEBOOKS)
 
-test: unit nbval lint
+test: unit nbval lint browser
 
 unit: $(STAMP)
-	$(PY) -m pytest -q tests
+	$(PY) -m pytest -q tests --ignore=tests/browser
 
 nbval: $(STAMP)
 	$(PY) -m pytest -q -p no:cacheprovider --nbval --nbval-current-env \
 	  --nbval-sanitize-with notebooks/nbval_sanitize.cfg $(NOTEBOOKS)
 
 lint: $(STAMP)
-	$(VENV)/bin/ruff check ndva_study tests benchmarks notebooks
+	$(VENV)/bin/ruff check ndva_study tests benchmarks notebooks docs/conf.py
 
 bench: $(STAMP)
 	$(PY) -m benchmarks.run
@@ -50,5 +50,16 @@ lab: $(STAMP)
 explore: $(STAMP)
 	$(PY) -m ndva_study.serve explore $(EXPLORE_ARGS)
 
+# The static report of the whole study: README, every notebook with its stored outputs,
+# verdicts, licence, citation. Rebuilt from scratch, so a rebuild gives the same files.
+report: $(STAMP)
+	rm -rf build/report build/.report-doctrees
+	$(VENV)/bin/sphinx-build -q -W --keep-going -b html -d build/.report-doctrees docs build/report
+	@echo "report written: open build/report/index.html in a browser"
+
+# Headless Chromium on the report, JupyterLab and the explorer (see tests/browser/).
+browser: report
+	$(PY) -m pytest -q -p no:cacheprovider tests/browser
+
 clean:
-	rm -rf build .pytest_cache .ruff_cache
+	rm -rf build docs/notebooks .pytest_cache .ruff_cache

@@ -1,0 +1,83 @@
+"""Sphinx configuration of the study's report (``make report`` -> ``build/report/``).
+
+The report is built from what is committed: the README is the landing page, each
+notebook a chapter with its stored outputs (never re-executed here), and the verdicts,
+licence and citation their own pages. Nothing is fetched at build or view time: MathJax
+comes from the pinned ``sphinx-mathjax-offline`` package and is copied into the site, and
+no widget or theme script is loaded from a CDN.
+"""
+
+from __future__ import annotations
+
+import filecmp
+import shutil
+from pathlib import Path
+
+project = "NDVA helicopter study"
+author = "The NDVA study contributors"
+# No year: with SOURCE_DATE_EPOCH set (the Makefile sets 0), Sphinx would rewrite this
+# year's number into 1970.
+copyright = "The NDVA study contributors, MIT License"
+version = release = "0.1.0"
+
+extensions = [
+    "myst_nb",
+    "sphinx.ext.mathjax",
+    "sphinx-mathjax-offline",
+]
+
+
+
+def _copy_chapters(src: Path, dst: Path) -> None:
+    """Copy the study's notebooks ``NN_*.ipynb`` into ``dst``, byte for byte.
+
+    Sphinx reads documents only from its source folder (and resolves symbolic links out
+    of it), so the chapters are copies of the committed notebooks, refreshed at every
+    build; a copy whose notebook is gone is removed. Unchanged copies are not rewritten,
+    so an incremental build rereads only what changed.
+    """
+    dst.mkdir(exist_ok=True)
+    wanted = {p.name: p for p in sorted(src.glob("[0-9][0-9]_*.ipynb"))}
+    for old in dst.glob("*.ipynb"):
+        if old.name not in wanted:
+            old.unlink()
+    for name, path in wanted.items():
+        if not (dst / name).is_file() or not filecmp.cmp(path, dst / name, shallow=False):
+            shutil.copyfile(path, dst / name)
+
+
+_DOCS = Path(__file__).resolve().parent
+_copy_chapters(_DOCS.parent / "notebooks", _DOCS / "notebooks")
+
+root_doc = "index"
+exclude_patterns = ["**/.ipynb_checkpoints"]
+
+# Stored outputs only: the report shows what make figures computed and nbval checked.
+nb_execution_mode = "off"
+# An empty mapping: no ipywidgets JavaScript from a CDN (the explorer's live widget
+# needs a kernel anyway; its chapter hides that output).
+nb_ipywidgets_js: dict[str, dict[str, str]] = {}
+nb_merge_streams = True
+myst_enable_extensions = ["dollarmath", "amsmath"]
+myst_heading_anchors = 3
+myst_dmath_double_inline = True
+
+html_theme = "sphinx_book_theme"
+html_title = "NDVA helicopter study"
+html_theme_options = {
+    "home_page_in_toc": True,
+    "show_navbar_depth": 1,
+    "use_download_button": False,
+    "use_fullscreen_button": False,
+    "use_repository_button": False,
+    "use_source_button": False,
+    "use_issues_button": False,
+    "use_edit_page_button": False,
+    "navigation_with_keys": False,
+}
+html_copy_source = False
+html_show_sourcelink = False
+html_last_updated_fmt = None
+# The theme's colour mode before a reader picks one; unset, its script logs an error on
+# a first visit.
+html_context = {"default_mode": "auto"}

@@ -1,0 +1,1 @@
+"""Tests in a real browser (headless Chromium): the report, JupyterLab, the explorer."""
