@@ -8,6 +8,7 @@ what a reader starts. Both servers
   ``--token``; both print the URL with it);
 * run their kernels over IPC, as every kernel of the study does
   (:data:`ndva_study.run_notebooks.KERNEL_TRANSPORT`);
+* fetch nothing from the internet when a page is opened (see ``_CSP`` for Voilà);
 * start as root too: JupyterLab refuses root without ``--allow-root``, which is added
   only when the user is root (the usual case inside a container).
 
@@ -30,6 +31,14 @@ LOOPBACK = "127.0.0.1"
 _ROOT = Path(__file__).resolve().parent.parent
 NOTEBOOKS_DIR = _ROOT / "notebooks"
 EXPLORER_NOTEBOOK = NOTEBOOKS_DIR / "08_explore.ipynb"
+
+
+# Voila 0.5's page template links FontAwesome's stylesheet from cdn.jsdelivr.net. The
+# explorer shows no icon, and a page served on 127.0.0.1 should not reach out to the
+# internet when it is opened, so stylesheets may come from the server itself only; the
+# browser then refuses that one link without a network request. frame-ancestors is the
+# Jupyter server's own default, kept.
+_CSP = "frame-ancestors 'self'; style-src 'self' 'unsafe-inline'"
 
 
 def _is_root() -> bool:
@@ -122,7 +131,8 @@ def explore_command(notebook: str | Path = EXPLORER_NOTEBOOK, *, port: int | Non
     if not path.is_file() or path.suffix != ".ipynb":
         raise ValueError(f"notebook: expected an existing .ipynb file, got {str(path)!r}")
     cmd = [sys.executable, "-m", "voila", str(path), f"--Voila.ip={LOOPBACK}",
-           *_common("Voila", port, open_browser)]
+           *_common("Voila", port, open_browser),
+           f"--Voila.tornado_settings={{'headers': {{'Content-Security-Policy': {_CSP!r}}}}}"]
     cmd.append("--token" if token is None else f"--token={_token(token)}")
     return cmd
 

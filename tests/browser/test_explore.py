@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import time
 import urllib.request
+from urllib.parse import unquote
 
 import pytest
 
@@ -95,9 +96,18 @@ def test_moving_the_rotor_speed_changes_the_plotted_attenuation(chrome, serve,
                                                                 after["readout"])
     assert float(after["bpf"]) != float(before["bpf"])
     assert not _no_error(after), _no_error(after)
-    # Voila 0.5's "lab" page template links FontAwesome's stylesheet from a CDN; on a
-    # closed network that one request fails, harmlessly (the explorer uses no icons).
-    # Any other console error fails the test.
-    assert console_errors(chrome, ignore=("favicon.ico", _VOILA_CDN_FONTAWESOME)) == []
+    # Voila 0.5's "lab" page template links FontAwesome's stylesheet from a CDN; the
+    # server's Content-Security-Policy (ndva_study.serve) makes the browser refuse it
+    # without a request, and says so on the console. Any other console error fails.
+    errors = console_errors(chrome)
+    refused = [m for m in errors if _VOILA_CDN_FONTAWESOME in m
+               and "violates the following Content Security Policy directive" in m
+               and "has been blocked" in m]
+    assert [m for m in errors if m not in refused] == []
+    fetched = chrome.execute_script(
+        "return performance.getEntriesByType('resource').map(r => r.name);")
+    outside = [u for u in fetched if not u.startswith((server.base, "data:", "blob:"))
+               and not any(unquote(u) in m or u in m for m in refused)]
+    assert fetched and not outside, outside
     print(f"rotor speed {before['readout']} -> {after['readout']}: BPF attenuation "
           f"{before['bpf']} % -> {after['bpf']} %, page updated in {seconds:.2f} s")
