@@ -79,9 +79,11 @@ def test_moving_the_rotor_speed_changes_the_plotted_attenuation(chrome, serve,
     with urllib.request.urlopen(f"{server.base}/", timeout=10) as r:
         assert "/login" in r.geturl()
 
+    t_open = time.monotonic()
     chrome.get(f"{server.base}/?token={server.token}")
     before = _wait(chrome, lambda s: s["bpf"] and s["pixels"] and s["readout"], 120,
                    "the explorer did not appear")
+    opened = time.monotonic() - t_open
     assert not _no_error(before), _no_error(before)
     assert "periodic" in before["status"]
 
@@ -109,5 +111,6 @@ def test_moving_the_rotor_speed_changes_the_plotted_attenuation(chrome, serve,
     outside = [u for u in fetched if not u.startswith((server.base, "data:", "blob:"))
                and not any(unquote(u) in m or u in m for m in refused)]
     assert fetched and not outside, outside
-    print(f"rotor speed {before['readout']} -> {after['readout']}: BPF attenuation "
-          f"{before['bpf']} % -> {after['bpf']} %, page updated in {seconds:.2f} s")
+    print(f"explorer ready {opened:.1f} s after the page was opened; rotor speed "
+          f"{before['readout']} -> {after['readout']}: BPF attenuation {before['bpf']} % -> "
+          f"{after['bpf']} %, page updated in {seconds:.2f} s")
