@@ -27,6 +27,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from matplotlib.figure import Figure
 from numpy.typing import NDArray
 
 # Everything this module takes from the rest of the package, in one place.
@@ -68,6 +69,7 @@ TABLE1_NDVA = "Table 1 NDVA"
 TYPED_IN = "typed in (m2, a1, a3, a5)"
 #: The absorbers that need no file; the saved GA designs come between them.
 ABSORBER_CHOICES = (DVA, TABLE1_NDVA, TYPED_IN)
+_FIGURE_PIXELS = 700   # width of the explorer's figure in the page
 _PERIODIC = 0   # status code of a converged, periodic steady state (simulate.STATUS)
 
 
@@ -336,19 +338,19 @@ def result_html(r: ExplorerResult) -> str:
         f"<span class='ndva-seconds'>(computed in {r.seconds:.2f} s)</span></div>")
 
 
-def result_figure(r: ExplorerResult):
+def result_figure(r: ExplorerResult) -> Figure:
     """Fig. 7's attenuation bars of the result (a matplotlib Figure; close it after use)."""
     use_style()
-    fig = fig7_attenuation(r.scenario, {f"{r.label}: {_status_text(r)}": r.attenuation})
-    return fig
+    return fig7_attenuation(r.scenario, {f"{r.label}: {_status_text(r)}": r.attenuation})
 
 
-def _png(fig) -> bytes:
+def _png(fig: Figure) -> bytes:
     import matplotlib.pyplot as plt
 
     buf = io.BytesIO()
     try:
-        fig.savefig(buf, format="png", dpi=90, metadata={"Software": None})
+        fig.savefig(buf, format="png", dpi=_FIGURE_PIXELS / fig.get_figwidth(),
+                    metadata={"Software": None})
     finally:
         plt.close(fig)
     return buf.getvalue()
@@ -445,7 +447,9 @@ class Explorer:
         self.controls = c
         self._status = W.HTML()
         self._status.add_class("ndva-status")
-        self._image = W.Image(format="png")
+        # The figure at its own size: stretched to the page it would blur.
+        self._image = W.Image(format="png", layout=W.Layout(
+            width=f"{_FIGURE_PIXELS}px", max_width="100%", height="auto"))
         self._image.add_class("ndva-figure")
         left = W.VBox([c[k] for k in ("reading", "rotor_speed_factor", "force_scale",
                                       "F_bpf", "F_8rev", "zeta1")])

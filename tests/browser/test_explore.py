@@ -3,7 +3,8 @@
 Voilà is started from :func:`ndva_study.serve.explore_command` (the command line of
 ``make explore``) on a free loopback port with a token. The test drags the rotor-speed
 slider as a reader would and checks that the attenuation at the BPF, the drawn bars and
-the slider's readout all change, and that the page shows no error.
+the slider's readout all change, and that the page shows no error. The page after the
+change is saved as ``build/explorer.png``.
 """
 
 from __future__ import annotations
@@ -94,6 +95,8 @@ def test_moving_the_rotor_speed_changes_the_plotted_attenuation(chrome, serve,
                   and s["pixels"] not in (None, before["pixels"]), 30,
                   "the attenuation at the BPF and the bars did not change")
     seconds = time.monotonic() - t0
+    (ROOT / "build").mkdir(exist_ok=True)
+    chrome.save_screenshot(str(ROOT / "build" / "explorer.png"))
     assert float(after["readout"]) < float(before["readout"]), (before["readout"],
                                                                 after["readout"])
     assert float(after["bpf"]) != float(before["bpf"])
