@@ -18,7 +18,20 @@ __all__ = ["linear_amplitudes", "receptance", "receptance_1dof", "receptance_2do
 
 
 def receptance_1dof(omega: ArrayLike, m1: float, k1: float, c1: float) -> NDArray:
-    """``X1/F = 1 / (k1 - m1 ω² + i c1 ω)`` (m/N) of the primary alone."""
+    """``X1/F = 1 / (k1 - m1 ω² + i c1 ω)`` (m/N) of the primary alone.
+
+    Parameters
+    ----------
+    omega : array_like
+        Angular frequencies (rad/s), any shape.
+    m1, k1, c1 : float
+        Primary mass (kg), stiffness (N/m) and damping coefficient (N s/m).
+
+    Returns
+    -------
+    numpy.ndarray of complex
+        The receptance (m/N), the shape of ``omega``.
+    """
     w = np.asarray(omega, dtype=float)
     return 1.0 / (k1 - m1 * w**2 + 1j * c1 * w)
 
@@ -29,6 +42,20 @@ def receptance_2dof(omega: ArrayLike, m1: float, k1: float, c1: float, m2: float
 
     ``X1/F = (k2 - m2 ω² + i c2 ω) / det``, with det the determinant of the 2×2 dynamic
     stiffness matrix.
+
+    Parameters
+    ----------
+    omega : array_like
+        Angular frequencies (rad/s), any shape.
+    m1, k1, c1 : float
+        Primary mass (kg), stiffness (N/m) and damping coefficient (N s/m).
+    m2, k2, c2 : float
+        DVA mass (kg), stiffness (N/m) and damping coefficient (N s/m), Eq. (4).
+
+    Returns
+    -------
+    numpy.ndarray of complex
+        The receptance (m/N), the shape of ``omega``.
     """
     w = np.asarray(omega, dtype=float)
     z2 = k2 + 1j * c2 * w
@@ -39,6 +66,21 @@ def receptance_2dof(omega: ArrayLike, m1: float, k1: float, c1: float, m2: float
 
 def receptance(scenario: Scenario, absorber: str | Absorber | None, omega: ArrayLike) -> NDArray:
     """Complex ``X1/F`` (m/N) of a linear configuration at angular frequencies ``omega``.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Supplies the primary and resolves configuration names.
+    absorber : {"none", "linear"} or Absorber or None
+        The configuration, as for :func:`~ndva_study.model.absorber_for`; an
+        :class:`~ndva_study.model.Absorber` must be linear, and its ``a1`` is ``k2``.
+    omega : array_like
+        Angular frequencies (rad/s), any shape.
+
+    Returns
+    -------
+    numpy.ndarray of complex
+        The receptance (m/N), the shape of ``omega``.
 
     Raises
     ------
@@ -58,7 +100,25 @@ def receptance(scenario: Scenario, absorber: str | Absorber | None, omega: Array
 
 
 def linear_amplitudes(scenario: Scenario, absorber: str | Absorber | None) -> NDArray:
-    """Exact steady-state x1 amplitude (m) at each ``f_i``: ``F0_i |X1/F (2π f_i)|``."""
+    """Exact steady-state x1 amplitude (m) at each ``f_i``: ``F0_i |X1/F (2π f_i)|``.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Supplies the primary and the excitation harmonics, Eq. (9).
+    absorber : {"none", "linear"} or Absorber or None
+        A linear configuration, as for :func:`receptance`.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n_harmonics,)
+        The amplitudes (m), in the order of ``scenario.f``.
+
+    Raises
+    ------
+    ValueError
+        For a nonlinear absorber.
+    """
     return scenario.F0 * np.abs(receptance(scenario, absorber, 2.0 * np.pi * scenario.f))
 
 

@@ -27,7 +27,18 @@ _PACKAGES = ("ndva_study", "numpy", "scipy", "numba", "pymoo", "pandas", "matplo
 
 
 def package_versions(packages: tuple[str, ...] = _PACKAGES) -> dict[str, str]:
-    """Installed versions of the packages a result depends on, plus Python's."""
+    """Installed versions of the packages a result depends on, plus Python's.
+
+    Parameters
+    ----------
+    packages : tuple of str
+        Distribution names to look up.
+
+    Returns
+    -------
+    dict of str to str
+        ``"python"`` and each name, mapped to its version or ``"not installed"``.
+    """
     out = {"python": platform.python_version()}
     for name in packages:
         try:
@@ -38,7 +49,19 @@ def package_versions(packages: tuple[str, ...] = _PACKAGES) -> dict[str, str]:
 
 
 def to_jsonable(obj: Any) -> Any:
-    """Numpy scalars and arrays to plain Python; non-finite floats to None."""
+    """Numpy scalars and arrays to plain Python; non-finite floats to None.
+
+    Parameters
+    ----------
+    obj : object
+        Any nesting of dicts, lists, tuples, numpy values, floats and paths; dict keys
+        become strings, tuples lists and paths strings.
+
+    Returns
+    -------
+    object
+        The same content, which :func:`json.dumps` accepts with ``allow_nan=False``.
+    """
     if isinstance(obj, dict):
         return {str(k): to_jsonable(v) for k, v in obj.items()}
     if isinstance(obj, (list, tuple)):
@@ -55,7 +78,20 @@ def to_jsonable(obj: Any) -> Any:
 
 
 def write_text_atomic(path: str | Path, text: str) -> Path:
-    """Write ``text`` to ``path`` through a temporary file and a rename."""
+    """Write ``text`` to ``path`` through a temporary file and a rename.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The target; missing parent folders are created.
+    text : str
+        The content, written as UTF-8.
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``.
+    """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
@@ -81,20 +117,61 @@ def _readable(path: str | Path) -> None:
 
 
 def write_json_atomic(path: str | Path, obj: Any) -> Path:
-    """Write ``obj`` as indented, key-sorted JSON to ``path`` atomically."""
+    """Write ``obj`` as indented, key-sorted JSON to ``path`` atomically.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The target; missing parent folders are created.
+    obj : object
+        The content, passed through :func:`to_jsonable` first.
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``.
+    """
     text = json.dumps(to_jsonable(obj), indent=2, sort_keys=True, allow_nan=False) + "\n"
     return write_text_atomic(path, text)
 
 
 def read_json(path: str | Path) -> Any:
-    """Read a JSON file written by :func:`write_json_atomic`."""
+    """Read a JSON file written by :func:`write_json_atomic`.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file.
+
+    Returns
+    -------
+    object
+        The parsed content; non-finite floats come back as None.
+    """
     return json.loads(Path(path).read_text(encoding="utf-8"))
 
 
 def read_toml(path: str | Path, error: type[Exception], what: str) -> dict[str, Any]:
     """Parse a TOML input file; an unreadable or invalid file raises ``error`` naming it.
 
-    ``what`` describes the file in the message ("scenario file", "bounds file", ...).
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file.
+    error : type of Exception
+        The exception class to raise, e.g. :class:`~ndva_study.errors.ScenarioError`.
+    what : str
+        What the file is, for the message ("scenario file", "bounds file", ...).
+
+    Returns
+    -------
+    dict
+        The parsed document.
+
+    Raises
+    ------
+    error
+        If the file cannot be read or is not valid TOML.
     """
     path = Path(path)
     try:

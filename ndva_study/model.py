@@ -190,7 +190,17 @@ def absorber_rows(absorbers: Mapping[str, Absorber]) -> NDArray:
 def spring_force(x_rel: ArrayLike, a1: float, a3: float = 0.0, a5: float = 0.0) -> NDArray:
     """Absorber spring force ``F_s = a1 x + a3 x³ + a5 x⁵`` (N), Eq. (5) (Eq. (4) if linear).
 
-    ``x_rel`` is the stroke ``x2 - x1`` (m), Eq. (1).
+    Parameters
+    ----------
+    x_rel : array_like
+        Stroke ``x2 - x1`` (m), Eq. (1), any shape.
+    a1, a3, a5 : float
+        Spring coefficients of Eq. (5) (N/m, N/m³, N/m⁵); ``a3 = a5 = 0`` for the DVA.
+
+    Returns
+    -------
+    numpy.ndarray
+        The force (N), the shape of ``x_rel``.
     """
     x = np.asarray(x_rel, dtype=float)
     x2 = x * x
@@ -198,13 +208,39 @@ def spring_force(x_rel: ArrayLike, a1: float, a3: float = 0.0, a5: float = 0.0) 
 
 
 def k_eff(x_rel: ArrayLike, a1: float, a3: float = 0.0, a5: float = 0.0) -> NDArray:
-    """Tangent stiffness ``k_eff = dF_s/dx = a1 + 3 a3 x² + 5 a5 x⁴`` (N/m), Eq. (8)."""
+    """Tangent stiffness ``k_eff = dF_s/dx = a1 + 3 a3 x² + 5 a5 x⁴`` (N/m), Eq. (8).
+
+    Parameters
+    ----------
+    x_rel : array_like
+        Stroke ``x2 - x1`` (m), Eq. (1), any shape.
+    a1, a3, a5 : float
+        Spring coefficients of Eq. (5) (N/m, N/m³, N/m⁵); ``a3 = a5 = 0`` for the DVA.
+
+    Returns
+    -------
+    numpy.ndarray
+        The stiffness (N/m), the shape of ``x_rel``.
+    """
     x2 = np.asarray(x_rel, dtype=float) ** 2
     return a1 + x2 * (3.0 * a3 + 5.0 * a5 * x2)
 
 
 def spring_potential(x_rel: ArrayLike, a1: float, a3: float = 0.0, a5: float = 0.0) -> NDArray:
-    """Energy stored in the spring ``a1 x²/2 + a3 x⁴/4 + a5 x⁶/6`` (J), the integral of Eq. (5)."""
+    """Energy stored in the spring ``a1 x²/2 + a3 x⁴/4 + a5 x⁶/6`` (J), the integral of Eq. (5).
+
+    Parameters
+    ----------
+    x_rel : array_like
+        Stroke ``x2 - x1`` (m), Eq. (1), any shape.
+    a1, a3, a5 : float
+        Spring coefficients of Eq. (5) (N/m, N/m³, N/m⁵); ``a3 = a5 = 0`` for the DVA.
+
+    Returns
+    -------
+    numpy.ndarray
+        The energy (J), the shape of ``x_rel``.
+    """
     x2 = np.asarray(x_rel, dtype=float) ** 2
     return x2 * (a1 / 2.0 + x2 * (a3 / 4.0 + a5 * x2 / 6.0))
 
@@ -214,13 +250,48 @@ def c_eff(x_rel: ArrayLike, m2: float, zeta2: float, a1: float, a3: float = 0.0,
     """Amplitude-dependent damping ``c_eff = 2 ζ sqrt(m2 k_eff)`` (N s/m), Eq. (7).
 
     For ``a3 = a5 = 0`` this is the constant ``c2`` of Eq. (4).
+
+    Parameters
+    ----------
+    x_rel : array_like
+        Stroke ``x2 - x1`` (m), Eq. (1), any shape.
+    m2 : float
+        Absorber mass (kg).
+    zeta2 : float
+        Damping ratio ζ of Eq. (7) (-).
+    a1, a3, a5 : float
+        Spring coefficients of Eq. (5) (N/m, N/m³, N/m⁵), which set ``k_eff``, Eq. (8).
+
+    Returns
+    -------
+    numpy.ndarray
+        The damping coefficient (N s/m), the shape of ``x_rel``; NaN where ``k_eff < 0``.
     """
     return 2.0 * zeta2 * np.sqrt(m2 * k_eff(x_rel, a1, a3, a5))
 
 
 def damping_force(x_rel: ArrayLike, v_rel: ArrayLike, m2: float, zeta2: float, a1: float,
                   a3: float = 0.0, a5: float = 0.0) -> NDArray:
-    """Absorber damper force ``F_d = c_eff ẋ_rel`` (N), Eq. (6) (Eq. (4) if linear)."""
+    """Absorber damper force ``F_d = c_eff ẋ_rel`` (N), Eq. (6) (Eq. (4) if linear).
+
+    Parameters
+    ----------
+    x_rel : array_like
+        Stroke ``x2 - x1`` (m), Eq. (1), any shape.
+    v_rel : array_like
+        Stroke velocity ``ẋ2 - ẋ1`` (m/s), broadcast against ``x_rel``.
+    m2 : float
+        Absorber mass (kg).
+    zeta2 : float
+        Damping ratio ζ of Eq. (7) (-).
+    a1, a3, a5 : float
+        Spring coefficients of Eq. (5) (N/m, N/m³, N/m⁵), which set ``k_eff``, Eq. (8).
+
+    Returns
+    -------
+    numpy.ndarray
+        The force (N), the broadcast shape of ``x_rel`` and ``v_rel``.
+    """
     return c_eff(x_rel, m2, zeta2, a1, a3, a5) * np.asarray(v_rel, dtype=float)
 
 
@@ -242,8 +313,19 @@ def excitation(t: ArrayLike, f: ArrayLike, F0: ArrayLike) -> NDArray:
 def equations_of_motion(scenario: Scenario, absorber: Absorber | None):
     """Right-hand side ``dy/dt = g(t, y)`` of Eq. (10)–(11) for ``solve_ivp``.
 
-    Returns a function of ``(t, y)``; ``y = (x1, ẋ1)`` without an absorber and
-    ``(x1, ẋ1, x2, ẋ2)`` with one.
+    Parameters
+    ----------
+    scenario : Scenario
+        Supplies the primary (m1, k1, c1) and the excitation harmonics, Eq. (9).
+    absorber : Absorber or None
+        The absorber on the primary; None for the primary alone.
+
+    Returns
+    -------
+    callable
+        A function of ``(t, y)`` (s; m, m/s) returning ``dy/dt``; ``y = (x1, ẋ1)`` without
+        an absorber and ``(x1, ẋ1, x2, ẋ2)`` with one. Where ``k_eff <= 0`` the absorber's
+        accelerations are NaN.
     """
     m1, k1, c1 = scenario.m1, scenario.k1, scenario.c1
     w = 2.0 * np.pi * scenario.f
@@ -271,7 +353,22 @@ def equations_of_motion(scenario: Scenario, absorber: Absorber | None):
 
 
 def mechanical_energy(scenario: Scenario, absorber: Absorber | None, y: NDArray) -> NDArray:
-    """Kinetic plus potential energy of the system (J) for states ``y`` of shape (..., 2 or 4)."""
+    """Kinetic plus potential energy of the system (J).
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Supplies the primary (m1, k1).
+    absorber : Absorber or None
+        The absorber on the primary; None for the primary alone.
+    y : numpy.ndarray, shape (..., 2) or (..., 4)
+        States ``(x1, ẋ1)`` or ``(x1, ẋ1, x2, ẋ2)`` (m, m/s), ground frame.
+
+    Returns
+    -------
+    numpy.ndarray, shape (...)
+        The energy (J) of each state.
+    """
     y = np.asarray(y, dtype=float)
     E = 0.5 * scenario.m1 * y[..., 1] ** 2 + 0.5 * scenario.k1 * y[..., 0] ** 2
     if absorber is not None:
@@ -287,6 +384,22 @@ def power_balance(scenario: Scenario, absorber: Absorber | None, t: NDArray,
     """Input power ``F ẋ1`` and dissipated power ``c1 ẋ1² + c_eff ẋ_rel²`` (W).
 
     Along any solution ``dE/dt = P_in - P_diss``, which tests use as an invariant.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Supplies the primary (m1, k1, c1) and, for the input power, the excitation.
+    absorber : Absorber or None
+        The absorber on the primary; None for the primary alone.
+    t : numpy.ndarray, shape (...)
+        Times of the states (s).
+    y : numpy.ndarray, shape (..., 2) or (..., 4)
+        States ``(x1, ẋ1)`` or ``(x1, ẋ1, x2, ẋ2)`` (m, m/s), ground frame.
+
+    Returns
+    -------
+    P_in, P_diss : numpy.ndarray, shape (...)
+        Input and dissipated power (W) at each state.
     """
     y = np.asarray(y, dtype=float)
     P_in = excitation(t, scenario.f, scenario.F0) * y[..., 1]

@@ -63,6 +63,16 @@ def repo_relative(path: str | Path) -> str:
 
     Result files record paths this way, so that they do not depend on where the clone
     lives.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The path, resolved first (so relative paths are taken from the working folder).
+
+    Returns
+    -------
+    str
+        A POSIX path relative to :data:`ROOT`, or the resolved absolute path.
     """
     p = Path(path).resolve()
     try:

@@ -231,11 +231,42 @@ class Scenario:
 
         The absorbers are hardware: ``k2`` and ``a1, a3, a5`` are kept, so a factor other
         than 1 detunes the BPF-tuned DVA.
+
+        Parameters
+        ----------
+        factor : float
+            Ratio of the new rotor speed to the present one (-).
+
+        Returns
+        -------
+        Scenario
+
+        Raises
+        ------
+        ScenarioError
+            Unless ``factor`` is a positive finite number, or if the scaled scenario fails
+            validation: the linear modes do not scale, so below some speed
+            ``steps_per_period`` no longer resolves them.
         """
         return dataclasses.replace(self, f=self.f * _factor("factor", factor))
 
     def with_force_scale(self, factor: float) -> Scenario:
-        """The same scenario with every force amplitude ``F0`` scaled by ``factor``."""
+        """The same scenario with every force amplitude ``F0`` scaled by ``factor``.
+
+        Parameters
+        ----------
+        factor : float
+            Ratio of the new force amplitudes to the present ones (-).
+
+        Returns
+        -------
+        Scenario
+
+        Raises
+        ------
+        ScenarioError
+            Unless ``factor`` is a positive finite number.
+        """
         return dataclasses.replace(self, F0=self.F0 * _factor("factor", factor))
 
 
@@ -278,6 +309,16 @@ def k_eff_minimum(a1: float, a3: float, a5: float) -> float:
     ``a1 - 9 a3² / (20 a5)``; it is positive exactly when ``9 a3² < 20 a1 a5``.
     For ``a3 < 0`` and ``a5 = 0``, or any ``a5 < 0``, the spring softens without bound:
     ``-inf``.
+
+    Parameters
+    ----------
+    a1, a3, a5 : float
+        Spring coefficients of Eq. (5) (N/m, N/m³, N/m⁵).
+
+    Returns
+    -------
+    float
+        The minimum (N/m), or ``-inf``.
     """
     if a5 < 0.0:  # 5 a5 x^4 wins at large stroke whatever a3 is
         return -math.inf
@@ -289,7 +330,18 @@ def k_eff_minimum(a1: float, a3: float, a5: float) -> float:
 
 
 def check_spring(a1: float, a3: float, a5: float) -> None:
-    """Raise :class:`ScenarioError` unless ``k_eff`` (Eq. (8)) stays positive at every stroke."""
+    """Raise :class:`ScenarioError` unless ``k_eff`` (Eq. (8)) stays positive at every stroke.
+
+    Parameters
+    ----------
+    a1, a3, a5 : float
+        Spring coefficients of Eq. (5) (N/m, N/m³, N/m⁵).
+
+    Raises
+    ------
+    ScenarioError
+        If :func:`k_eff_minimum` is not positive.
+    """
     kmin = k_eff_minimum(a1, a3, a5)
     if not kmin > 0:
         raise ScenarioError(
@@ -372,6 +424,17 @@ def min_steps_per_period(s: Scenario) -> int:
     ω is the larger of the highest excitation harmonic and the fastest undamped mode of
     the primary carrying the linear DVA (Eq. (2)–(4)); the fast integrator applies the
     same limit to the NDVA's stiffest tangent stiffness as it runs.
+
+    Parameters
+    ----------
+    s : Scenario
+        Supplies the excitation frequencies and the primary with its linear DVA
+        (m1, k1, m2, k2).
+
+    Returns
+    -------
+    int
+        The smallest admissible ``steps_per_period``.
     """
     w_harm = 2.0 * math.pi * float(s.f.max())
     # Undamped 2-DOF modes: the larger root of m1 m2 w^4 - (m1 k2 + m2 (k1 + k2)) w^2 + k1 k2.
@@ -410,7 +473,27 @@ def load_scenario(path: str | Path) -> Scenario:
 
 
 def scenario_from_dict(doc: dict[str, Any], origin: str = "<dict>") -> Scenario:
-    """Build a :class:`Scenario` from a parsed scenario document (see :func:`load_scenario`)."""
+    """Build a :class:`Scenario` from a parsed scenario document (see :func:`load_scenario`).
+
+    Parameters
+    ----------
+    doc : dict
+        The parsed TOML: one table per key with ``value``, ``unit`` and ``provenance``,
+        and an optional ``[scenario]`` table whose ``name`` labels the result.
+    origin : str
+        Where ``doc`` came from, for error messages; its stem names the scenario when
+        ``[scenario]`` gives no ``name``.
+
+    Returns
+    -------
+    Scenario
+
+    Raises
+    ------
+    ScenarioError
+        On a missing or unknown key, a record without its provenance or with the wrong
+        unit, or any value that :class:`Scenario` rejects.
+    """
     doc = dict(doc)
     meta = doc.pop("scenario", {})
     if not isinstance(meta, dict):
@@ -455,7 +538,19 @@ def scenario_from_dict(doc: dict[str, Any], origin: str = "<dict>") -> Scenario:
 
 
 def provenance_table(scenario: Scenario) -> list[dict[str, str]]:
-    """Rows (key, value, unit, provenance, note) for a scenario read from a file."""
+    """Rows (key, value, unit, provenance, note) for a scenario read from a file.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        A scenario with provenance records; one built in code has none and gives no rows.
+
+    Returns
+    -------
+    list of dict of str to str
+        One row per key in file order. ``note`` is the source, formula or reason that the
+        provenance requires; an assumed value's public source follows in brackets.
+    """
     rows = []
     for key, rec in scenario.provenance.items():
         v = getattr(scenario, key)

@@ -44,7 +44,14 @@ _REFINEMENTS = 2
 class TimeHistory:
     """Displacements sampled at ``t`` (s): x1 of the primary, x2 of the absorber (m).
 
-    ``x2`` is None for the primary alone.
+    Attributes
+    ----------
+    t : numpy.ndarray, shape (n_samples,)
+        Sample times (s), from 0.
+    x1 : numpy.ndarray, shape (n_samples,)
+        Primary displacement (m), ground frame.
+    x2 : numpy.ndarray, shape (n_samples,) or None
+        Absorber displacement (m), ground frame; None for the primary alone.
     """
 
     t: NDArray
@@ -61,13 +68,42 @@ def divergence_limit(scenario: Scenario) -> float:
 
     A thousand times the resonant response ``ΣF0 / (2 zeta1 k1)`` of the primary alone:
     no bounded solution of a stable system gets there.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Supplies ``F0``, ``k1`` and ``zeta1`` (floored at 1e-4 so that an undamped primary
+        still gets a finite limit).
+
+    Returns
+    -------
+    float
+        The limit (m).
     """
     zeta = max(scenario.zeta1, 1e-4)
     return 1e3 * float(np.sum(scenario.F0)) / (2.0 * zeta * scenario.k1)
 
 
 def candidate_params(X: ArrayLike, zeta2: float) -> NDArray:
-    """Rows ``(m2, zeta2, a1, a3, a5)`` from GA candidates ``X = (m2, a1, a3, a5)``."""
+    """Rows ``(m2, zeta2, a1, a3, a5)`` from GA candidates ``X = (m2, a1, a3, a5)``.
+
+    Parameters
+    ----------
+    X : array_like, shape (n, 4) or (4,)
+        Candidates: mass (kg) and spring coefficients of Eq. (5) (N/m, N/m³, N/m⁵).
+    zeta2 : float
+        Damping ratio ζ of Eq. (7) (-), the same for every row.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n, 5)
+        Absorber rows for :func:`steady_state_batch` and :func:`record_batch`.
+
+    Raises
+    ------
+    ValueError
+        If ``X`` does not have four columns.
+    """
     X = np.atleast_2d(np.asarray(X, dtype=float))
     if X.ndim != 2 or X.shape[1] != 4:
         raise ValueError(f"X: expected shape (n, 4) in the order (m2, a1, a3, a5), got {X.shape}")
@@ -114,6 +150,20 @@ def random_candidates(scenario: Scenario, n: int, seed: int) -> NDArray:
     in [0.7, 3] mm (the strokes the reference forces produce) and the softest tangent
     stiffness ``k_eff(x*) = d a1``, d in [0.2, 0.9], so ``9 a3² < 20 a1 a5`` (Eq. (8)).
     For tests and benchmarks that need many plausible absorbers.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Supplies ``m1``, the BPF and ``zeta2`` (the same in every row).
+    n : int
+        Number of rows.
+    seed : int
+        Seed of :func:`numpy.random.default_rng`.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n, 5)
+        Absorber rows (kg, -, N/m, N/m³, N/m⁵).
     """
     rng = np.random.default_rng(seed)
     m2 = rng.uniform(0.02, 0.1, n) * scenario.m1
@@ -163,6 +213,22 @@ def settle_periods(scenario: Scenario, P: NDArray, has_abs: bool = True) -> NDAr
     ``settle_time_constants / sigma_min``, with ``sigma_min`` the slowest modal decay rate
     of the system linearised at the softest tangent stiffness of its spring (Eq. (8)), so
     that a softening NDVA gets the longer settling it needs.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Supplies the primary, ``settle_time_constants`` and the rotor frequency.
+    P : numpy.ndarray, shape (n, 5)
+        Absorber rows ``(m2, zeta2, a1, a3, a5)`` (see :func:`candidate_params`).
+    has_abs : bool
+        False takes the decay of the primary alone for every row (P then gives only the
+        number of rows).
+
+    Returns
+    -------
+    numpy.ndarray of int, shape (n,)
+        Periods to discard, between 1 and 4000 (the cap also stands in for an undamped
+        mode).
     """
     # Undamped modes have decay rates of +-roundoff: a negative one must not read as fast.
     sigma = np.maximum(_slowest_decay(scenario, P, has_abs), 0.0)
@@ -279,6 +345,12 @@ def steady_state_batch(scenario: Scenario, P: ArrayLike, *, has_absorber: bool =
     Returns
     -------
     BatchSteadyState
+
+    Raises
+    ------
+    ValueError
+        For malformed rows (wrong shape, non-finite, ``m2 <= 0`` or ``zeta2 < 0``) or a
+        ``chunk`` that is not a positive whole number.
     """
     if isinstance(chunk, bool) or not isinstance(chunk, (int, np.integer)) or chunk < 1:
         raise ValueError(f"chunk: expected a positive whole number of rows, got {chunk!r}")
@@ -326,12 +398,35 @@ def record_batch(scenario: Scenario, P: ArrayLike, t_end: float | None = None, *
                  has_absorber: bool = True) -> tuple[NDArray, NDArray, NDArray, NDArray]:
     """Fast path: time histories from rest over ``[0, t_end]`` for absorber rows P.
 
-    Returns ``t`` (n_samples,), ``x1`` and ``x2`` (n, n_samples) sampled every ``dt``, and
-    the status code of each row (0 ok, 2 diverged, 3 k_eff <= 0, 4 still under-resolved
-    after refinement; the record of a diverged row is zero after the failure). A row
-    whose stiffest stroke leaves its fastest linearised mode under-resolved by the step
-    (ω dt above the kernel's limit), or that diverged, is rerun with twice the steps per
-    period, up to twice, and sampled back onto the ``dt`` grid.
+    A row whose stiffest stroke leaves its fastest linearised mode under-resolved by the
+    step (ω dt above the kernel's limit), or that diverged, is rerun with twice the steps
+    per period, up to twice, and sampled back onto the ``dt`` grid.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Supplies the primary, the excitation and the step ``scenario.dt``.
+    P : array_like, shape (n, 5)
+        Absorber rows ``(m2, zeta2, a1, a3, a5)`` (see :func:`candidate_params`).
+    t_end : float, optional
+        Duration (s), rounded to whole steps; default ``scenario.t_end``.
+    has_absorber : bool
+        False simulates the primary alone (P is then ignored except for its length).
+
+    Returns
+    -------
+    t : numpy.ndarray, shape (n_samples,)
+        Sample times (s), every ``scenario.dt``.
+    x1, x2 : numpy.ndarray, shape (n, n_samples)
+        Primary and absorber displacements (m); the record of a diverged row is zero
+        after the failure.
+    status : numpy.ndarray of int, shape (n,)
+        0 ok, 2 diverged, 3 k_eff <= 0, 4 still under-resolved after refinement.
+
+    Raises
+    ------
+    ValueError
+        For malformed rows (wrong shape, non-finite, ``m2 <= 0`` or ``zeta2 < 0``).
     """
     P = _check_rows(P, has_absorber)
     t_end = scenario.t_end if t_end is None else float(t_end)
@@ -388,11 +483,25 @@ def simulate(scenario: Scenario, absorber: str | Absorber | None = "nonlinear", 
         Duration (s); default ``scenario.t_end``.
     method : {"fast", "reference"}
         Compiled fixed-step RK4, or ``solve_ivp`` with ``solver``, ``rtol``, ``atol``.
+    solver : str
+        ``solve_ivp`` method for ``method="reference"`` (RK45, the paper's ode45).
+    rtol, atol : float
+        ``solve_ivp`` relative (-) and absolute (m, m/s) tolerances for
+        ``method="reference"``.
+
+    Returns
+    -------
+    TimeHistory
 
     Raises
     ------
     SimulationError
-        If the run diverges or the spring's tangent stiffness turns non-positive.
+        If the run diverges, the spring's tangent stiffness turns non-positive, or (fast
+        path) the step is still too coarse after refinement.
+    ScenarioError
+        If ``t_end`` is not a positive finite duration.
+    ValueError
+        For an unknown ``method`` or configuration.
     """
     ab = absorber_for(scenario, absorber)
     t_end = scenario.t_end if t_end is None else float(t_end)

@@ -57,6 +57,20 @@ def harmonic_amplitudes(x: ArrayLike, dt: float, f: ArrayLike) -> NDArray:
     every ``f_i``: ``f_i * n * dt`` is then an integer, ``f_i`` sits exactly on an FFT bin,
     and for a periodic signal the rectangular window is exact.
 
+    Parameters
+    ----------
+    x : array_like, shape (n,)
+        The record, uniformly sampled.
+    dt : float
+        Sampling interval (s).
+    f : array_like
+        Frequencies to read (Hz).
+
+    Returns
+    -------
+    numpy.ndarray
+        Amplitude at each ``f_i``, in the units of ``x``.
+
     Raises
     ------
     ValueError
@@ -81,8 +95,24 @@ def harmonic_amplitudes(x: ArrayLike, dt: float, f: ArrayLike) -> NDArray:
 def amplitude_spectrum(x: ArrayLike, dt: float, window: str = "boxcar") -> tuple[NDArray, NDArray]:
     """One-sided amplitude spectrum of a record (frequency in Hz, amplitude in units of x).
 
-    ``window`` is any :func:`scipy.signal.get_window` name; amplitudes are corrected by
-    the window's coherent gain, so a sine on a bin reads its amplitude.
+    Amplitudes are corrected by the window's coherent gain, so a sine on a bin reads its
+    amplitude.
+
+    Parameters
+    ----------
+    x : array_like, shape (n,)
+        The record, uniformly sampled.
+    dt : float
+        Sampling interval (s).
+    window : str
+        Any :func:`scipy.signal.get_window` name; ``"boxcar"`` applies none.
+
+    Returns
+    -------
+    freq : numpy.ndarray, shape (n // 2 + 1,)
+        Bin frequencies (Hz).
+    amp : numpy.ndarray, shape (n // 2 + 1,)
+        Amplitude at each bin, in the units of ``x``.
     """
     x = np.asarray(x, dtype=float)
     w = get_window(window, x.size, fftbins=True)
@@ -105,10 +135,32 @@ def record_amplitudes(scenario: Scenario, absorber: str | Absorber | None, *,
     amplitude at ``f_i`` is read at the nearest FFT bin; with a record that is not a whole
     number of periods, or with a window other than boxcar, leakage changes it.
 
+    Parameters
+    ----------
+    scenario : Scenario
+        Supplies the primary, the excitation and the sampling interval ``scenario.dt``.
+    absorber : {"none", "linear", "nonlinear"} or Absorber or None
+        Configuration of :func:`ndva_study.model.absorber_for`.
+    t_end : float, optional
+        End of the record and of the simulation (s); default ``scenario.t_end``.
+    t_start : float
+        Start of the analysed part of the record (s); earlier samples are dropped.
+    window : str
+        Any :func:`scipy.signal.get_window` name, as for :func:`amplitude_spectrum`.
+    method : {"fast", "reference"}
+        Integrator of :func:`ndva_study.simulate.simulate`.
+
     Returns
     -------
     ndarray
         x1 amplitude (m) at each ``f_i``.
+
+    Raises
+    ------
+    ValueError
+        Unless ``0 <= t_start < t_end``.
+    SimulationError
+        If the simulation fails (see :func:`ndva_study.simulate.simulate`).
     """
     t_end = scenario.t_end if t_end is None else float(t_end)
     if not (0.0 <= t_start < t_end):
@@ -341,6 +393,27 @@ def steady_state_amplitudes(scenario: Scenario, absorber: str | Absorber | None,
 
     Shorthand for ``steady_state(scenario, absorber, method=method, **kwargs).amplitudes``;
     it warns (:class:`SteadyStateWarning`) when the steady state did not converge.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Supplies the primary, the excitation and the steady-state settings.
+    absorber : {"none", "linear", "nonlinear"} or Absorber or None
+        Configuration of :func:`ndva_study.model.absorber_for`.
+    method : {"fast", "reference"}
+        As for :func:`steady_state`.
+    **kwargs
+        ``solver``, ``rtol`` and ``atol`` of :func:`steady_state`'s reference path.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n_harmonics,)
+        The amplitudes (m).
+
+    Raises
+    ------
+    SimulationError
+        When the run diverged, met a non-positive stiffness or stayed under-resolved.
     """
     return steady_state(scenario, absorber, method=method, **kwargs).amplitudes
 
@@ -396,6 +469,17 @@ def attenuation_ratio(A: ArrayLike, A_none: ArrayLike) -> NDArray:
     """Attenuation ratio (%) ``100 (1 - A / A_none)`` per harmonic.
 
     Positive: the absorber reduces x1 at that harmonic; negative: it amplifies it.
+
+    Parameters
+    ----------
+    A, A_none : array_like
+        x1 amplitudes with the absorber and of the primary alone, in the same units and of
+        broadcastable shapes.
+
+    Returns
+    -------
+    numpy.ndarray
+        The ratio (%).
     """
     return 100.0 * (1.0 - np.asarray(A, dtype=float) / np.asarray(A_none, dtype=float))
 
@@ -407,8 +491,31 @@ def attenuation(scenario: Scenario, absorber: str | Absorber, *, measurement: st
     ``100 (1 - A_abs(f_i) / A_none(f_i))`` where ``A_abs`` is the amplitude of x1 with the
     absorber and ``A_none`` that of the primary alone under the same excitation, both from
     the same ``measurement``: ``"steady"`` (:func:`steady_state_amplitudes`) or
-    ``"record"`` (:func:`record_amplitudes`, the paper's whole-record FFT; ``kwargs`` go
-    to it).
+    ``"record"`` (:func:`record_amplitudes`, the paper's whole-record FFT).
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Supplies the primary, the excitation and the measurement settings.
+    absorber : {"linear", "nonlinear"} or Absorber
+        Configuration of :func:`ndva_study.model.absorber_for`.
+    measurement : {"steady", "record"}
+        Which amplitudes are compared.
+    **kwargs
+        Passed to the measurement's function for both runs (e.g. ``t_end``, ``window``
+        for ``"record"``).
+
+    Returns
+    -------
+    numpy.ndarray, shape (n_harmonics,)
+        The ratio (%) at each ``f_i``.
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``measurement``.
+    SimulationError
+        If either run fails.
     """
     if measurement == "steady":
         A = steady_state_amplitudes(scenario, absorber, **kwargs)
@@ -427,6 +534,18 @@ def attenuation_summary(scenario: Scenario, att: ArrayLike) -> dict[str, float]:
     ``bpf``: at the blade-passing frequency; ``mean``: over all harmonics; ``mean_other``:
     over all but the BPF (the bandwidth side of the trade-off); ``neighbours``: mean of
     the two harmonics next to the BPF; ``worst``: the most negative (an amplification).
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Locates the BPF among the harmonics (``scenario.bpf_index``).
+    att : array_like, shape (n_harmonics,)
+        Attenuation ratio (%) at each ``f_i``, e.g. from :func:`attenuation`.
+
+    Returns
+    -------
+    dict of str to float
+        ``bpf``, ``mean``, ``mean_other``, ``neighbours`` and ``worst`` (%).
     """
     a = np.asarray(att, dtype=float)
     b = scenario.bpf_index

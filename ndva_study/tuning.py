@@ -269,6 +269,11 @@ def peak_magnification(mu: float, f: float, zeta2: float,
     A grid over ``0 ≤ Ω ≤ 2 Ω2``, dense around both undamped natural frequencies, brackets
     every local maximum, which zooming grids then refine.
 
+    Parameters
+    ----------
+    mu, f, zeta2, zeta1 : float
+        Mass ratio, tuning ratio ``ω_a/ω_n``, absorber and primary damping ratios (-).
+
     Returns
     -------
     peak : float
@@ -309,7 +314,17 @@ def h2_norm(mu: float, f: float, zeta2: float, zeta1: float = 0.0) -> float:
 
     From the state covariance of Eq. (10)–(11) under a unit white-noise force: with
     ``A P + P Aᵀ + B Bᵀ = 0``, ``∫_{-∞}^{∞} |H|² dω = 2π P[x1, x1]``. For the primary
-    alone this is ``π / (4 zeta1)``. ``inf`` when the system is not asymptotically stable.
+    alone this is ``π / (4 zeta1)``.
+
+    Parameters
+    ----------
+    mu, f, zeta2, zeta1 : float
+        Mass ratio, tuning ratio ``ω_a/ω_n``, absorber and primary damping ratios (-).
+
+    Returns
+    -------
+    float
+        The squared norm (-); ``inf`` when the system is not asymptotically stable.
     """
     k2, c2, c1 = mu * f * f, 2.0 * zeta2 * mu * f, 2.0 * zeta1
     Minv = np.diag([1.0, 1.0 / mu])
@@ -384,6 +399,22 @@ def bpf_tuning(scenario: Scenario, mu: float | None = None) -> DVAParameters:
     ``k2 = m2 (2π BPF)²`` so that ``ω_DVA`` (Eq. (3)) equals ``2π BPF`` and, for a
     lightly damped absorber, the primary has an anti-resonance at the BPF; ``m2`` and
     ``zeta2`` are the scenario's (the NDVA's, Table 1), or ``m2 = mu m1`` if ``mu`` is given.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Gives the BPF, m1, zeta2 and, unless ``mu`` is given, m2.
+    mu : float, optional
+        Mass ratio ``m2/m1`` (-). Default: the scenario's.
+
+    Returns
+    -------
+    DVAParameters
+
+    Raises
+    ------
+    ValueError
+        For a ``mu`` that is not a positive finite number.
     """
     m2 = scenario.m2 if mu is None else _check_mu(mu) * scenario.m1
     return DVAParameters(m2 * (2.0 * math.pi * scenario.BPF) ** 2, m2, scenario.zeta2)
@@ -441,7 +472,26 @@ def tuned_absorber(scenario: Scenario, method: str = "bpf", mu: float | None = N
     Pass it as the configuration to ``simulate``, ``steady_state``, ``attenuation`` or
     ``frf.receptance``. Prefer it to :func:`tuned_scenario` whenever the NDVA of the same
     scenario is also evaluated: the scenario, and with it the NDVA's ``m2`` and Eq. (7)
-    ``zeta2``, is left as it is. Arguments as :func:`dva_parameters`.
+    ``zeta2``, is left as it is.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Gives the primary, the BPF, zeta2 and, unless ``mu`` is given, m2.
+    method : str
+        One of :data:`METHODS`, as for :func:`dva_parameters`.
+    mu : float, optional
+        Mass ratio ``m2/m1`` (-). Default: the scenario's.
+
+    Returns
+    -------
+    Absorber
+        A linear absorber (``a3 = a5 = 0``).
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``method`` or a bad ``mu``.
     """
     p = dva_parameters(scenario, method, mu)
     return Absorber(m2=p.m2, zeta2=p.zeta2, a1=p.k2)
@@ -458,6 +508,25 @@ def tuned_scenario(scenario: Scenario, method: str = "bpf", mu: float | None = N
     use :func:`tuned_absorber`; ``tuned_scenario(s, "bpf", mu)`` is the safe use in sweeps
     (the paper's same-mass, same-damping DVA). Provenance records of the changed keys, if
     the scenario has them, say how they were derived.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scenario to retune; it is not modified.
+    method : str
+        One of :data:`METHODS`, as for :func:`dva_parameters`.
+    mu : float, optional
+        Mass ratio ``m2/m1`` (-); given, it also sets the scenario's ``m2``. Default: the
+        scenario's, with ``m2`` unchanged.
+
+    Returns
+    -------
+    Scenario
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``method`` or a bad ``mu``.
     """
     p = dva_parameters(scenario, method, mu)
     changes: dict[str, float] = {"k2": p.k2, "zeta2": p.zeta2}
@@ -482,15 +551,31 @@ def tuning_table(scenario: Scenario, methods: tuple[str, ...] = METHODS,
                  mu: float | None = None) -> pd.DataFrame:
     """Every tuning method side by side on ``scenario``'s primary (notebook 02).
 
-    Columns
+    Parameters
+    ----------
+    scenario : Scenario
+        Gives the primary, the BPF, zeta2 and, unless ``mu`` is given, m2.
+    methods : tuple of str
+        Methods of :data:`METHODS`, one row each, in this order.
+    mu : float, optional
+        Mass ratio ``m2/m1`` (-) of every DVA. Default: the scenario's.
+
+    Returns
     -------
-    method, label
-        Method key and a readable name.
-    f : ``ω_a/ω_n`` (-).   zeta2 : ``c2 / (2 sqrt(k2 m2))`` (-).
-    f_dva : ``ω_a / 2π`` (Hz).   k2 : (N/m).   c2 : (N s/m).
-    peak : ``max_ω |k1 X1/F|`` on the damped primary (scenario's ``zeta1``) (-).
-    attenuation_bpf : ``100 (1 - |X1 with DVA| / |X1 alone|)`` at the BPF (%), the steady
-        state from the exact FRF (:func:`ndva_study.frf.receptance`).
+    pandas.DataFrame
+        One row per method, with columns
+
+        * ``method``, ``label``: method key and a readable name;
+        * ``f``: ``ω_a/ω_n`` (-); ``zeta2``: ``c2 / (2 sqrt(k2 m2))`` (-);
+        * ``f_dva``: ``ω_a / 2π`` (Hz); ``k2`` (N/m); ``c2`` (N s/m);
+        * ``peak``: ``max_ω |k1 X1/F|`` on the damped primary (scenario's ``zeta1``) (-);
+        * ``attenuation_bpf``: ``100 (1 - |X1 with DVA| / |X1 alone|)`` at the BPF (%),
+          the steady state from the exact FRF (:func:`ndva_study.frf.receptance`).
+
+    Raises
+    ------
+    ValueError
+        For an unknown method or a bad ``mu``.
     """
     w_bpf = 2.0 * math.pi * scenario.BPF
     x_alone = abs(complex(receptance(scenario, None, w_bpf)))
@@ -521,6 +606,25 @@ def attenuation_table(scenario: Scenario, methods: tuple[str, ...] = METHODS,
     One row per harmonic (index: harmonic order per rev), one column per method, plus the
     Eq. (12) fitness with equal weights (Eq. (13)) in the row ``"Eq. (12) (um)"``, and the
     primary alone's in the column ``"none"``.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Gives the primary, the excitation harmonics, zeta2 and, unless ``mu`` is given, m2.
+    methods : tuple of str
+        Methods of :data:`METHODS`, one column each, in this order.
+    mu : float, optional
+        Mass ratio ``m2/m1`` (-) of every DVA. Default: the scenario's.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Attenuation (%) per harmonic, and the fitness (µm) in the last row.
+
+    Raises
+    ------
+    ValueError
+        For an unknown method or a bad ``mu``.
     """
     from .frf import linear_amplitudes
 
