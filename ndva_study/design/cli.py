@@ -35,7 +35,33 @@ def _rows_csv(rows: Sequence[Mapping[str, Any]]) -> str:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """``python -m ndva_study.design``: one GA per seed, result files and a summary."""
+    """``python -m ndva_study.design``: one GA per seed, result files and a summary.
+
+    For each seed :func:`~ndva_study.design.ga.run_ga` runs and its result is written to
+    ``<out>/ga_<scenario><tag>_seed<seed>.json``; then the spread over seeds and the best
+    design's Table 1 comparison go to ``..._summary.json``, ``..._summary.csv`` and
+    ``..._table1.csv``. Progress and the comparison are printed to stderr.
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        Command-line arguments without the program name (``--scenario``, ``--seeds``,
+        ``--pop-size``, ``--n-gen``, ``--bounds``, ``--measurement``, ``--not-converged``,
+        ``--weights``, ``--tag``, ``--out``, ``--max-windows``, ``--quiet``; see
+        ``--help``); None reads ``sys.argv[1:]``.
+
+    Returns
+    -------
+    int
+        Exit status 0.
+
+    Raises
+    ------
+    SystemExit
+        On bad arguments (status 2) or ``--help`` (status 0), from :mod:`argparse`.
+    ScenarioError, BoundsError
+        If the scenario or the bounds file cannot be read.
+    """
     p = argparse.ArgumentParser(prog="python -m ndva_study.design",
                                 description="GA design of the NDVA (paper Sec. 3, Eq. (12)).")
     p.add_argument("--scenario", default="data/scenarios/reference.toml")

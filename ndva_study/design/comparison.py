@@ -42,6 +42,11 @@ __all__ = [
 def read_rejected_designs(path: str | Path | None = None) -> dict[str, dict[str, Any]]:
     """Designs the study once reported and later rejected (``data/rejected_designs.toml``).
 
+    Parameters
+    ----------
+    path : str or pathlib.Path, optional
+        The file; default :data:`ndva_study.paths.REJECTED_DESIGNS`.
+
     Returns
     -------
     dict
@@ -98,6 +103,28 @@ def compare_designs(scenario: Scenario, designs: Mapping[str, ArrayLike],
     Not-converged and not-periodic responses are kept here, with the last period's
     amplitudes (and flagged in ``summary.status``): a comparison shows what a design does,
     a GA must not be rewarded for it.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Primary, excitation and ``zeta2`` (the ζ of Eq. (7)) shared by every design.
+    designs : mapping of str to array_like
+        Designs ``(m2, a1, a3, a5)`` (kg, N/m, N/m³, N/m⁵) by name, in column order.
+    weights : array_like, optional
+        ``w_i`` of Eq. (12), one per harmonic; default Eq. (13)'s ``1/n``.
+    measurement : {"steady", "record"}
+        The amplitudes compared: the periodic steady state, or the paper's whole-record
+        FFT (see :func:`~ndva_study.design.objective.evaluate`).
+
+    Returns
+    -------
+    DesignComparison
+        With ``summary.attrs["fitness_none"]``, Eq. (12) of the primary alone (m).
+
+    Raises
+    ------
+    ValueError
+        On bad weights, a design that is not four numbers, or an unknown measurement.
     """
     names = list(designs)
     X = np.vstack([as_design(designs[k]) for k in names])
@@ -137,6 +164,22 @@ def comparison_scalars(scenario: Scenario, steady: DesignComparison,
     m), ``status_<key>`` (the steady state's status: only "ok" is T-periodic); with
     ``record`` also ``att_bpf_record_<key>`` and ``att_mean_record_<key>`` (the
     whole-record FFT); and ``fitness_none`` for the primary alone.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Locates the BPF among the harmonics.
+    steady : DesignComparison
+        The steady-state comparison (:func:`compare_designs` with ``"steady"``).
+    record : DesignComparison, optional
+        The whole-record comparison of the same designs (``"record"``).
+    keys : mapping of str to str, optional
+        Short keys for design names; a name not in it is its own key.
+
+    Returns
+    -------
+    dict
+        The scalars by key: floats, except the ``status_<key>`` labels (str).
     """
 
     keys = dict(keys or {})
@@ -164,6 +207,26 @@ def evaluate_table1(scenario: Scenario, ga_best: ArrayLike | None = None,
     Designs: ``"Table 1 NDVA"`` (a1, a3, a5 of :data:`TABLE1` with the scenario's m2),
     ``"GA NDVA"`` (``ga_best``, if given) and ``"DVA"`` (``(m2, k2, 0, 0)``, the
     scenario's linear absorber tuned to the BPF, Eq. (4)).
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Supplies m2, k2, zeta2, the primary and the excitation.
+    ga_best : array_like, optional
+        Our GA optimum ``(m2, a1, a3, a5)`` (kg, N/m, N/m³, N/m⁵).
+    weights : array_like, optional
+        ``w_i`` of Eq. (12), one per harmonic; default Eq. (13)'s ``1/n``.
+    measurement : {"steady", "record"}
+        As for :func:`compare_designs`.
+
+    Returns
+    -------
+    DesignComparison
+
+    Raises
+    ------
+    ValueError
+        As for :func:`compare_designs`.
     """
     designs: dict[str, ArrayLike] = {
         "Table 1 NDVA": [scenario.m2, TABLE1["a1"], TABLE1["a3"], TABLE1["a5"]]}
@@ -185,6 +248,27 @@ def reference_absorbers(scenario: Scenario, ga_path: str | Path | None = None,
     with the scenario's m2; ``"GA NDVA (relative)"``: the GA optimum with
     :func:`ndva_study.design.objective.normalised_weights` (``relative_path``, default
     ``data/results/ga_reference_relative_best.json``), if ``include_relative``.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Supplies m2, k2 and zeta2.
+    ga_path : str or pathlib.Path, optional
+        GA result file (:func:`~ndva_study.design.ga.write_ga_result`) of ``"GA NDVA"``.
+    relative_path : str or pathlib.Path, optional
+        GA result file of ``"GA NDVA (relative)"``.
+    include_relative : bool
+        Whether to include ``"GA NDVA (relative)"`` (and read ``relative_path``).
+
+    Returns
+    -------
+    dict of str to Absorber
+        In the order ``"DVA"``, ``"GA NDVA"``, ``"Table 1 NDVA"``, ``"GA NDVA (relative)"``.
+
+    Raises
+    ------
+    OSError
+        If a GA result file cannot be read.
     """
     ga_path = RESULTS / "ga_reference_best.json" if ga_path is None else Path(ga_path)
     out = {"DVA": absorber_for(scenario, "linear"),

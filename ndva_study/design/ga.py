@@ -107,7 +107,27 @@ class NDVAProblem(Problem):
     A candidate without a value gets the finite penalty objective
     ``divergence_limit(scenario)`` (m), far above any real response, so no NaN or inf
     reaches pymoo. The statuses of every evaluated candidate are counted in
-    :attr:`status_counts` (codes of :data:`EVAL_STATUS`).
+    :attr:`status_counts` (indexed by :class:`~ndva_study.status.Status` code).
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Primary, excitation and ``zeta2`` (the ζ of Eq. (7)).
+    bounds : GABounds, optional
+        The gene box and the sign of a3; default :func:`load_bounds`.
+    weights : array_like, optional
+        ``w_i`` of Eq. (12), one per harmonic; default Eq. (13)'s ``1/n``.
+    measurement : {"steady", "record"}
+        As for :func:`evaluate`.
+    not_converged : {"reject", "keep"}
+        As for :func:`evaluate`; a response that is not periodic is always rejected.
+    chunk : int
+        Rows per simulation call.
+
+    Raises
+    ------
+    ValueError
+        On bad weights.
     """
 
     def __init__(self, scenario: Scenario, bounds: GABounds | None = None,
@@ -285,6 +305,8 @@ def run_ga(scenario: Scenario, seed: int, pop_size: int = 50, n_gen: int = 50, *
         Default :func:`load_bounds` (``data/ga_bounds.toml``).
     weights, measurement, not_converged, chunk
         As for :func:`evaluate`.
+    crossover_eta, crossover_prob, mutation_eta : float
+        Variation operators (-), as for :func:`variation`.
     verbose : bool
         Print pymoo's per-generation progress table (turn off in notebooks).
     scenario_path : str, optional
@@ -298,6 +320,14 @@ def run_ga(scenario: Scenario, seed: int, pop_size: int = 50, n_gen: int = 50, *
     Returns
     -------
     GAResult
+
+    Raises
+    ------
+    ValueError
+        For a ``pop_size``, ``n_gen`` or ``seed`` that is not a whole number (positive,
+        non-negative for the seed), or bad weights.
+    RuntimeError
+        If the best design does not re-evaluate to the value the GA saw.
     """
     for key, v in (("pop_size", pop_size), ("n_gen", n_gen)):
         if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1:
@@ -361,17 +391,60 @@ def _scenario_record(s: Scenario) -> dict[str, Any]:
 
 
 def write_ga_result(result: GAResult, path: str | Path) -> Path:
-    """Write ``result`` as JSON atomically (temporary file, then rename)."""
+    """Write ``result`` as JSON atomically (temporary file, then rename).
+
+    Parameters
+    ----------
+    result : GAResult
+        The run; its ``wall_time`` is left out, so reruns give identical files.
+    path : str or pathlib.Path
+        The target file.
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``.
+    """
     return write_json_atomic(path, result.to_dict())
 
 
 def read_ga_result(path: str | Path) -> GAResult:
-    """Read a :class:`GAResult` written by :func:`write_ga_result`."""
+    """Read a :class:`GAResult` written by :func:`write_ga_result`.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file.
+
+    Returns
+    -------
+    GAResult
+        With ``wall_time`` NaN and JSON nulls as NaN.
+    """
     return GAResult.from_dict(read_json(path))
 
 
 def summarise_results(results: Sequence[GAResult]) -> dict[str, Any]:
-    """Spread over seeds: min / median / max of the fitness and of every design variable."""
+    """Spread over seeds: min / median / max of the fitness and of every design variable.
+
+    Parameters
+    ----------
+    results : sequence of GAResult
+        Runs of one scenario and one set of settings, typically one per seed.
+
+    Returns
+    -------
+    dict
+        ``spread`` (per quantity ``{"min", "median", "max"}`` over the runs, NaN ignored;
+        None when no run has a finite value), ``runs`` (one flat row per run), ``best_seed``
+        and ``best`` of the run with the lowest feasible Eq. (12), and the first run's
+        ``settings`` and ``versions``.
+
+    Raises
+    ------
+    ValueError
+        If ``results`` is empty.
+    """
     if not results:
         raise ValueError("results: expected at least one GAResult, got none")
     rows = [_result_row(r) for r in results]

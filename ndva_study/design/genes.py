@@ -125,7 +125,17 @@ class GABounds:
         return np.array([getattr(self, g)[1] for g in GENES])
 
     def contains(self, genes: ArrayLike) -> NDArray:
-        """Whether each gene row lies inside the box (bounds included)."""
+        """Whether each gene row lies inside the box (bounds included).
+
+        Parameters
+        ----------
+        genes : array_like, shape (n, 4) or (4,)
+            Gene rows ``(mu, r, log_x3, log_x5)``.
+
+        Returns
+        -------
+        numpy.ndarray of bool, shape (n,)
+        """
         g = np.atleast_2d(np.asarray(genes, dtype=float))
         return np.all((g >= self.xl) & (g <= self.xu), axis=1)
 
@@ -135,6 +145,20 @@ class GABounds:
         A gene within ``rel`` of its range from a bound counts as on it: an optimum there
         is limited by the box, not interior, and says more about the bounds than about the
         absorber.
+
+        Parameters
+        ----------
+        genes : array_like, shape (4,)
+            One gene row ``(mu, r, log_x3, log_x5)``.
+        rel : float
+            Distance from a bound, as a fraction of the gene's range (-), within which the
+            gene counts as on it.
+
+        Returns
+        -------
+        list of str
+            One entry per gene on a bound, with the bound's value, e.g.
+            ``"mu = upper (0.1)"``; empty for an interior row.
         """
         g = np.asarray(genes, dtype=float).ravel()
         tol = rel * (self.xu - self.xl)
@@ -153,7 +177,19 @@ class GABounds:
         return out
 
     def physical_ranges(self, scenario: Scenario) -> dict[str, tuple[float, float]]:
-        """Extreme values of ``(m2, a1, |a3|, a5)`` over the box, in SI units."""
+        """Extreme values of ``(m2, a1, |a3|, a5)`` over the box, in SI units.
+
+        Parameters
+        ----------
+        scenario : Scenario
+            Supplies m1, the BPF and its force amplitude, which scale the genes.
+
+        Returns
+        -------
+        dict of str to (float, float)
+            ``(lower, upper)`` of ``"m2"`` (kg), ``"a1"`` (N/m), ``"|a3|"`` (N/m³) and
+            ``"a5"`` (N/m⁵).
+        """
         m1, w, F = scenario.m1, 2 * math.pi * scenario.BPF, scenario.F0[scenario.bpf_index]
         m2 = (self.mu[0] * m1, self.mu[1] * m1)
         a1 = (m2[0] * (self.r[0] * w) ** 2, m2[1] * (self.r[1] * w) ** 2)
@@ -170,6 +206,16 @@ def load_bounds(path: str | Path | None = None) -> GABounds:
 
     Each gene is a table with ``lower``, ``upper`` and a non-empty ``reason``;
     ``a3_sign`` and ``k_eff_margin`` are tables with ``value`` and ``reason``.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path, optional
+        The file; default :data:`ndva_study.paths.BOUNDS`.
+
+    Returns
+    -------
+    GABounds
+        With the file's reasons and its repository-relative path as ``source``.
 
     Raises
     ------
@@ -209,6 +255,25 @@ def genes_to_design(genes: ArrayLike, scenario: Scenario,
 
     ``m2 = mu m1``, ``a1 = m2 (2π BPF r)²``, ``a3 = ∓a1 / x3²``, ``a5 = a1 / x5⁴`` with
     ``x3, x5 = 10^log_x · F0_BPF / a1`` (see the module docstring).
+
+    Parameters
+    ----------
+    genes : array_like, shape (n, 4) or (4,)
+        Gene rows ``(mu, r, log_x3, log_x5)`` (-).
+    scenario : Scenario
+        Supplies m1, the BPF and its force amplitude ``F0_BPF``.
+    a3_sign : {"negative", "positive"}
+        Sign of a3.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n, 4)
+        Designs ``(m2, a1, a3, a5)`` (kg, N/m, N/m³, N/m⁵).
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``a3_sign`` or gene rows that are not four numbers.
     """
     if a3_sign not in _A3_SIGNS:
         raise ValueError(f"a3_sign: expected one of {list(_A3_SIGNS)}, got {a3_sign!r}")
@@ -231,6 +296,23 @@ def design_to_genes(X: ArrayLike, scenario: Scenario) -> NDArray:
 
     The inverse of :func:`genes_to_design` (the sign of a3 is dropped); ``log_x3`` is
     ``+inf`` for ``a3 = 0`` and ``log_x5`` for ``a5 = 0`` (a linear spring).
+
+    Parameters
+    ----------
+    X : array_like, shape (n, 4) or (4,)
+        Designs ``(m2, a1, a3, a5)`` (kg, N/m, N/m³, N/m⁵).
+    scenario : Scenario
+        Supplies m1, the BPF and its force amplitude ``F0_BPF``.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n, 4)
+        Gene rows ``(mu, r, log_x3, log_x5)`` (-).
+
+    Raises
+    ------
+    ValueError
+        If ``X`` is not rows of four numbers.
     """
     X = as_design(X)
     m1, w, F = _bpf_terms(scenario)
@@ -250,6 +332,25 @@ def with_fixed_mass_ratio(bounds: GABounds, mu: float, rel_width: float = 1e-3) 
 
     For studies at a given absorber mass (the mass-ratio sweep): the GA then optimises
     the spring ``(a1, a3, a5)`` only. pymoo needs lower < upper, hence the narrow band.
+
+    Parameters
+    ----------
+    bounds : GABounds
+        The bounds to copy; every other gene keeps its range.
+    mu : float
+        Mass ratio ``m2 / m1`` (-).
+    rel_width : float
+        Half-width of the band, relative to ``mu`` (-), in (0, 1).
+
+    Returns
+    -------
+    GABounds
+        ``mu`` in ``(mu (1 - rel_width), mu (1 + rel_width))``.
+
+    Raises
+    ------
+    BoundsError
+        For a ``mu`` that is not positive and finite, or a ``rel_width`` outside (0, 1).
     """
     if not (math.isfinite(mu) and mu > 0):
         raise BoundsError(f"mu: expected a positive mass ratio, got {mu!r}")

@@ -51,13 +51,35 @@ POLICIES = ("reject", "keep")
 
 
 def equal_weights(scenario: Scenario) -> NDArray:
-    """The equal weights of Eq. (13), ``w_i = 1/n`` for the n excitation harmonics."""
+    """The equal weights of Eq. (13), ``w_i = 1/n`` for the n excitation harmonics.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Gives n, the number of harmonics in ``scenario.f``.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n,)
+    """
     n = scenario.f.size
     return np.full(n, 1.0 / n)
 
 
 def validate_weights(weights: ArrayLike | None, scenario: Scenario) -> NDArray:
     """Weights ``w_i`` of Eq. (12): Eq. (13)'s ``1/n`` by default, else checked.
+
+    Parameters
+    ----------
+    weights : array_like or None
+        One weight per harmonic; None for :func:`equal_weights`.
+    scenario : Scenario
+        Gives the number of harmonics.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n,)
+        The weights as floats.
 
     Raises
     ------
@@ -90,6 +112,25 @@ def validate_weights(weights: ArrayLike | None, scenario: Scenario) -> NDArray:
 
 
 def as_design(X: ArrayLike) -> NDArray:
+    """Design rows ``(m2, a1, a3, a5)`` as a float array of shape (n, 4).
+
+    Only the shape is checked: non-finite or non-physical values pass, for
+    :func:`evaluate` to mark them invalid.
+
+    Parameters
+    ----------
+    X : array_like, shape (n, 4) or (4,)
+        Designs: mass (kg) and spring coefficients of Eq. (5) (N/m, N/m³, N/m⁵).
+
+    Returns
+    -------
+    numpy.ndarray, shape (n, 4)
+
+    Raises
+    ------
+    ValueError
+        If ``X`` is not numbers, or not rows of four.
+    """
     try:
         X = np.atleast_2d(np.asarray(X, dtype=float))
     except (TypeError, ValueError):
@@ -110,6 +151,24 @@ def k_eff_constraint(X: ArrayLike, k_eff_margin: float = 0.0) -> NDArray:
     ``k_eff = a1 + 3 a3 x² + 5 a5 x⁴`` is ``a1 - 9 a3² / (20 a5)``); ``-1`` for
     ``a3 >= 0`` and ``a5 >= 0`` (``k_eff >= a1``); ``+inf`` where ``a5 < 0``, or
     ``a3 < 0 = a5`` (unbounded softening), or the row is not finite.
+
+    Parameters
+    ----------
+    X : array_like, shape (n, 4) or (4,)
+        Designs ``(m2, a1, a3, a5)`` (kg, N/m, N/m³, N/m⁵); ``a1 <= 0`` also gives
+        ``+inf``.
+    k_eff_margin : float
+        Required reserve ``min_x k_eff / a1`` (-), in [0, 1).
+
+    Returns
+    -------
+    numpy.ndarray, shape (n,)
+        ``G0`` (-); feasible where ``<= 0``.
+
+    Raises
+    ------
+    ValueError
+        If ``X`` is not rows of four numbers.
     """
     X = as_design(X)
     _, a1, a3, a5 = X.T
@@ -131,7 +190,7 @@ class Evaluation:
     amplitudes : ndarray, shape (n, n_harmonics)
         x1 amplitude (m) at each ``f_i``; NaN where no measurement exists.
     status : ndarray of int, shape (n,)
-        Codes of :data:`EVAL_STATUS` (0 ok, 1 not converged, 2 diverged, 3 k_eff <= 0,
+        :class:`~ndva_study.status.Status` codes (0 ok, 1 not converged, 2 diverged, 3 k_eff <= 0,
         4 under-resolved, 5 not periodic, 6 sensitive, 7 invalid parameters).
     valid : ndarray of bool, shape (n,)
         Whether ``fitness`` is a measurement.
@@ -269,6 +328,16 @@ def normalised_weights(scenario: Scenario) -> NDArray:
     exact steady state of the primary alone (:func:`ndva_study.frf.linear_amplitudes`).
     The paper allows weights "adjusted to prioritize certain frequencies" (Sec. 3); with
     equal weights the largest harmonic, here the primary's resonance, dominates.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Supplies the primary and the excitation harmonics.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n,)
+        The weights (1/m).
     """
     A0 = linear_amplitudes(scenario, None)
     return 1.0 / (A0.size * A0)
