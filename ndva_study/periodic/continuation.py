@@ -77,9 +77,15 @@ def _sweep_order(factors: ArrayLike, direction: str) -> list[tuple[float, str]]:
 class Hysteresis(NamedTuple):
     """Where a run-up and a run-down of :func:`natural_continuation` disagree.
 
-    ``lo``, ``hi``: the smallest and largest rotor-speed factors at which the BPF
-    amplitudes of the two directions differ by more than ``rtol`` (NaN if nowhere);
-    ``max_ratio``: the largest ratio between them (≥ 1); ``factors``: every such factor.
+    Attributes
+    ----------
+    lo, hi : float
+        The smallest and largest rotor-speed factors (-) at which the BPF amplitudes of
+        the two directions differ by more than ``rtol`` (NaN if nowhere).
+    max_ratio : float
+        The largest ratio between them (-), at least 1.
+    factors : tuple of float
+        Every such factor (-).
     """
 
     lo: float
@@ -94,6 +100,23 @@ def hysteresis(cont: pd.DataFrame, rtol: float = 0.05) -> Hysteresis:
     Two directions agree at a factor when their BPF amplitudes differ by at most ``rtol``
     relative; disagreement marks coexisting attractors, the system's memory of the way
     the rotor speed went.
+
+    Parameters
+    ----------
+    cont : pandas.DataFrame
+        A table of :func:`natural_continuation` with rows of both directions.
+    rtol : float
+        Relative tolerance (-) on the BPF amplitudes; positive.
+
+    Returns
+    -------
+    Hysteresis
+        Over the factors solved in both directions.
+
+    Raises
+    ------
+    ValueError
+        For a non-positive ``rtol`` or a table without both directions.
     """
     if not (isinstance(rtol, (int, float)) and rtol > 0):
         raise ValueError(f"rtol: expected a positive relative tolerance, got {rtol!r}")
@@ -128,11 +151,17 @@ def natural_continuation(scenario: Scenario, absorber: str | Absorber | None = "
 
     Parameters
     ----------
+    scenario : Scenario
+        The scenario at factor 1; every point is ``scenario.with_rotor_speed(factor)``.
+    absorber : {"linear", "nonlinear"} or Absorber
+        Configuration of :func:`ndva_study.model.absorber_for`; ``"none"`` is refused.
     factors : array_like
-        Rotor-speed factors; sorted and deduplicated.
+        Rotor-speed factors (-); sorted and deduplicated.
     direction : {"up", "down", "both"}
         Increasing factors, decreasing, or up then down (the down sweep continues from the
         end of the up sweep; the top factor is solved in both).
+    steps_per_period, tol, max_iter
+        As for :func:`~ndva_study.periodic.shooting.solve_periodic`, at every factor.
 
     Returns
     -------
@@ -141,6 +170,12 @@ def natural_continuation(scenario: Scenario, absorber: str | Absorber | None = "
         the BPF, m), ``fitness`` (Eq. (12)–(13), mean x1 amplitude, m), ``stroke`` (m),
         ``max_floquet`` (``max |λ|``), ``stable``, ``instability``, ``converged``, ``jump``,
         ``iterations``, ``residual``, and ``A_<h>`` (x1 amplitude, m, at harmonic order h).
+
+    Raises
+    ------
+    ValueError
+        For an absorber of ``"none"``, factors that are not positive and finite, an
+        unknown ``direction``, or a bad ``steps_per_period``, ``tol`` or ``max_iter``.
     """
     ab = _absorber(scenario, absorber)
     order = _sweep_order(factors, direction)
@@ -220,6 +255,10 @@ def arclength_branch(scenario: Scenario, absorber: str | Absorber | None = "nonl
 
     Parameters
     ----------
+    scenario : Scenario
+        The scenario at factor 1; every point is ``scenario.with_rotor_speed(factor)``.
+    absorber : {"linear", "nonlinear"} or Absorber
+        Configuration of :func:`ndva_study.model.absorber_for`; ``"none"`` is refused.
     factor_range : (float, float)
         The trace stops when the rotor-speed factor leaves this range.
     start : PeriodicSolution or array_like (4,), optional
@@ -235,10 +274,25 @@ def arclength_branch(scenario: Scenario, absorber: str | Absorber | None = "nonl
         stroke of the spring's softest point, and the factor in units of ``factor_scale``.
     max_points : int
         Safety stop (an isola would be traced for ever).
+    factor_scale : float
+        Unit of the rotor-speed factor in the arclength norm (-).
+    steps_per_period : int, optional
+        RK4 steps per period of every shot (default ``scenario.steps_per_period``; the
+        starting solve may refine it).
+    tol : float
+        Tolerance on the scaled shooting residual of each point.
 
     Returns
     -------
     Branch
+        Empty, with the reason in ``message``, when no starting solution converges.
+
+    Raises
+    ------
+    ValueError
+        For an absorber of ``"none"``, a ``factor_range`` not ``0 < low < high``, steps
+        not ``0 < ds_min <= ds <= ds_max``, an unknown ``direction``, a ``start_factor``
+        outside ``factor_range``, or a malformed ``start``.
     """
     ab = _absorber(scenario, absorber)
     lo, hi = (float(v) for v in factor_range)

@@ -61,6 +61,10 @@ def solve_harmonic_balance(scenario: Scenario, absorber: str | Absorber | None =
 
     Parameters
     ----------
+    scenario : Scenario
+        Supplies the primary, the excitation and the rotor frequency.
+    absorber : {"linear", "nonlinear"} or Absorber
+        Configuration of :func:`ndva_study.model.absorber_for`; ``"none"`` is refused.
     start : PeriodicSolution, optional
         Initial guess (its orbit is projected on the basis); default the exact response of
         the linearised system (:func:`linear_guess`), which may converge elsewhere for a
@@ -83,6 +87,12 @@ def solve_harmonic_balance(scenario: Scenario, absorber: str | Absorber | None =
     PeriodicSolution
         ``iterations`` counts residual evaluations; ``residual`` is the relative force
         residual; ``floquet`` and ``stable`` come from the monodromy matrix at ``y0``.
+
+    Raises
+    ------
+    ValueError
+        For an absorber of ``"none"``, an ``H`` below the highest forced harmonic, an
+        ``n_samples`` below ``6H + 1`` or a bad ``steps_per_period``.
     """
     ab = _absorber(scenario, absorber)
     hmax = int(scenario.harmonics.max())

@@ -232,10 +232,22 @@ def linear_guess(scenario: Scenario, absorber: str | Absorber | None = "nonlinea
     ``x_j(t) = Re Σ F0_i X_j(ω_i) e^{i ω_i t}``. For the linear DVA this is the exact
     periodic solution; for the NDVA a starting guess.
 
+    Parameters
+    ----------
+    scenario : Scenario
+        Supplies the primary, the excitation and the rotor frequency.
+    absorber : {"linear", "nonlinear"} or Absorber
+        Configuration of :func:`ndva_study.model.absorber_for`; ``"none"`` is refused.
+
     Returns
     -------
     ndarray, shape (4,)
         ``(x1, ẋ1, x2, ẋ2)`` at ``t = 0`` (m, m/s).
+
+    Raises
+    ------
+    ValueError
+        For an absorber of ``"none"``.
     """
     ab = _absorber(scenario, absorber)
     s = scenario
@@ -252,12 +264,24 @@ class Shot(NamedTuple):
     """One period of the RK4 map from a state, with its sensitivities
     (:func:`ndva_study.periodic._kernels.shoot`).
 
-    ``yT`` the state after one period; ``sensitivity`` (4, 5) the monodromy matrix
-    ``∂y(T)/∂y0`` in columns 0–3 and ``∂y(T)/∂T`` in column 4; ``X1``, ``XR`` the
-    one-period DFT of x1 and of the stroke at the harmonics (amplitude ``2|X|/N``);
-    ``ymax`` the largest ``|x1|, |ẋ1|, |x2|, |ẋ2|``; ``stroke`` the largest ``|x2 - x1|``
-    (m); ``ke_max`` the largest tangent stiffness met (N/m); ``ok`` False when the orbit
-    left every bounded response.
+    Attributes
+    ----------
+    yT : ndarray, shape (4,)
+        The state ``(x1, ẋ1, x2, ẋ2)`` after one period (m, m/s).
+    sensitivity : ndarray, shape (4, 5)
+        The monodromy matrix ``∂y(T)/∂y0`` (-) in columns 0–3 and ``∂y(T)/∂T`` in
+        column 4.
+    X1, XR : ndarray of complex
+        One-period DFT sums of x1 and of the stroke ``x2 - x1`` at the harmonics (m); the
+        amplitude is ``2|X|/N``, N the steps per period.
+    ymax : ndarray, shape (4,)
+        The largest ``|x1|, |ẋ1|, |x2|, |ẋ2|`` over the period (m, m/s).
+    stroke : float
+        The largest ``|x2 - x1|`` (m).
+    ke_max : float
+        The largest tangent stiffness met, Eq. (8) (N/m).
+    ok : bool
+        False when the orbit left every bounded response.
     """
 
     yT: NDArray
@@ -332,13 +356,25 @@ def _omega_dt(sys: _System, ke_max: float) -> float:
 class Diagnosis(NamedTuple):
     """Why a design's response from rest is, or is not, a T-periodic steady state.
 
-    ``status``, ``return_residual`` and ``growth`` come from the fast steady state
-    (:func:`ndva_study.steady_state`); ``multiplier`` is the leading Floquet multiplier of
-    the T-periodic orbit Newton finds from the state reached from rest
-    (:func:`solve_periodic`; NaN if Newton fails) and ``instability`` its kind;
-    ``line_per_rev`` and ``line_x1`` (m) the largest x1 line between the rotor harmonics
-    (:func:`ndva_study.spectrum.subharmonic_amplitudes`, half-integer orders) and
-    ``line_stroke`` (m) the stroke at that order.
+    Attributes
+    ----------
+    status : str
+        Status label of the fast steady state (:func:`ndva_study.spectrum.steady_state`).
+    return_residual, growth : float
+        Its return residual and twin-run growth (-), as in
+        :class:`~ndva_study.spectrum.SteadyState`.
+    multiplier : complex
+        Leading Floquet multiplier (-) of the T-periodic orbit Newton finds from the state
+        reached from rest (:func:`solve_periodic`); NaN if Newton fails.
+    instability : str
+        Its kind (:attr:`PeriodicSolution.instability`); ``"unknown"`` if Newton fails.
+    line_per_rev : float
+        Order (per rev) of the largest x1 line between the rotor harmonics
+        (:func:`ndva_study.spectrum.subharmonic_amplitudes`, half-integer orders).
+    line_x1 : float
+        Its x1 amplitude (m).
+    line_stroke : float
+        The stroke amplitude (m) at that order.
     """
 
     status: str
@@ -496,10 +532,29 @@ def monodromy(scenario: Scenario, absorber: str | Absorber | None, y0: ArrayLike
               steps_per_period: int | None = None) -> tuple[NDArray, NDArray]:
     """One period from ``y0``: the end state ``y(T)`` and the monodromy matrix ``∂y(T)/∂y0``.
 
+    Parameters
+    ----------
+    scenario : Scenario
+        Supplies the primary, the excitation and the rotor frequency.
+    absorber : {"linear", "nonlinear"} or Absorber
+        Configuration of :func:`ndva_study.model.absorber_for`; ``"none"`` is refused.
+    y0 : array_like, shape (4,)
+        State ``(x1, ẋ1, x2, ẋ2)`` at ``t = 0`` (m, m/s).
+    steps_per_period : int, optional
+        RK4 steps per period (default ``scenario.steps_per_period``), at least
+        :func:`~ndva_study.scenario.min_steps_per_period`.
+
     Returns
     -------
     yT : ndarray, shape (4,)
+        The state after one period (m, m/s).
     Phi : ndarray, shape (4, 4)
+        The monodromy matrix of the RK4 map.
+
+    Raises
+    ------
+    ValueError
+        For an absorber of ``"none"``, a malformed ``y0`` or a bad ``steps_per_period``.
     """
     ab = _absorber(scenario, absorber)
     sys = _system(scenario, ab, _steps(scenario, steps_per_period))
@@ -510,7 +565,33 @@ def monodromy(scenario: Scenario, absorber: str | Absorber | None, y0: ArrayLike
 def periodic_orbit(scenario: Scenario, absorber: str | Absorber | None,
                    solution: PeriodicSolution | ArrayLike, *,
                    steps_per_period: int | None = None) -> tuple[NDArray, NDArray]:
-    """One period of the orbit from a solution (or a state): ``t`` (N+1,) and ``y`` (N+1, 4)."""
+    """One period of the orbit from a solution (or a state): ``t`` (N+1,) and ``y`` (N+1, 4).
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Supplies the primary, the excitation and the rotor frequency.
+    absorber : {"linear", "nonlinear"} or Absorber
+        Configuration of :func:`ndva_study.model.absorber_for`; ``"none"`` is refused.
+    solution : PeriodicSolution or array_like, shape (4,)
+        A solution, whose ``y0`` and step count are used, or a state ``(x1, ẋ1, x2, ẋ2)``
+        at ``t = 0`` (m, m/s).
+    steps_per_period : int, optional
+        RK4 steps per period for a state (default ``scenario.steps_per_period``); ignored
+        for a :class:`PeriodicSolution`.
+
+    Returns
+    -------
+    t : ndarray, shape (N + 1,)
+        Times over one period (s), from 0 to T.
+    y : ndarray, shape (N + 1, 4)
+        States ``(x1, ẋ1, x2, ẋ2)`` (m, m/s).
+
+    Raises
+    ------
+    ValueError
+        For an absorber of ``"none"``, a malformed state or a bad ``steps_per_period``.
+    """
     ab = _absorber(scenario, absorber)
     if isinstance(solution, PeriodicSolution):
         y0, N = solution.y0, solution.steps_per_period
@@ -545,15 +626,33 @@ def find_coexisting(scenario: Scenario, absorber: str | Absorber | None = "nonli
 
     Parameters
     ----------
+    scenario : Scenario
+        Supplies the primary, the excitation and the rotor frequency.
+    absorber : {"linear", "nonlinear"} or Absorber
+        Configuration of :func:`ndva_study.model.absorber_for`; ``"none"`` is refused.
     n_starts : int
+        Number of random starting states.
     seed : int
         Seed of the :class:`numpy.random.Generator`.
     spread : float
-        Largest random stroke in units of ``X``.
+        Largest random stroke in units of ``X`` (-).
+    steps_per_period : int, optional
+        RK4 steps per period (default ``scenario.steps_per_period``), at least
+        :func:`~ndva_study.scenario.min_steps_per_period`.
+    tol, max_iter
+        As for :func:`solve_periodic`.
+    same_rtol : float
+        Largest scaled difference of ``y0`` (-) between two solutions that count as one.
 
     Returns
     -------
     Coexisting
+
+    Raises
+    ------
+    ValueError
+        For an absorber of ``"none"``, a bad ``n_starts``, ``spread`` or
+        ``steps_per_period``.
     """
     ab = _absorber(scenario, absorber)
     if isinstance(n_starts, bool) or not isinstance(n_starts, int | np.integer) or n_starts < 1:
