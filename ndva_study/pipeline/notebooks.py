@@ -28,7 +28,19 @@ _VOLATILE_CELL_KEYS = ("execution", "papermill")
 
 
 def strip_volatile_metadata(nb: nbformat.NotebookNode) -> nbformat.NotebookNode:
-    """Remove run timestamps and durations from a notebook (in place; returned)."""
+    """Remove run timestamps and durations from a notebook (in place; returned).
+
+    Parameters
+    ----------
+    nb : nbformat.NotebookNode
+        The notebook; its ``papermill`` metadata and each cell's ``execution`` and
+        ``papermill`` metadata are removed.
+
+    Returns
+    -------
+    nbformat.NotebookNode
+        ``nb``.
+    """
     nb.metadata.pop("papermill", None)
     for cell in nb.cells:
         for key in _VOLATILE_CELL_KEYS:
@@ -37,7 +49,19 @@ def strip_volatile_metadata(nb: nbformat.NotebookNode) -> nbformat.NotebookNode:
 
 
 def notebook_parameters(path: str | Path) -> dict[str, Any]:
-    """The parameters of a notebook's ``parameters`` cell, by papermill's inspection."""
+    """The parameters of a notebook's ``parameters`` cell, by papermill's inspection.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The notebook.
+
+    Returns
+    -------
+    dict
+        By name, papermill's description of each parameter (``name``, ``default``,
+        ``inferred_type_name``, ``help``).
+    """
     return dict(pm.inspect_notebook(str(path)))
 
 
@@ -45,11 +69,33 @@ def execute_notebook(path: str | Path, parameters: dict[str, Any] | None = None,
                      output: str | Path | None = None, progress: bool = False) -> Path:
     """Run one notebook with papermill; the result replaces ``output`` (default: itself).
 
+    The notebook runs in its own folder with the ``python3`` kernel; run timestamps are
+    removed from the result (:func:`strip_volatile_metadata`).
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The notebook.
+    parameters : dict, optional
+        Values for names of its ``parameters`` cell.
+    output : str or pathlib.Path, optional
+        Where the executed notebook goes; default ``path`` itself. It is replaced only
+        when the notebook ran through.
+    progress : bool
+        Show papermill's progress bar.
+
+    Returns
+    -------
+    pathlib.Path
+        The executed notebook's absolute path.
+
     Raises
     ------
     ValueError
         For a parameter the notebook's ``parameters`` cell does not define (papermill
         itself would only warn and run the notebook with its defaults).
+    papermill.PapermillExecutionError
+        If a cell raises; ``output`` is then left as it was.
     """
     path = Path(path).resolve()
     known = notebook_parameters(path)
@@ -71,6 +117,22 @@ def execute_notebook(path: str | Path, parameters: dict[str, Any] | None = None,
 
 
 def main(argv: list[str] | None = None) -> int:
+    """``python -m ndva_study.pipeline.notebooks NOTEBOOK [...] [-p NAME VALUE]``.
+
+    Runs the notebooks in the order given, each with the ``-p`` parameters it defines;
+    the first failure stops the run.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        Command-line arguments without the program name; None reads ``sys.argv[1:]``.
+
+    Returns
+    -------
+    int
+        Exit status: 0 every notebook ran, 1 a cell raised, 2 a parameter that no
+        notebook defines (nothing ran).
+    """
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("notebooks", nargs="+", type=Path)
     parser.add_argument("-p", "--parameter", nargs=2, action="append", default=[],

@@ -107,10 +107,30 @@ def run_point(notebook: str, out_dir: str, label: str, parameters: dict[str, Any
     ``parameters["results_path"]``; a notebook that raises is kept as
     ``LABEL.failed.ipynb``. An interruption removes the temporary file and the results.
 
+    Parameters
+    ----------
+    notebook : str
+        Path of the notebook to execute.
+    out_dir : str
+        The sweep's output folder, created if missing.
+    label : str
+        The point's file stem (:meth:`SweepSpec.label`).
+    parameters : dict
+        Every parameter of the point (:meth:`SweepSpec.parameters`), ``results_path``
+        included.
+    kernel_name : str
+        Jupyter kernel to run the notebook with.
+
     Returns
     -------
     dict
-        ``{"label", "status": "ok" | "failed", "error"}``.
+        ``{"label", "status": "ok" | "failed", "error"}``; a notebook that raises or
+        writes no results is reported here, not raised.
+
+    Raises
+    ------
+    KeyError
+        If ``parameters`` has no ``results_path``.
     """
     import papermill
     from papermill.exceptions import PapermillExecutionError
@@ -434,10 +454,25 @@ def run_sweep(spec: SweepSpec | str | Path, out_dir: str | Path | None = None,
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """``python -m ndva_study.pipeline.sweep SPEC.toml [--scheduler ADDR] [--workers N] [--out DIR]``.
+    """``python -m ndva_study.pipeline.sweep SPEC.toml [options]``: :func:`run_sweep`.
 
-    Exit status: 0 every point ok, 1 some point failed, 2 nothing ran (a bad
-    specification, an unreachable scheduler), 130 interrupted.
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        Command-line arguments without the program name: the specification and
+        ``--scheduler ADDR``, ``--workers N``, ``--out DIR``, ``--no-progress``; None
+        reads ``sys.argv[1:]``.
+
+    Returns
+    -------
+    int
+        Exit status: 0 every point ok, 1 some point failed, 2 nothing ran (a bad
+        specification, an unreachable scheduler), 130 interrupted.
+
+    Raises
+    ------
+    SystemExit
+        On bad arguments (status 2) or ``--help`` (status 0), from :mod:`argparse`.
     """
     parser = argparse.ArgumentParser(
         prog="python -m ndva_study.pipeline.sweep",

@@ -146,7 +146,17 @@ class SweepSpec:
         return self.root / "build" / "sweeps" / self.name
 
     def label(self, index: int) -> str:
-        """File stem of point ``index``: ``point_007``."""
+        """File stem of point ``index``: ``point_007``.
+
+        Parameters
+        ----------
+        index : int
+            The point, from 0; zero-padded to at least three digits.
+
+        Returns
+        -------
+        str
+        """
         width = max(3, len(str(self.n_points - 1)))
         return f"point_{index:0{width}d}"
 
@@ -155,6 +165,19 @@ class SweepSpec:
 
         The fixed and varied parameters with their placeholders filled in, and
         ``results_path``, the absolute path of the point's JSON.
+
+        Parameters
+        ----------
+        index : int
+            The point, from 0.
+        out_dir : str or pathlib.Path
+            The sweep's output folder, which ``{point_dir}``, ``{sweep_dir}`` and
+            ``results_path`` refer to.
+
+        Returns
+        -------
+        dict
+            Parameter values by name, for papermill.
         """
         out_dir = Path(out_dir).resolve()
         label = self.label(index)
