@@ -316,6 +316,20 @@ def run_optimiser(optimiser: str, scenario: Scenario, seed: int, budget: int = 5
 
     Parameters
     ----------
+    optimiser : {"GA", "DE", "CMA-ES"}
+        The optimiser.
+    scenario : Scenario
+        Primary, excitation and ``zeta2`` (the ζ of Eq. (7)).
+    seed : int
+        Seed of the optimiser's random generator, non-negative.
+    budget : int
+        Evaluations allowed, at least one population.
+    bounds : GABounds, optional
+        The gene box; default :func:`ndva_study.design.genes.load_bounds`.
+    population : int
+        Individuals per generation of the GA and DE, at least 4 (DE uses a multiple of 4).
+    cma_popsize : int
+        Candidates per CMA-ES iteration, at least 2.
     max_windows : int or None
         Steady-state windows before a candidate counts as not periodic (default 6, as
         :func:`ndva_study.design.ga.run_ga`); None keeps the scenario's.
@@ -387,6 +401,28 @@ def compare_optimisers(scenario: Scenario, seeds: Iterable[int] = range(10),
     The runs go concurrently, one thread each, and their candidates are evaluated
     together in shared batches (see :class:`_Pool`); each run's result is the same as
     alone. 30 runs of 500 take about a minute on 2 cores.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Primary, excitation and ``zeta2`` (the ζ of Eq. (7)).
+    seeds : iterable of int
+        Seeds, each run with every optimiser; non-negative.
+    budget : int
+        Evaluations allowed per run, at least one population.
+    optimisers : sequence of str
+        Names among :data:`OPTIMISERS`.
+    bounds : GABounds, optional
+        The gene box; default :func:`ndva_study.design.genes.load_bounds`.
+    population : int
+        Individuals per generation of the GA and DE, at least 4 (DE uses a multiple of 4).
+    cma_popsize : int
+        Candidates per CMA-ES iteration, at least 2.
+    max_windows : int or None
+        Steady-state windows before a candidate counts as not periodic (default 6, as
+        :func:`ndva_study.design.ga.run_ga`); None keeps the scenario's.
+    progress : bool
+        Show a tqdm progress bar counting finished runs.
 
     Returns
     -------

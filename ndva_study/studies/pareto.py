@@ -83,6 +83,15 @@ class TradeOffProblem(Problem):
     objectives are ``-att_bpf`` and ``-att_mean_other`` (%), where ``att_mean_other`` is
     the mean attenuation over every harmonic but the BPF; an invalid candidate gets the
     finite penalty 1e6 on both. Every evaluated candidate is kept in :attr:`archive`.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Primary, excitation and ``zeta2`` (the ζ of Eq. (7)).
+    bounds : GABounds
+        The gene box, the sign of a3 and the ``k_eff`` margin.
+    A0 : ndarray, shape (n_harmonics,)
+        Primary alone's x1 amplitudes (m), the attenuation reference.
     """
 
     penalty = 1e6
@@ -157,13 +166,31 @@ def pareto_front(scenario: Scenario, *, pop_size: int = 40, n_gen: int = 30, see
 
     Parameters
     ----------
+    scenario : Scenario
+        Primary, excitation and ``zeta2`` (the ζ of Eq. (7)).
+    pop_size : int
+        Population size, at least 2.
+    n_gen : int
+        Number of generations, at least 1.
+    seed : int
+        Seed of pymoo's random generator, non-negative.
+    bounds : GABounds, optional
+        The gene box; default :func:`ndva_study.design.genes.load_bounds`.
     max_windows : int or None
         Steady-state windows before a candidate counts as not periodic (default 6, as
         :func:`ndva_study.design.ga.run_ga`); None keeps the scenario's.
+    verbose : bool
+        Print pymoo's per-generation progress table.
 
     Returns
     -------
     ParetoResult
+
+    Raises
+    ------
+    ValueError
+        For a ``pop_size``, ``n_gen`` or ``seed`` that is not a whole number of at least
+        2, 1 and 0.
     """
     pop_size = check_count(pop_size, "pop_size", 2)
     n_gen = check_count(n_gen, "n_gen")
@@ -198,6 +225,24 @@ def place_designs(pareto: ParetoResult, absorbers: Mapping[str, Any]) -> pd.Data
     evaluated like the front (periodic steady state from rest, same primary-alone
     reference). Columns as :attr:`ParetoResult.front`, plus ``design`` and ``gap``
     (:func:`pareto_gap`).
+
+    Parameters
+    ----------
+    pareto : ParetoResult
+        The front, its scenario and its primary-alone reference.
+    absorbers : mapping of str to Absorber, str or array_like
+        Named absorbers, as for :func:`ndva_study.model.as_absorbers`.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per absorber, in the order given. Not-converged and not-periodic
+        responses keep their last period's amplitudes (flagged in ``status``).
+
+    Raises
+    ------
+    ValueError
+        For an empty ``absorbers`` or an entry that is not an absorber.
     """
     s = pareto.scenario
     abs_ = as_absorbers(s, absorbers)
@@ -216,10 +261,24 @@ def linear_family(pareto: ParetoResult, r: ArrayLike = DEFAULT_TUNING_RATIOS,
     ratio and the largest mass ratio on the front (the front's designs tend to use the
     heaviest absorber the box allows, and a fair comparison uses the same mass).
 
+    Parameters
+    ----------
+    pareto : ParetoResult
+        The front, its scenario and its primary-alone reference.
+    r : array_like
+        Tuning ratios ``sqrt(a1 / m2) / (2π BPF)`` (-); sorted and deduplicated.
+    mu : array_like, optional
+        Mass ratios ``m2 / m1`` (-), one family each.
+
     Returns
     -------
     pandas.DataFrame
         Columns of :attr:`ParetoResult.front` with ``mu`` and ``r`` set, plus ``gap``.
+
+    Raises
+    ------
+    ValueError
+        For an empty or non-positive ``r`` or ``mu``.
     """
     s = pareto.scenario
     rr = positive_grid(r, "r", np.array([1.0]))
@@ -248,6 +307,18 @@ def pareto_gap(front: pd.DataFrame, points: pd.DataFrame) -> NDArray:
     smallest attenuation that, added to both of the point's objectives, leaves no front
     point dominating it. Positive: the point is dominated by that many percentage points
     in both objectives; zero or negative: it lies on or beyond the front.
+
+    Parameters
+    ----------
+    front : pandas.DataFrame
+        The front's points, with columns ``att_bpf`` and ``att_mean_other`` (%).
+    points : pandas.DataFrame
+        The points to measure, with the same columns.
+
+    Returns
+    -------
+    numpy.ndarray, shape (len(points),)
+        The gap (percentage points); NaN for every point when the front is empty.
     """
     if len(front) == 0:
         return np.full(len(points), math.nan)

@@ -46,6 +46,16 @@ def dva_bpf_attenuation_exact(scenario: Scenario) -> float:
 
     ``100 (1 - |X1_DVA(BPF)| / |X1_alone(BPF)|)``: independent of the force amplitudes,
     record length and window, it depends only on Table 1's ratios and damping.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Supplies the primary, the DVA (m2, k2, zeta2) and the BPF.
+
+    Returns
+    -------
+    float
+        The attenuation (%).
     """
     A = linear_amplitudes(scenario, "linear")
     A0 = linear_amplitudes(scenario, "none")
@@ -58,6 +68,18 @@ def dva_damping_for_attenuation(scenario: Scenario, target: float = REPORTED["dv
     Attenuation at the tuned frequency falls monotonically with zeta2 (the notch fills
     in), so a bracketing root finder on the exact FRF gives the unique value, or NaN if
     ``target`` cannot be reached for zeta2 in (1e-6, 1).
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Supplies the primary and the DVA (m2, k2); its own zeta2 is replaced.
+    target : float
+        Attenuation at the BPF (%); default the paper's 67.1 %.
+
+    Returns
+    -------
+    float
+        zeta2 (-), or NaN.
     """
     from scipy.optimize import brentq
 
@@ -72,7 +94,22 @@ def dva_damping_for_attenuation(scenario: Scenario, target: float = REPORTED["dv
 
 def force_profile(scenario: Scenario, F_bpf: float, r_2bpf: float, r_other: float) -> NDArray:
     """Force amplitudes F0 (N): ``F_bpf`` at the BPF, ``r_2bpf F_bpf`` at 2 BPF, ``r_other
-    F_bpf`` at every other harmonic — the three-number family the calibration searches."""
+    F_bpf`` at every other harmonic — the three-number family the calibration searches.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Supplies the harmonic orders and the number of blades.
+    F_bpf : float
+        Force amplitude at the BPF (N).
+    r_2bpf, r_other : float
+        Amplitude at 2 BPF and at every other harmonic, relative to ``F_bpf`` (-).
+
+    Returns
+    -------
+    numpy.ndarray, shape (n_harmonics,)
+        F0 (N), in the order of ``scenario.f``.
+    """
     h = scenario.harmonics
     F0 = np.full(h.size, r_other * F_bpf)
     F0[h == scenario.n_blades] = F_bpf
@@ -121,6 +158,24 @@ def paper_measures(scenario: Scenario, ndva: Absorber | None = None, *,
     Returns ``{"dva_bpf", "ndva_bpf", "ndva_neighbour"}`` (%), the attenuation at the BPF
     of the DVA and the NDVA, and the NDVA's larger attenuation at the two harmonics next
     to the BPF; each from the FFT of x1 over ``[t_start, t_end]`` with ``window``.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Supplies the primary, the DVA, the excitation and the sampling interval.
+    ndva : Absorber, optional
+        The NDVA; default the paper's Table 1 absorber with the scenario's m2 and zeta2
+        (:func:`ndva_study.paper.table1_absorber`).
+    t_end : float, optional
+        Record length from rest (s); default ``scenario.t_end``.
+    t_start : float
+        Start of the analysed part of the record (s), rounded to a sample.
+    window : str
+        Any :func:`scipy.signal.get_window` name.
+
+    Returns
+    -------
+    dict of str to float
     """
     ndva = table1_absorber(scenario) if ndva is None else ndva
     t_end = scenario.t_end if t_end is None else t_end
@@ -140,6 +195,27 @@ def measurement_sensitivity(scenario: Scenario, ndva: Absorber | None = None, *,
     For each record length, window and choice of keeping or skipping the first half of
     the record (the start-up transient), the three percentages of :func:`paper_measures`.
     A last row gives the exact steady state of the DVA from the FRF.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Supplies the primary, the DVA, the excitation and the sampling interval.
+    ndva : Absorber, optional
+        The NDVA; default the paper's Table 1 absorber with the scenario's m2 and zeta2
+        (:func:`ndva_study.paper.table1_absorber`).
+    t_ends : sequence of float
+        Record lengths from rest (s); one simulation of the longest serves them all.
+    windows : sequence of str
+        :func:`scipy.signal.get_window` names.
+    skip_transient : sequence of bool
+        Whether to drop the first half of the record (keeping whole periods), each.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``record_s`` (s; ``inf`` on the exact row), ``transient``
+        (``"included"``, ``"skipped"``), ``window``, ``dva_bpf``, ``ndva_bpf`` and
+        ``ndva_neighbour`` (%).
     """
     ndva = table1_absorber(scenario) if ndva is None else ndva
     r = _records(scenario, ndva, max(t_ends))
@@ -171,6 +247,18 @@ def table1_force_scan(scenario: Scenario,
     Columns: scale, F_bpf (N), bpf, below, above (the harmonics next to the BPF), stroke
     (m), status. At vanishing force the NDVA is its linear part ``a1 x``, so ``bpf`` tends
     to the linear DVA's value.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Supplies the primary, the excitation at scale 1, m2 and zeta2.
+    scales : sequence of float
+        Factors on every force amplitude (-), positive.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per scale.
     """
     t1 = table1_absorber(scenario)
     P = np.array([[t1.m2, t1.zeta2, t1.a1, t1.a3, t1.a5]])
@@ -189,7 +277,22 @@ def table1_force_scan(scenario: Scenario,
 
 
 def crossings(x: Sequence[float], y: Sequence[float], target: float) -> list[float]:
-    """Where the piecewise-linear curve ``y(x)`` crosses ``target`` (log-linear in x > 0)."""
+    """Where the piecewise-linear curve ``y(x)`` crosses ``target`` (log-linear in x > 0).
+
+    Parameters
+    ----------
+    x : sequence of float
+        Abscissae, positive and increasing; the curve is linear in ``log x``.
+    y : sequence of float
+        Ordinates; a non-finite value breaks the curve.
+    target : float
+        The level sought, in the units of ``y``.
+
+    Returns
+    -------
+    list of float
+        Every crossing, in order of ``x``; a point exactly on ``target`` counts once.
+    """
     x = np.log(np.asarray(x, dtype=float))
     y = np.asarray(y, dtype=float) - target
     out = []
@@ -206,10 +309,17 @@ def crossings(x: Sequence[float], y: Sequence[float], target: float) -> list[flo
 class CalibrationResult:
     """Every point of the calibration grid, best first, and a verdict on uniqueness.
 
-    ``table`` columns: F_bpf (N), r_2bpf, r_other, record_s, window, the three measures
-    (%), and ``residual`` (percentage points, RMS over the three). ``near_best`` holds the
-    rows within ``tolerance`` of the best residual; the match is unique when they share
-    one value of every searched parameter.
+    ``near_best`` holds the rows within ``tolerance`` of the best residual; the match is
+    unique when they share one value of every searched parameter.
+
+    Attributes
+    ----------
+    table : pandas.DataFrame
+        One row per grid point, by increasing residual: F_bpf (N), r_2bpf, r_other (-),
+        record_s (s), window, the three measures (%), and ``residual`` (percentage
+        points, RMS over the three; NaN, last, where a run failed).
+    tolerance : float
+        Margin on the best residual (percentage points) that ``near_best`` admits.
     """
 
     table: pd.DataFrame
@@ -246,6 +356,36 @@ def calibrate(scenario: Scenario, ndva: Absorber | None = None, *,
     profile at the longest length and cut, since a record from rest is a prefix of any
     longer one. ``r_other`` must stay positive: with no force at the neighbouring
     harmonics their "attenuation" would be a ratio of leakage.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Supplies the primary, the DVA and the sampling; its F0 is replaced point by point.
+    ndva : Absorber, optional
+        The NDVA; default the paper's Table 1 absorber with the scenario's m2 and zeta2
+        (:func:`ndva_study.paper.table1_absorber`).
+    F_bpf : sequence of float
+        Force amplitudes at the BPF (N).
+    r_2bpf, r_other : sequence of float
+        Ratios of the 2 BPF and of the other harmonics' amplitudes to ``F_bpf`` (-).
+    t_ends : sequence of float
+        Record lengths from rest (s).
+    windows : sequence of str
+        :func:`scipy.signal.get_window` names.
+    target : mapping of str to float
+        The numbers to match (%), by the keys of :func:`paper_measures`; default the
+        paper's.
+    tolerance : float
+        Margin on the best residual (percentage points) for ``near_best``.
+
+    Returns
+    -------
+    CalibrationResult
+
+    Raises
+    ------
+    ValueError
+        If some ``r_other`` is not positive.
     """
     if min(r_other) <= 0:
         raise ValueError(f"r_other: expected positive ratios, got {list(r_other)}")

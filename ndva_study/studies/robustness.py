@@ -93,6 +93,34 @@ def parameter_sweep(scenario: Scenario, absorbers: Mapping[str, Any], values: Ar
     The engine of :func:`rotor_speed_robustness` and :func:`force_level_sweep`: one
     batched steady state per value (all absorbers as rows of one batch, the primary alone
     as a second batch). Columns as documented there, with the value in column ``by``.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The nominal scenario.
+    absorbers : mapping of str to Absorber, str or array_like
+        Named absorbers, as for :func:`rotor_speed_robustness`.
+    values : array_like
+        Positive values of the swept variable; sorted and deduplicated.
+    vary : callable
+        ``vary(scenario, v)`` returns the scenario at value ``v``, e.g.
+        :meth:`Scenario.with_rotor_speed`.
+    by : str
+        Name of the swept variable: the first column, and the name in error messages.
+    weights : array_like, optional
+        ``w_i`` of Eq. (12); default Eq. (13)'s equal ``1/n``.
+    progress : bool
+        Show a tqdm progress bar over the values.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per (value, absorber).
+
+    Raises
+    ------
+    ValueError
+        On an empty or non-positive ``values``, an empty ``absorbers`` or bad weights.
     """
     abs_ = as_absorbers(scenario, absorbers)
     vals = positive_grid(values, by, np.array([1.0]))
@@ -253,6 +281,12 @@ def robustness_bands(sweep_df: pd.DataFrame, threshold: float = 25.0, *,
         From :func:`rotor_speed_robustness` (or :func:`force_level_sweep`).
     threshold : float
         Attenuation at the BPF (%) to keep.
+    nominal : float
+        The sweep's value around which the bands are sought (1: the nominal speed or
+        force).
+    require_periodic : bool
+        Whether a point whose response is not T-periodic (``periodic`` False) fails both
+        criteria.
 
     Returns
     -------
@@ -266,6 +300,11 @@ def robustness_bands(sweep_df: pd.DataFrame, threshold: float = 25.0, *,
         alone's); ``both_lo``, ``both_hi``, ``both_width``;
         ``n_not_periodic`` (grid points without a periodic response); ``grid_lo``,
         ``grid_hi`` (the sweep's range: a band ending there may extend beyond it).
+
+    Raises
+    ------
+    ValueError
+        For a non-finite ``threshold`` or a table with neither ``factor`` nor ``scale``.
     """
     by = swept_variable(sweep_df)
     if not math.isfinite(threshold):
@@ -312,6 +351,16 @@ def advantage_intervals(sweep_df: pd.DataFrame, reference: str = "DVA",
     in ``d`` against ``log(scale)`` (or the factor). Points where either value is missing
     (a diverged run) form ``"no value"`` intervals.
 
+    Parameters
+    ----------
+    sweep_df : pandas.DataFrame
+        From :func:`rotor_speed_robustness` or :func:`force_level_sweep`.
+    reference : str
+        The absorber the others are compared with.
+    metrics : sequence of str
+        Columns compared, among ``att_bpf``, ``att_mean``, ``att_mean_other``, ``fitness``
+        and ``fitness_ratio``.
+
     Returns
     -------
     pandas.DataFrame
@@ -321,6 +370,12 @@ def advantage_intervals(sweep_df: pd.DataFrame, reference: str = "DVA",
         missing value), ``n_points``, ``max_advantage`` (largest ``|d|`` in the interval,
         in the metric's units), ``not_periodic`` (grid values in the interval where this
         absorber's or the reference's response is not periodic: read these with care).
+
+    Raises
+    ------
+    ValueError
+        For a ``reference`` not in the table, an unknown metric, or a table with neither
+        ``factor`` nor ``scale``.
     """
     by = swept_variable(sweep_df)
     names = list(dict.fromkeys(sweep_df["absorber"]))
@@ -385,12 +440,31 @@ def periodic_rotor_sweep(scenario: Scenario, absorber: Absorber | str,
     For overlay on :func:`ndva_study.plots.rotor_speed_plot`: where it differs from
     :func:`rotor_speed_robustness` the absorber has coexisting states.
 
+    Parameters
+    ----------
+    scenario : Scenario
+        The nominal scenario (factor 1).
+    absorber : Absorber or str
+        A nonlinear or linear absorber, or its configuration name; not ``"none"``.
+    factors : array_like
+        Positive rotor-speed factors (-); sorted and deduplicated.
+    direction : {"up", "down", "both"}
+        As for :func:`ndva_study.periodic.natural_continuation`.
+    weights : array_like, optional
+        ``w_i`` of Eq. (12); default Eq. (13)'s equal ``1/n``.
+
     Returns
     -------
     pandas.DataFrame
         The columns of :func:`ndva_study.periodic.natural_continuation` plus ``att_bpf``,
         ``att_mean`` (%), ``fitness_none`` (m) and ``fitness`` recomputed with
         ``weights`` (m).
+
+    Raises
+    ------
+    ValueError
+        On an empty or non-positive ``factors``, bad weights, an unknown ``direction`` or
+        an absorber of ``"none"``.
     """
     fs = positive_grid(factors, "factors", DEFAULT_FACTORS)
     ab = absorber_for(scenario, absorber) if isinstance(absorber, str) else absorber
