@@ -34,6 +34,19 @@ def force_displacement_plot(scenario: Scenario, ndvas: Mapping[str, Absorber],
     first NDVA's spring force returns to its linear part ``a1 x``, ``sqrt(-a3/a5)``, or
     5 mm if it has no such stroke); force by ``k2 x_ref``. Each NDVA's own linear part
     ``a1 x`` is dashed for reference.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Supplies the DVA's stiffness ``k2`` of panel (a), Eq. (4).
+    ndvas : mapping of str to Absorber
+        The nonlinear springs of panel (b), by legend label; not empty.
+    x_ref : float, optional
+        Reference stroke (m); the plotted range is ``±x_ref``.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
     """
     first = next(iter(ndvas.values()))
     if x_ref is None:
@@ -62,8 +75,19 @@ def time_history_plot(scenario: Scenario, histories: Mapping[str, TimeHistory],
                       reference: str | None = None) -> Figure:
     """Fig. 5: x1(t) for each absorber, over ω_n t, normalised by the DVA's max |x1|.
 
-    ``histories`` maps panel labels to records; ``reference`` names the record whose
-    maximum normalises all panels (default: the first).
+    Parameters
+    ----------
+    scenario : Scenario
+        Supplies ``omega_n`` (Eq. (2)) for the time axis.
+    histories : mapping of str to TimeHistory
+        Records by panel label, one panel each, top to bottom.
+    reference : str, optional
+        Label of the record whose maximum ``|x1|`` normalises all panels; default the
+        first.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
     """
     labels = list(histories)
     ref = histories[reference or labels[0]]
@@ -85,9 +109,23 @@ def spectrum_plot(scenario: Scenario, spectra: Mapping[str, tuple[NDArray, NDArr
                   norm: float, f_max_ratio: float = 1.6) -> Figure:
     """Fig. 6: amplitude spectrum of x1 for each absorber, frequency over ω_n.
 
-    ``spectra`` maps labels to ``(frequency in Hz, amplitude in m)``; amplitudes are divided
-    by ``norm`` (the DVA's maximum |x1|, as in Fig. 5). Dotted lines mark the f_i; the
-    BPF is labelled.
+    Dotted lines mark the f_i; the BPF is dashed and labelled.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Supplies the ``f_i``, the BPF and ``omega_n`` (Eq. (2)).
+    spectra : mapping of str to (ndarray, ndarray)
+        ``(frequency in Hz, amplitude in m)`` by panel label, e.g. from
+        :func:`ndva_study.spectrum.amplitude_spectrum`.
+    norm : float
+        Divisor of the amplitudes (m): the DVA's maximum ``|x1|``, as in Fig. 5.
+    f_max_ratio : float
+        Upper end of the axis ``2π f / ω_n`` (-).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
     """
     labels = list(spectra)
     fig, axes = plt.subplots(len(labels), 1, figsize=(7.0, 1.9 * len(labels)), sharex=True,
@@ -117,8 +155,22 @@ def attenuation_plot(scenario: Scenario, attenuations: Mapping[str, NDArray],
                      marker_label: str = "whole-record FFT") -> Figure:
     """Fig. 7: attenuation ratio (%) per harmonic for each absorber, as labelled bars.
 
-    ``attenuations`` maps panel labels to percentages per f_i; ``markers`` (same keys,
-    optional) adds a second measurement as black ticks for comparison.
+    The BPF's bar is dark grey.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Supplies the ``f_i``, their harmonic orders and the BPF.
+    attenuations : mapping of str to ndarray
+        Attenuation (%) per ``f_i`` by panel label.
+    markers : mapping of str to ndarray, optional
+        A second measurement (%) for some of the same labels, drawn as black ticks.
+    marker_label : str
+        Legend entry of the ticks.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
     """
     labels = list(attenuations)
     fig, axes = plt.subplots(len(labels), 1, figsize=(7.0, 2.2 * len(labels)), sharex=True,

@@ -40,6 +40,27 @@ def frf_plot(scenario: Scenario, absorbers: Mapping[str, str | Absorber | None],
 
     Shows where the excitation harmonics fall on the primary's and the DVA's frequency
     response: in the reference reading of Table 1 the primary's resonance sits on 2 BPF.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Supplies the primary, the ``f_i`` and the BPF.
+    absorbers : mapping of str to str, Absorber or None
+        Linear configurations by legend label (``"none"``, ``"linear"``, a linear
+        :class:`~ndva_study.model.Absorber`), as for :func:`ndva_study.frf.receptance`.
+    ratio_max : float
+        Upper end of the axis ``ω/ω_n`` (-); the lower end is 0.02.
+    n : int
+        Number of frequencies plotted.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Raises
+    ------
+    ValueError
+        For a nonlinear absorber, which has no frequency response.
     """
     r = np.linspace(0.02, ratio_max, n)
     w = r * scenario.omega_n
@@ -62,8 +83,15 @@ def frf_plot(scenario: Scenario, absorbers: Mapping[str, str | Absorber | None],
 def ga_convergence_plot(histories: Mapping[str, Mapping[str, NDArray]]) -> Figure:
     """Best (solid) and population-mean (dotted) Eq. (12) per generation, one colour a run.
 
-    ``histories`` maps labels to :attr:`ndva_study.design.ga.GAResult.history` dicts
-    (keys ``n_gen``, ``best``, ``mean``; fitness in m, plotted in µm).
+    Parameters
+    ----------
+    histories : mapping of str to mapping
+        :attr:`ndva_study.design.ga.GAResult.history` dicts by legend label (keys
+        ``n_gen``, ``best``, ``mean``; fitness in m, plotted in µm).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
     """
     fig, ax = plt.subplots(figsize=(7.0, 3.0))
     cmap = plt.get_cmap("tab10")
@@ -83,8 +111,18 @@ def ga_convergence_plot(histories: Mapping[str, Mapping[str, NDArray]]) -> Figur
 def measurement_sensitivity_plot(table, paper: Mapping[str, float]) -> Figure:
     """The paper's three percentages against record length, per window and transient choice.
 
-    ``table`` is :func:`ndva_study.studies.replication.measurement_sensitivity`'s DataFrame;
-    ``paper`` the reported values (dashed lines).
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        From :func:`ndva_study.studies.replication.measurement_sensitivity`; its exact row
+        (``record_s`` infinite), if present, is drawn as a line on the DVA panel.
+    paper : mapping of str to float
+        The reported values (%) under the keys ``dva_bpf``, ``ndva_bpf`` and
+        ``ndva_neighbour`` (:data:`ndva_study.paper.REPORTED`), drawn dotted.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
     """
     keys = [("dva_bpf", "DVA at the BPF"), ("ndva_bpf", "NDVA (Table 1) at the BPF"),
             ("ndva_neighbour", "NDVA (Table 1), best neighbour")]
@@ -116,7 +154,19 @@ def measurement_sensitivity_plot(table, paper: Mapping[str, float]) -> Figure:
 def table1_force_plot(scan, paper_ndva: float, dva_exact: float) -> Figure:
     """Table 1 NDVA steady-state attenuation at the BPF and neighbours against F_BPF.
 
-    ``scan`` is :func:`ndva_study.studies.replication.table1_force_scan`'s DataFrame.
+    Parameters
+    ----------
+    scan : pandas.DataFrame
+        From :func:`ndva_study.studies.replication.table1_force_scan`.
+    paper_ndva : float
+        The paper's NDVA attenuation at the BPF (%), drawn dotted.
+    dva_exact : float
+        The linear DVA's exact attenuation at the BPF (%)
+        (:func:`ndva_study.studies.replication.dva_bpf_attenuation_exact`).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
     """
     fig, ax = plt.subplots(figsize=(7.0, 3.0))
     ax.semilogx(scan.F_bpf, scan.bpf, "o-", ms=3, color=COLORS[1], label="NDVA (Table 1), BPF")
@@ -144,10 +194,22 @@ def periodic_branches_plot(scenario: Scenario, branches: Mapping[str, object],
     """Periodic solutions against rotor speed: branches (solid stable, dashed unstable),
     folds, and the run-up / run-down of a continuation.
 
-    ``branches`` maps labels to :class:`ndva_study.periodic.Branch`; ``continuation`` is
-    a :func:`ndva_study.periodic.natural_continuation` DataFrame (``direction`` up/down). The
-    y axis is the BPF amplitude of x1 over the primary alone's at the same speed, so 1
-    means no attenuation and values above 1 an amplification.
+    The y axis is the BPF amplitude of x1 over the primary alone's at the same speed, so
+    1 means no attenuation and values above 1 an amplification.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The nominal scenario (factor 1), for the primary alone's exact amplitudes.
+    branches : mapping of str to Branch
+        :class:`ndva_study.periodic.Branch` traces by legend label.
+    continuation : pandas.DataFrame, optional
+        A :func:`ndva_study.periodic.natural_continuation` table (``direction`` up/down),
+        drawn as open triangles.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
     """
     fig, ax = plt.subplots(figsize=(7.0, 3.4))
     for i, (label, br) in enumerate(branches.items()):
@@ -183,9 +245,21 @@ def pareto_plot(pareto: ParetoResult, designs: pd.DataFrame | None = None,
                 family: pd.DataFrame | None = None) -> Figure:
     """The front (attenuation at the BPF vs mean attenuation elsewhere) and named designs.
 
-    ``designs`` from :func:`ndva_study.studies.pareto.place_designs` (markers with labels), ``family`` from
-    :func:`ndva_study.studies.pareto.linear_family` (one line per mass ratio); the grey cloud is every feasible
-    candidate NSGA-II evaluated.
+    The grey cloud is every feasible candidate NSGA-II evaluated.
+
+    Parameters
+    ----------
+    pareto : ParetoResult
+        From :func:`ndva_study.studies.pareto.pareto_front`.
+    designs : pandas.DataFrame, optional
+        From :func:`ndva_study.studies.pareto.place_designs`: markers with labels and
+        their gap to the front.
+    family : pandas.DataFrame, optional
+        From :func:`ndva_study.studies.pareto.linear_family`: one line per mass ratio.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
     """
     fig, ax = plt.subplots(figsize=(9.0, 4.2))
     ev = pareto.evaluated[pareto.evaluated["feasible"]]
@@ -227,7 +301,16 @@ def optimiser_comparison_plot(comparison: OptimiserComparison,
                               reference_fitness: float | None = None) -> Figure:
     """Best Eq. (12) per run (strip plot with medians) and best-so-far vs evaluations.
 
-    ``reference_fitness`` (m), e.g. our 50 × 50 GA optimum, is drawn dashed.
+    Parameters
+    ----------
+    comparison : OptimiserComparison
+        From :func:`ndva_study.studies.optimisers.compare_optimisers`.
+    reference_fitness : float, optional
+        An Eq. (12) value (m) drawn dashed on both panels, e.g. our 50 × 50 GA optimum.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
     """
     runs = comparison.runs
     names = list(dict.fromkeys(runs["optimiser"]))

@@ -54,7 +54,28 @@ def save_figure(fig: Figure, name: str, figures_dir: str | Path,
                 formats: Sequence[str] = FIGURE_FORMATS) -> list[Path]:
     """Save ``fig`` as ``figures_dir/name.{png,svg,pdf}`` with fixed metadata.
 
-    Returns the paths written. An empty ``figures_dir`` writes nothing (used by sweeps).
+    Each file goes through a temporary file and a rename.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure, saved with ``bbox_inches="tight"``.
+    name : str
+        File stem.
+    figures_dir : str or pathlib.Path
+        Folder, created if missing; an empty string writes nothing (used by sweeps).
+    formats : sequence of str
+        Any of :data:`FIGURE_FORMATS`.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The paths written, in the order of ``formats``.
+
+    Raises
+    ------
+    ValueError
+        For a format not in :data:`FIGURE_FORMATS` (the formats before it are written).
     """
     if not str(figures_dir):
         return []

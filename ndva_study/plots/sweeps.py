@@ -39,8 +39,35 @@ def sweep_plot(sweep_df: pd.DataFrame, panels: Sequence[str] = ("att_bpf", "fitn
     not converged (the last period's amplitudes, flagged in ``status``). Eq. (12) is
     drawn in µm with the primary alone dashed (``fitness="absolute"``) or relative to the
     primary alone (``"relative"``, invariant to the force scale for a linear system).
-    ``periodic`` maps absorber names to :func:`ndva_study.studies.robustness.periodic_rotor_sweep` tables, drawn as thin
-    lines (up solid, down dotted). The force scale is on a log axis.
+    The force scale is on a log axis.
+
+    Parameters
+    ----------
+    sweep_df : pandas.DataFrame
+        From :func:`ndva_study.studies.robustness.rotor_speed_robustness` or
+        :func:`~ndva_study.studies.robustness.force_level_sweep`.
+    panels : sequence of str
+        One panel each, top to bottom: ``"att_bpf"``, ``"att_mean"``, ``"att_mean_other"``
+        or ``"fitness"``.
+    fitness : {"absolute", "relative"}
+        How the ``"fitness"`` panel draws Eq. (12).
+    threshold : float, optional
+        An attenuation (%) drawn dotted on the ``"att_bpf"`` panel.
+    periodic : mapping of str to pandas.DataFrame, optional
+        :func:`ndva_study.studies.robustness.periodic_rotor_sweep` tables by absorber
+        name, drawn as thin lines (up solid, down dotted).
+    title : str, optional
+        First line of the title above the notes.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``fitness`` or panel, or a table with neither ``factor`` nor
+        ``scale``.
     """
     by = swept_variable(sweep_df)
     if fitness not in ("absolute", "relative"):
@@ -110,13 +137,38 @@ def sweep_plot(sweep_df: pd.DataFrame, panels: Sequence[str] = ("att_bpf", "fitn
 
 def rotor_speed_plot(sweep_df: pd.DataFrame, *, threshold: float | None = 25.0,
                      periodic: Mapping[str, pd.DataFrame] | None = None) -> Figure:
-    """Question 1: attenuation at the BPF and Eq. (12) against the rotor-speed factor."""
+    """Question 1: attenuation at the BPF and Eq. (12) against the rotor-speed factor.
+
+    Parameters
+    ----------
+    sweep_df : pandas.DataFrame
+        From :func:`ndva_study.studies.robustness.rotor_speed_robustness`.
+    threshold : float or None
+        An attenuation (%) drawn dotted on the BPF panel; None draws none.
+    periodic : mapping of str to pandas.DataFrame, optional
+        :func:`ndva_study.studies.robustness.periodic_rotor_sweep` tables by absorber
+        name, as for :func:`sweep_plot`.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     return sweep_plot(sweep_df, ("att_bpf", "fitness"), fitness="absolute",
                       threshold=threshold, periodic=periodic)
 
 
 def force_level_plot(sweep_df: pd.DataFrame) -> Figure:
-    """Question 2: attenuation at the BPF, mean attenuation and ``I / I_none`` vs scale."""
+    """Question 2: attenuation at the BPF, mean attenuation and ``I / I_none`` vs scale.
+
+    Parameters
+    ----------
+    sweep_df : pandas.DataFrame
+        From :func:`ndva_study.studies.robustness.force_level_sweep`.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     return sweep_plot(sweep_df, ("att_bpf", "att_mean", "fitness"), fitness="relative")
 
 
@@ -189,11 +241,23 @@ def _log_axis(ax: Any, x: pd.Series, max_ticks: int = 7) -> None:
 
 
 def sweep_summary_plot(df: pd.DataFrame, spec: SweepSpec) -> Figure:
-    """Plot the sweep's results against ``spec.plot_x`` to ``path`` (PNG), atomically.
+    """Plot the sweep's results against ``spec.plot_x``.
 
     One panel per quantity; the ``X_dva``, ``X_ndva`` (and ``X_table1``, ...) results of
     one quantity ``X`` share a panel. In a grid sweep the other varied parameters give one
     line each. Failed points are gaps, marked by a dotted line.
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        The sweep's summary (``summary.csv`` of :func:`ndva_study.pipeline.sweep.run_sweep`).
+    spec : SweepSpec
+        The sweep: its varied parameters, ``plot_x``, ``plot_y``, ``logx`` and name.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        A figure outside pyplot's state (nothing to close); the caller saves it.
     """
     from matplotlib.figure import Figure
 
