@@ -69,7 +69,19 @@ def local_kernel_config() -> Config:
 
 
 def strip_volatile_metadata(nb: nbformat.NotebookNode) -> nbformat.NotebookNode:
-    """Remove run timestamps, durations and widget state from a notebook (in place; returned)."""
+    """Remove run timestamps, durations and widget state from a notebook (in place; returned).
+
+    Parameters
+    ----------
+    nb : nbformat.NotebookNode
+        The notebook; its ``papermill`` and ``widgets`` metadata and each cell's
+        ``execution`` and ``papermill`` metadata are removed.
+
+    Returns
+    -------
+    nbformat.NotebookNode
+        ``nb``.
+    """
     for key in _VOLATILE_NOTEBOOK_KEYS:
         nb.metadata.pop(key, None)
     for cell in nb.cells:
@@ -79,7 +91,19 @@ def strip_volatile_metadata(nb: nbformat.NotebookNode) -> nbformat.NotebookNode:
 
 
 def notebook_parameters(path: str | Path) -> dict[str, Any]:
-    """The parameters of a notebook's ``parameters`` cell, by papermill's inspection."""
+    """The parameters of a notebook's ``parameters`` cell, by papermill's inspection.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The notebook.
+
+    Returns
+    -------
+    dict
+        By name, papermill's description of each parameter (``name``, ``default``,
+        ``inferred_type_name``, ``help``).
+    """
     return dict(pm.inspect_notebook(str(path)))
 
 
@@ -87,11 +111,33 @@ def execute_notebook(path: str | Path, parameters: dict[str, Any] | None = None,
                      output: str | Path | None = None, progress: bool = False) -> Path:
     """Run one notebook with papermill; the result replaces ``output`` (default: itself).
 
+    The notebook runs in its own folder with the ``python3`` kernel; run timestamps are
+    removed from the result (:func:`strip_volatile_metadata`).
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The notebook.
+    parameters : dict, optional
+        Values for names of its ``parameters`` cell.
+    output : str or pathlib.Path, optional
+        Where the executed notebook goes; default ``path`` itself. It is replaced only
+        when the notebook ran through.
+    progress : bool
+        Show papermill's progress bar.
+
+    Returns
+    -------
+    pathlib.Path
+        The executed notebook's absolute path.
+
     Raises
     ------
     ValueError
         For a parameter the notebook's ``parameters`` cell does not define (papermill
         itself would only warn and run the notebook with its defaults).
+    papermill.PapermillExecutionError
+        If a cell raises; ``output`` is then left as it was.
     """
     path = Path(path).resolve()
     known = notebook_parameters(path)
@@ -114,6 +160,22 @@ def execute_notebook(path: str | Path, parameters: dict[str, Any] | None = None,
 
 
 def main(argv: list[str] | None = None) -> int:
+    """``python -m ndva_study.pipeline.notebooks NOTEBOOK [...] [-p NAME VALUE]``.
+
+    Runs the notebooks in the order given, each with the ``-p`` parameters it defines;
+    the first failure stops the run.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        Command-line arguments without the program name; None reads ``sys.argv[1:]``.
+
+    Returns
+    -------
+    int
+        Exit status: 0 every notebook ran, 1 a cell raised, 2 a parameter that no
+        notebook defines (nothing ran).
+    """
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("notebooks", nargs="+", type=Path)
     parser.add_argument("-p", "--parameter", nargs=2, action="append", default=[],
