@@ -79,6 +79,11 @@ _FIGURE_PIXELS = 700   # width of the explorer's figure in the page
 def scenario_files(folder: str | Path = SCENARIOS_DIR) -> dict[str, Path]:
     """The readings of the paper: every ``*.toml`` in ``folder``, by file stem, sorted.
 
+    Parameters
+    ----------
+    folder : str or pathlib.Path
+        Where the scenario files are (default ``data/scenarios``).
+
     Raises
     ------
     ValueError
@@ -92,13 +97,25 @@ def scenario_files(folder: str | Path = SCENARIOS_DIR) -> dict[str, Path]:
 
 
 def ga_designs(folder: str | Path = RESULTS_DIR) -> dict[str, Path]:
-    """The saved GA designs ``ga_*_best.json`` in ``folder``, labelled ``GA NDVA (NAME)``."""
+    """The saved GA designs ``ga_*_best.json`` in ``folder``, labelled ``GA NDVA (NAME)``.
+
+    Parameters
+    ----------
+    folder : str or pathlib.Path
+        Where the GA result files are (default ``data/results``).
+    """
     return {f"GA NDVA ({p.stem[len('ga_'):-len('_best')]})": p
             for p in sorted(Path(folder).glob("ga_*_best.json"))}
 
 
 def absorber_choices(folder: str | Path = RESULTS_DIR) -> list[str]:
-    """Labels of every absorber the explorer offers, in the order of its menu."""
+    """Labels of every absorber the explorer offers, in the order of its menu.
+
+    Parameters
+    ----------
+    folder : str or pathlib.Path
+        Where the GA result files are (default ``data/results``).
+    """
     return [DVA, TABLE1_NDVA, *ga_designs(folder), TYPED_IN]
 
 
@@ -183,7 +200,7 @@ class Settings:
         Force amplitude (N) at the BPF and at twice the BPF (8/rev for 4 blades); None
         keeps the reading's.
     zeta1 : float or None
-        Damping ratio of the primary; None keeps the reading's.
+        Damping ratio of the primary (-); None keeps the reading's.
     """
 
     rotor_speed_factor: float = 1.0
@@ -207,6 +224,13 @@ def _index_of_harmonic(scenario: Scenario, harmonic: int) -> int | None:
 
 def configure(scenario: Scenario, settings: Settings) -> Scenario:
     """``scenario`` with ``settings`` applied: ζ1, forces at BPF and 2 BPF, scale, speed.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The reading.
+    settings : Settings
+        What to change in it.
 
     Raises
     ------
@@ -284,8 +308,20 @@ def compute(scenario: Scenario, absorber: Absorber, settings: Settings = Setting
     """Steady state of ``absorber`` in ``scenario`` under ``settings``, on the fast path.
 
     The primary alone is run the same way, so the attenuation compares like with like.
-    A response that never becomes periodic keeps its last window's amplitudes (status
-    "not converged"); a diverged or unresolved one has none (NaN).
+    A response that is not a steady state keeps its last period's amplitudes and says so
+    in its status ("not periodic", "sensitive", "not converged"); a diverged or unresolved
+    one has none (NaN).
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The reading.
+    absorber : Absorber
+        The absorber (:func:`absorber_of`).
+    settings : Settings
+        What to change in the reading (:func:`configure`).
+    label : str
+        The absorber's name in the result and its figure.
     """
     t0 = time.perf_counter()
     s = configure(scenario, settings)
@@ -308,7 +344,13 @@ def _status_text(r: ExplorerResult) -> str:
 
 
 def format_result(r: ExplorerResult) -> str:
-    """A plain-text table of the result: per harmonic, then Eq. (12), stroke and status."""
+    """A plain-text table of the result: per harmonic, then Eq. (12), stroke and status.
+
+    Parameters
+    ----------
+    r : ExplorerResult
+        From :func:`compute`.
+    """
     s, ab = r.scenario, r.absorber
     lines = [f"{r.label}: m2 = {ab.m2:.3f} kg, a1 = {ab.a1:.4g} N/m, a3 = {ab.a3:.4g} N/m^3, "
              f"a5 = {ab.a5:.4g} N/m^5, zeta2 = {ab.zeta2:g}",
@@ -326,7 +368,13 @@ def format_result(r: ExplorerResult) -> str:
 
 
 def result_html(r: ExplorerResult) -> str:
-    """The headline numbers as HTML (classes ``ndva-*`` for the browser tests)."""
+    """The headline numbers as HTML (classes ``ndva-*`` for the browser tests).
+
+    Parameters
+    ----------
+    r : ExplorerResult
+        From :func:`compute`.
+    """
     ok = "ndva-periodic" if r.periodic else "ndva-not-periodic"
     return (
         f"<div class='ndva-result'>"
@@ -340,7 +388,13 @@ def result_html(r: ExplorerResult) -> str:
 
 
 def result_figure(r: ExplorerResult) -> Figure:
-    """Fig. 7's attenuation bars of the result (a matplotlib Figure; close it after use)."""
+    """Fig. 7's attenuation bars of the result (a matplotlib Figure; close it after use).
+
+    Parameters
+    ----------
+    r : ExplorerResult
+        From :func:`compute`.
+    """
     use_style()
     return attenuation_plot(r.scenario, {f"{r.label}: {_status_text(r)}": r.attenuation})
 

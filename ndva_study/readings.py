@@ -56,8 +56,9 @@ CHANGES = MappingProxyType({
 #: How the absorber's damping ratio zeta of Table 1 can be read (see ``data/readings.toml``).
 CONVENTIONS = ("ratio", "primary", "loss_factor")
 
-_HEADER = """Scenario of the reading {name!r} of the paper, written by `python -m ndva_study.readings`
-from data/readings.toml and data/scenarios/reference.toml: edit those, not this file.
+_HEADER = """Scenario of the reading {name!r} of the paper, written by
+`python -m ndva_study.readings` from data/readings.toml and data/scenarios/reference.toml:
+edit those, not this file.
 
 {statement}
 

@@ -3,6 +3,7 @@ linear results, brute force and the whole-record FFT; invalid candidates flagged
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -114,15 +115,25 @@ def test_invalid_candidates_are_flagged_not_crashed_on(ref):
 
 
 def test_not_converged_is_rejected_by_default_and_kept_on_request(ref):
-    # Strongly quintic hardening: the response never becomes periodic.
-    g = [0.044, 1.248, 0.263, -0.712]
-    X = O.genes_to_design(g, ref)
-    rej = O.evaluate(X, ref)
-    keep = O.evaluate(X, ref, not_converged="keep")
-    assert rej.status[0] == 1 and not rej.valid[0] and np.isinf(rej.fitness[0])
+    # Half a time constant of settling and three windows: the DVA is still approaching.
+    s = dataclasses.replace(ref, settle_time_constants=0.5, max_windows=3)
+    X = [[s.m2, s.k2, 0.0, 0.0]]
+    rej = O.evaluate(X, s)
+    keep = O.evaluate(X, s, not_converged="keep")
+    assert rej.status[0] == Status.NOT_CONVERGED and not rej.valid[0]
+    assert np.isinf(rej.fitness[0])
     assert keep.valid[0] and keep.fitness[0] == pytest.approx(keep.amplitudes[0].mean())
     with pytest.raises(ValueError, match="not_converged"):
-        O.evaluate(X, ref, not_converged="maybe")
+        O.evaluate(X, s, not_converged="maybe")
+
+
+def test_a_response_that_is_not_periodic_is_rejected_unless_kept_for_display(ref):
+    # The period-doubled GA optimum of data/rejected_designs.toml.
+    X = [O.read_rejected_designs()["ga_reference_seed0"]["X"]]
+    rej = O.evaluate(X, ref)
+    shown = O.evaluate(X, ref, not_periodic="keep", not_converged="keep")
+    assert rej.status[0] in (Status.SENSITIVE, Status.NOT_PERIODIC) and not rej.valid[0]
+    assert shown.status[0] == Status.NOT_PERIODIC and shown.valid[0]
 
 
 def test_k_eff_constraint_agrees_with_brute_force_minimum(ref):

@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 
 from ndva_study import explorer as ex
+from ndva_study.design import read_ga_result
 from ndva_study.frf import linear_amplitudes, receptance
 from ndva_study.model import Absorber
-from ndva_study.design import read_ga_result
 from ndva_study.scenario import ScenarioError
 
 

@@ -138,7 +138,18 @@ def explore_command(notebook: str | Path = EXPLORER_NOTEBOOK, *, port: int | Non
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Replace this process by JupyterLab (``lab``) or Voilà (``explore``)."""
+    """Replace this process by JupyterLab (``lab``) or Voilà (``explore``).
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        ``lab`` or ``explore``, then arguments for the server (default ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        2 for a usage error; otherwise the process is replaced and nothing returns.
+    """
     args = list(sys.argv[1:] if argv is None else argv)
     if not args or args[0] not in ("lab", "explore"):
         print("usage: python -m ndva_study.pipeline.serve {lab,explore} [server arguments ...]",
