@@ -6,10 +6,10 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 export SOURCE_DATE_EPOCH := 0
 export PYDEVD_DISABLE_FILE_VALIDATION := 1
-NOTEBOOKS := $(sort $(wildcard notebooks/[0-9][0-9]_*.ipynb))
+NOTEBOOKS := $(sort $(wildcard notebooks/[0-9][0-9]_*.ipynb)) notebooks/reading_chain.ipynb
 SWEEP ?= rotor_speed
 
-.PHONY: env figures test unit nbval lint bench sweep lab explore report browser clean
+.PHONY: env figures readings test unit nbval lint bench sweep lab explore report browser clean
 
 env: $(STAMP)
 
@@ -21,8 +21,21 @@ $(STAMP): environment.txt pyproject.toml
 	$(PY) -m ipykernel install --sys-prefix --name python3 >/dev/null
 	touch $(STAMP)
 
+# Everything the study computes: the readings (from scratch), then every notebook in
+# order, then the README's findings table from the saved results.
 figures: $(STAMP)
+	rm -rf build/sweeps/readings
+	$(MAKE) --no-print-directory readings
 	$(PY) -m ndva_study.pipeline.notebooks $(NOTEBOOKS)
+	$(PY) -m ndva_study.studies.readings_report --update-readme
+
+# The paper-consistent reading (a search), every reading's scenario file, and the whole
+# chain per reading (a sweep, resumable: rerun after an interruption; SWEEP_ARGS passes
+# e.g. --scheduler tcp://host:8786 for a Dask cluster).
+readings: $(STAMP)
+	$(PY) -m ndva_study.studies.consistency
+	$(PY) -m ndva_study.readings
+	$(PY) -m ndva_study.pipeline.sweep data/sweeps/readings.toml $(SWEEP_ARGS)
 
 test: unit nbval lint browser
 

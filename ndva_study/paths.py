@@ -18,6 +18,8 @@ __all__ = [
     "NOTEBOOKS",
     "PAPER",
     "READINGS",
+    "READINGS_RESULTS",
+    "README",
     "REFERENCE_SCENARIO",
     "REJECTED_DESIGNS",
     "RESULTS",
@@ -50,6 +52,10 @@ REJECTED_DESIGNS = DATA / "rejected_designs.toml"
 SWEEPS = DATA / "sweeps"
 #: Results the notebooks save (GA runs, tables), committed.
 RESULTS = DATA / "results"
+#: The whole chain per reading of the paper (``make readings``), one JSON per reading.
+READINGS_RESULTS = RESULTS / "readings"
+#: The README, whose findings table is generated from the results.
+README = ROOT / "README.md"
 #: Figures the notebooks save (PNG, SVG, PDF), committed.
 FIGURES = ROOT / "figures"
 #: The study's notebooks.

@@ -28,9 +28,9 @@ import numpy as np
 
 from .errors import DataError
 from .frf import receptance_1dof
-from .io import dump_toml, read_toml, write_text_atomic
+from .io import dump_toml, read_json, read_toml, write_text_atomic
 from .paper import TABLE1
-from .paths import READINGS, REFERENCE_SCENARIO, SCENARIOS
+from .paths import READINGS, REFERENCE_SCENARIO, ROOT, SCENARIOS
 from .scenario import Scenario, load_scenario, scenario_from_dict
 
 __all__ = [
@@ -126,12 +126,15 @@ def load_readings(path: str | Path = READINGS) -> dict[str, Reading]:
     for name, rec in doc.items():
         if not isinstance(rec, dict) or not str(rec.get("statement", "")).strip():
             raise DataError(f"{path}: [{name}] needs a 'statement'")
-        extra = sorted(set(rec) - {"statement", "changes"})
+        extra = sorted(set(rec) - {"statement", "changes", "search"})
         if extra:
             raise DataError(f"{path}: [{name}] has an unknown key {extra[0]!r}; expected "
-                            f"'statement' and 'changes'")
+                            f"'statement', 'changes' and 'search'")
+        raw = dict(rec.get("changes", {}))
+        if "search" in rec:
+            raw.update(_searched_changes(Path(path), name, str(rec["search"])))
         changes = {}
-        for key, ch in rec.get("changes", {}).items():
+        for key, ch in raw.items():
             if key not in CHANGES:
                 raise DataError(f"{path}: [{name}.changes.{key}]: unknown change; expected one "
                                 f"of {sorted(CHANGES)}")
@@ -142,6 +145,18 @@ def load_readings(path: str | Path = READINGS) -> dict[str, Reading]:
     if next(iter(out), None) != REFERENCE or out[REFERENCE].changes:
         raise DataError(f"{path}: expected [{REFERENCE}] first, with no changes")
     return out
+
+
+def _searched_changes(path: Path, name: str, search: str) -> dict[str, Any]:
+    """The changes a search wrote (``search``: its JSON file, relative to the repository)."""
+    found = ROOT / search
+    if not found.is_file():
+        raise DataError(f"{path}: [{name}] search = {search!r}: no such file; expected the "
+                        "result of `python -m ndva_study.studies.consistency` (make readings)")
+    doc = read_json(found)
+    if not isinstance(doc, dict) or not isinstance(doc.get("changes"), dict):
+        raise DataError(f"{found}: expected a 'changes' table for the reading {name!r}")
+    return doc["changes"]
 
 
 def _record(value: Any, unit: str, provenance: str, note: str) -> dict[str, Any]:

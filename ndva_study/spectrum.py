@@ -37,7 +37,9 @@ from .simulate import (
 from .status import Status
 
 __all__ = [
+    "G0",
     "SteadyState",
+    "acceleration_g",
     "amplitude_spectrum",
     "attenuation",
     "attenuation_ratio",
@@ -463,6 +465,31 @@ def subharmonic_amplitudes(scenario: Scenario, absorber: str | Absorber | None, 
     bins = j * periods // order
     return pd.DataFrame({"per_rev": j / order, "f_Hz": j / order * scenario.f_rot,
                          "x1": X1[bins], "stroke": XR[bins]})
+
+
+#: Standard gravity (m/s²), the unit g in which rotorcraft vibration is specified.
+G0 = 9.80665
+
+
+def acceleration_g(f: ArrayLike, x: ArrayLike) -> NDArray:
+    """Acceleration amplitude (g) of a harmonic displacement of amplitude ``x`` at ``f``.
+
+    ``(2 pi f)^2 x / g0``: the unit rotorcraft vibration is specified in (cockpit N/rev
+    vibration is of the order of 0.1 g).
+
+    Parameters
+    ----------
+    f : array_like
+        Frequency (Hz).
+    x : array_like
+        Displacement amplitude (m), broadcast against ``f``.
+
+    Returns
+    -------
+    numpy.ndarray
+        Acceleration amplitude (g).
+    """
+    return (2.0 * np.pi * np.asarray(f, dtype=float)) ** 2 * np.asarray(x, dtype=float) / G0
 
 
 def attenuation_ratio(A: ArrayLike, A_none: ArrayLike) -> NDArray:

@@ -10,12 +10,19 @@
 from __future__ import annotations
 
 from .comparison import (
+    DVA,
+    GA_FREE,
+    GA_NDVA,
+    GA_RELATIVE,
+    SCALAR_KEYS,
+    TABLE1_NDVA,
     DesignComparison,
     compare_designs,
     comparison_scalars,
     evaluate_table1,
     read_rejected_designs,
     reference_absorbers,
+    vibration_table,
 )
 from .ga import GAResult, NDVAProblem, read_ga_result, run_ga, summarise_results, write_ga_result
 from .genes import (
@@ -39,7 +46,13 @@ from .objective import (
 
 __all__ = [
     "DESIGN_VARIABLES",
+    "DVA",
+    "GA_FREE",
+    "GA_NDVA",
+    "GA_RELATIVE",
     "GENES",
+    "SCALAR_KEYS",
+    "TABLE1_NDVA",
     "DesignComparison",
     "Evaluation",
     "GABounds",
@@ -62,6 +75,7 @@ __all__ = [
     "run_ga",
     "summarise_results",
     "validate_weights",
+    "vibration_table",
     "with_fixed_mass_ratio",
     "write_ga_result",
 ]

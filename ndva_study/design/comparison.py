@@ -24,19 +24,42 @@ from ..paper import TABLE1, table1_absorber
 from ..paths import REJECTED_DESIGNS, RESULTS
 from ..scenario import Scenario, k_eff_minimum
 from ..simulate import candidate_params, steady_state_batch
-from ..spectrum import attenuation_ratio, attenuation_summary, record_amplitudes
+from ..spectrum import (
+    acceleration_g,
+    attenuation_ratio,
+    attenuation_summary,
+    record_amplitudes,
+)
 from ..status import Status
 from .ga import read_ga_result
 from .objective import DESIGN_VARIABLES, as_design, evaluate, validate_weights
 
 __all__ = [
+    "DVA",
+    "GA_FREE",
+    "GA_NDVA",
+    "GA_RELATIVE",
+    "SCALAR_KEYS",
+    "TABLE1_NDVA",
     "DesignComparison",
     "compare_designs",
     "comparison_scalars",
     "evaluate_table1",
     "read_rejected_designs",
     "reference_absorbers",
+    "vibration_table",
 ]
+
+
+#: The names of the study's designs, the same in every table, figure and notebook.
+DVA = "DVA"
+TABLE1_NDVA = "Table 1 NDVA"
+GA_NDVA = "GA NDVA"
+GA_FREE = "GA NDVA (free mass)"
+GA_RELATIVE = "GA NDVA (relative weights)"
+#: Short keys of those names in flat scalars (:func:`comparison_scalars`) and sweeps.
+SCALAR_KEYS = {DVA: "dva", GA_NDVA: "ndva", TABLE1_NDVA: "table1", GA_FREE: "ndva_free",
+               GA_RELATIVE: "ndva_relative"}
 
 
 def read_rejected_designs(path: str | Path | None = None) -> dict[str, dict[str, Any]]:
@@ -153,6 +176,37 @@ def compare_designs(scenario: Scenario, designs: Mapping[str, ArrayLike],
     return DesignComparison(att, amps, summary)
 
 
+def vibration_table(comparison: DesignComparison,
+                    names: Mapping[str, str] | None = None) -> pd.DataFrame:
+    """The primary's vibration per harmonic in µm and in g, for designs of a comparison.
+
+    Parameters
+    ----------
+    comparison : DesignComparison
+        Its ``amplitudes`` (m) per harmonic, with the primary alone as ``"none"``.
+    names : mapping of str to str, optional
+        Table label -> design column, in table order; default every column, the primary
+        alone first as ``"primary alone"``.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Indexed by harmonic (per rev); columns a two-level index: ``("x1 (um)", label)``
+        and ``("a1 (g)", label)`` (:func:`ndva_study.spectrum.acceleration_g`).
+    """
+    amps = comparison.amplitudes
+    if names is None:
+        names = {"primary alone": "none",
+                 **{k: k for k in amps.columns if k not in ("harmonic", "F0", "none")}}
+    f = amps.index.to_numpy()
+    index = pd.Index(amps["harmonic"].to_numpy(), name="harmonic")
+    x = pd.DataFrame({label: 1e6 * amps[col].to_numpy() for label, col in names.items()},
+                     index=index)
+    a = pd.DataFrame({label: acceleration_g(f, amps[col].to_numpy())
+                      for label, col in names.items()}, index=index)
+    return pd.concat({"x1 (um)": x, "a1 (g)": a}, axis=1)
+
+
 def comparison_scalars(scenario: Scenario, steady: DesignComparison,
                        record: DesignComparison | None = None,
                        keys: Mapping[str, str] | None = None) -> dict[str, float]:
@@ -174,7 +228,8 @@ def comparison_scalars(scenario: Scenario, steady: DesignComparison,
     record : DesignComparison, optional
         The whole-record comparison of the same designs (``"record"``).
     keys : mapping of str to str, optional
-        Short keys for design names; a name not in it is its own key.
+        Short keys for design names; default :data:`SCALAR_KEYS`; a name not in it is its
+        own key.
 
     Returns
     -------
@@ -182,7 +237,7 @@ def comparison_scalars(scenario: Scenario, steady: DesignComparison,
         The scalars by key: floats, except the ``status_<key>`` labels (str).
     """
 
-    keys = dict(keys or {})
+    keys = dict(SCALAR_KEYS if keys is None else keys)
     out: dict[str, float] = {}
     for name in steady.summary.index:
         k = keys.get(name, name)
@@ -205,7 +260,7 @@ def evaluate_table1(scenario: Scenario, ga_best: ArrayLike | None = None,
     """The paper's Table 1 NDVA beside our GA optimum and the BPF-tuned linear DVA.
 
     Designs: ``"Table 1 NDVA"`` (a1, a3, a5 of :data:`TABLE1` with the scenario's m2),
-    ``"GA NDVA"`` (``ga_best``, if given) and ``"DVA"`` (``(m2, k2, 0, 0)``, the
+    :data:`GA_NDVA` (``ga_best``, if given) and ``"DVA"`` (``(m2, k2, 0, 0)``, the
     scenario's linear absorber tuned to the BPF, Eq. (4)).
 
     Parameters
@@ -229,53 +284,60 @@ def evaluate_table1(scenario: Scenario, ga_best: ArrayLike | None = None,
         As for :func:`compare_designs`.
     """
     designs: dict[str, ArrayLike] = {
-        "Table 1 NDVA": [scenario.m2, TABLE1["a1"], TABLE1["a3"], TABLE1["a5"]]}
+        TABLE1_NDVA: [scenario.m2, TABLE1["a1"], TABLE1["a3"], TABLE1["a5"]]}
     if ga_best is not None:
-        designs["GA NDVA"] = ga_best
-    designs["DVA"] = [scenario.m2, scenario.k2, 0.0, 0.0]
+        designs[GA_NDVA] = ga_best
+    designs[DVA] = [scenario.m2, scenario.k2, 0.0, 0.0]
     return compare_designs(scenario, designs, weights, measurement)
 
 
 
 def reference_absorbers(scenario: Scenario, ga_path: str | Path | None = None,
-                        relative_path: str | Path | None = None, *,
-                        include_relative: bool = True) -> dict[str, Absorber]:
+                        relative_path: str | Path | None = None,
+                        free_path: str | Path | None = None, *,
+                        include_relative: bool = True,
+                        include_free: bool = False) -> dict[str, Absorber]:
     """The absorbers the questions compare, by name, all with the scenario's ``zeta2``.
 
-    ``"DVA"``: the linear absorber tuned to the BPF, ``(m2, k2)``, Eq. (4);
-    ``"GA NDVA"``: our equal-weight GA optimum (``ga_path``, default
-    ``data/results/ga_reference_best.json``); ``"Table 1 NDVA"``: the paper's a1, a3, a5
-    with the scenario's m2; ``"GA NDVA (relative)"``: the GA optimum with
+    :data:`DVA`: the linear absorber tuned to the BPF, ``(m2, k2)``, Eq. (4);
+    :data:`GA_NDVA`: our GA optimum at the paper's absorber mass with the equal weights of
+    Eq. (13) (``ga_path``, default ``data/results/ga_reference_best.json``);
+    :data:`TABLE1_NDVA`: the paper's a1, a3, a5 with the scenario's m2;
+    :data:`GA_RELATIVE`: the equal-mass GA optimum with
     :func:`ndva_study.design.objective.normalised_weights` (``relative_path``, default
-    ``data/results/ga_reference_relative_best.json``), if ``include_relative``.
+    ``data/results/ga_reference_relative_best.json``), if ``include_relative``;
+    :data:`GA_FREE`: the GA optimum with the mass free (``free_path``, default
+    ``data/results/ga_reference_free_best.json``), if ``include_free``.
 
     Parameters
     ----------
     scenario : Scenario
         Supplies m2, k2 and zeta2.
-    ga_path : str or pathlib.Path, optional
-        GA result file (:func:`~ndva_study.design.ga.write_ga_result`) of ``"GA NDVA"``.
-    relative_path : str or pathlib.Path, optional
-        GA result file of ``"GA NDVA (relative)"``.
-    include_relative : bool
-        Whether to include ``"GA NDVA (relative)"`` (and read ``relative_path``).
+    ga_path, relative_path, free_path : str or pathlib.Path, optional
+        GA result files (:func:`~ndva_study.design.ga.write_ga_result`).
+    include_relative, include_free : bool
+        Whether to include :data:`GA_RELATIVE` and :data:`GA_FREE` (and read their files).
 
     Returns
     -------
     dict of str to Absorber
-        In the order ``"DVA"``, ``"GA NDVA"``, ``"Table 1 NDVA"``, ``"GA NDVA (relative)"``.
+        In the order DVA, GA NDVA, Table 1 NDVA, then the relative-weight and the
+        free-mass GA optima if included.
 
     Raises
     ------
     OSError
         If a GA result file cannot be read.
     """
-    ga_path = RESULTS / "ga_reference_best.json" if ga_path is None else Path(ga_path)
-    out = {"DVA": absorber_for(scenario, "linear"),
-           "GA NDVA": Absorber.from_design(read_ga_result(ga_path).best_X, scenario.zeta2),
-           "Table 1 NDVA": table1_absorber(scenario)}
+    def read(path: str | Path | None, default: str) -> Absorber:
+        path = RESULTS / default if path is None else Path(path)
+        return Absorber.from_design(read_ga_result(path).best_X, scenario.zeta2)
+
+    out = {DVA: absorber_for(scenario, "linear"),
+           GA_NDVA: read(ga_path, "ga_reference_best.json"),
+           TABLE1_NDVA: table1_absorber(scenario)}
     if include_relative:
-        rel = (RESULTS / "ga_reference_relative_best.json" if relative_path is None
-               else Path(relative_path))
-        out["GA NDVA (relative)"] = Absorber.from_design(read_ga_result(rel).best_X, scenario.zeta2)
+        out[GA_RELATIVE] = read(relative_path, "ga_reference_relative_best.json")
+    if include_free:
+        out[GA_FREE] = read(free_path, "ga_reference_free_best.json")
     return out

@@ -4,12 +4,14 @@
 * :mod:`~ndva_study.plots.paper` — Figures 4–7 of the paper;
 * :mod:`~ndva_study.plots.studies` — tuning, the GA, the replication, periodic branches,
   the Pareto front, the optimisers;
-* :mod:`~ndva_study.plots.sweeps` — metrics against a swept parameter.
+* :mod:`~ndva_study.plots.sweeps` — metrics against a swept parameter;
+* :mod:`~ndva_study.plots.readings` — the verdicts across the readings of the paper.
 """
 
 from __future__ import annotations
 
 from .paper import attenuation_plot, force_displacement_plot, spectrum_plot, time_history_plot
+from .readings import VERDICT_COLORS, verdict_matrix_plot
 from .studies import (
     frf_plot,
     ga_convergence_plot,
@@ -25,6 +27,7 @@ from .sweeps import force_level_plot, rotor_speed_plot, sweep_plot, sweep_summar
 __all__ = [
     "COLORS",
     "FIGURE_FORMATS",
+    "VERDICT_COLORS",
     "attenuation_plot",
     "force_displacement_plot",
     "force_level_plot",
@@ -42,4 +45,5 @@ __all__ = [
     "table1_force_plot",
     "time_history_plot",
     "use_style",
+    "verdict_matrix_plot",
 ]

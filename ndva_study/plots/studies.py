@@ -124,8 +124,8 @@ def measurement_sensitivity_plot(table, paper: Mapping[str, float]) -> Figure:
     -------
     matplotlib.figure.Figure
     """
-    keys = [("dva_bpf", "DVA at the BPF"), ("ndva_bpf", "NDVA (Table 1) at the BPF"),
-            ("ndva_neighbour", "NDVA (Table 1), best neighbour")]
+    keys = [("dva_bpf", "DVA at the BPF"), ("ndva_bpf", "Table 1 NDVA at the BPF"),
+            ("ndva_neighbour", "Table 1 NDVA, best neighbour")]
     finite = table[np.isfinite(table.record_s)]
     fig, axes = plt.subplots(1, 3, figsize=(7.5, 2.8), sharey=True)
     styles = {("included", "boxcar"): ("k", "-"), ("included", "hann"): ("k", "--"),
@@ -169,7 +169,7 @@ def table1_force_plot(scan, paper_ndva: float, dva_exact: float) -> Figure:
     matplotlib.figure.Figure
     """
     fig, ax = plt.subplots(figsize=(7.0, 3.0))
-    ax.semilogx(scan.F_bpf, scan.bpf, "o-", ms=3, color=COLORS[1], label="NDVA (Table 1), BPF")
+    ax.semilogx(scan.F_bpf, scan.bpf, "o-", ms=3, color=COLORS[1], label="Table 1 NDVA, BPF")
     ax.semilogx(scan.F_bpf, scan.below, "-", lw=0.8, color="0.5", label="harmonic below")
     ax.semilogx(scan.F_bpf, scan.above, "--", lw=0.8, color="0.5", label="harmonic above")
     ax.axhline(paper_ndva, color=COLORS[1], ls=":", lw=1.0, label="paper, NDVA at BPF")

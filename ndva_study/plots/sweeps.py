@@ -190,7 +190,8 @@ def _x_values(series: pd.Series) -> pd.Series:
 
 
 # Lines of one quantity: QUANTITY_dva, QUANTITY_ndva, then any other QUANTITY_word.
-_LINE_LABELS = {"dva": "DVA", "ndva": "NDVA", "table1": "NDVA (Table 1)",
+_LINE_LABELS = {"dva": "DVA", "ndva": "GA NDVA", "table1": "Table 1 NDVA",
+                "ndva_free": "GA NDVA (free mass)", "ndva_relative": "GA NDVA (relative weights)",
                 "none": "no absorber"}
 
 

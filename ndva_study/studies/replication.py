@@ -6,8 +6,9 @@ from a whole-record FFT of a simulation from rest whose force amplitudes, record
 and window the paper does not give. This module gives the exact steady-state DVA value
 (:func:`dva_bpf_attenuation_exact`), measures how the measurement's choices move the
 numbers (:func:`measurement_sensitivity`), scans the Table 1 NDVA's force level
-(:func:`table1_force_scan`) and searches the unreported parameters for the values that
-best reproduce all three at once (:func:`calibrate`).
+(:func:`table1_force_scan`) and computes what Figs. 5–7 show (:func:`figure_data`). The
+search for the unreported values that best reproduce all three at once is
+:mod:`ndva_study.studies.consistency`.
 """
 
 from __future__ import annotations
@@ -15,25 +16,27 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 import pandas as pd
 from numpy.typing import NDArray
 
+from ..design.comparison import DesignComparison, compare_designs
 from ..frf import linear_amplitudes
 from ..model import Absorber, absorber_for
 from ..paper import REPORTED, table1_absorber
 from ..scenario import Scenario
-from ..simulate import record_batch, steady_state_batch
+from ..simulate import TimeHistory, record_batch, simulate, steady_state_batch
 from ..spectrum import amplitude_spectrum, attenuation_ratio
 from ..status import Status
 
 __all__ = [
-    "CalibrationResult",
-    "calibrate",
+    "FigureData",
     "crossings",
     "dva_bpf_attenuation_exact",
     "dva_damping_for_attenuation",
+    "figure_data",
     "force_profile",
     "measurement_sensitivity",
     "paper_measures",
@@ -94,7 +97,8 @@ def dva_damping_for_attenuation(scenario: Scenario, target: float = REPORTED["dv
 
 def force_profile(scenario: Scenario, F_bpf: float, r_2bpf: float, r_other: float) -> NDArray:
     """Force amplitudes F0 (N): ``F_bpf`` at the BPF, ``r_2bpf F_bpf`` at 2 BPF, ``r_other
-    F_bpf`` at every other harmonic — the three-number family the calibration searches.
+    F_bpf`` at every other harmonic — the three-number family the consistency search
+    (:mod:`ndva_study.studies.consistency`) explores.
 
     Parameters
     ----------
@@ -305,112 +309,61 @@ def crossings(x: Sequence[float], y: Sequence[float], target: float) -> list[flo
     return out
 
 
-@dataclass(frozen=True)
-class CalibrationResult:
-    """Every point of the calibration grid, best first, and a verdict on uniqueness.
-
-    ``near_best`` holds the rows within ``tolerance`` of the best residual; the match is
-    unique when they share one value of every searched parameter.
+class FigureData(NamedTuple):
+    """What the paper's Figs. 5–7 show, for named absorbers in one scenario.
 
     Attributes
     ----------
-    table : pandas.DataFrame
-        One row per grid point, by increasing residual: F_bpf (N), r_2bpf, r_other (-),
-        record_s (s), window, the three measures (%), and ``residual`` (percentage
-        points, RMS over the three; NaN, last, where a run failed).
-    tolerance : float
-        Margin on the best residual (percentage points) that ``near_best`` admits.
+    histories : dict of str to TimeHistory
+        Fig. 5: the record of x1 from rest over ``scenario.t_end``, per absorber.
+    spectra : dict of str to (ndarray, ndarray)
+        Fig. 6: the whole-record amplitude spectrum of x1 (Hz, m), per absorber.
+    steady : dict of str to ndarray
+        Fig. 7's bars: the steady-state attenuation (%) per harmonic, per absorber.
+    record : dict of str to ndarray
+        Fig. 7's ticks: the whole-record attenuation (%) per harmonic, per absorber.
+    x_max_dva : float
+        The DVA's largest |x1| over its record (m), the paper's normalisation.
+    comparison : DesignComparison
+        The steady-state comparison behind ``steady``: amplitudes, Eq. (12), strokes.
     """
 
-    table: pd.DataFrame
-    tolerance: float
-
-    @property
-    def best(self) -> pd.Series:
-        return self.table.iloc[0]
-
-    @property
-    def near_best(self) -> pd.DataFrame:
-        t = self.table
-        return t[t["residual"] <= t["residual"].iloc[0] + self.tolerance]
-
-    @property
-    def unique(self) -> bool:
-        nb = self.near_best
-        return all(nb[c].nunique() == 1 for c in ("F_bpf", "r_2bpf", "r_other", "record_s",
-                                                   "window"))
+    histories: dict[str, TimeHistory]
+    spectra: dict[str, tuple[NDArray, NDArray]]
+    steady: dict[str, NDArray]
+    record: dict[str, NDArray]
+    x_max_dva: float
+    comparison: DesignComparison
 
 
-def calibrate(scenario: Scenario, ndva: Absorber | None = None, *,
-              F_bpf: Sequence[float] = (125.0, 250.0, 500.0, 1000.0, 2000.0, 4000.0, 8000.0),
-              r_2bpf: Sequence[float] = (0.0, 0.1, 0.25, 0.5, 1.0),
-              r_other: Sequence[float] = (0.03, 0.1, 0.3, 1.0),
-              t_ends: Sequence[float] = (2.0, 5.0, 10.0, 20.0, 40.0),
-              windows: Sequence[str] = ("boxcar", "hann"),
-              target: Mapping[str, float] = REPORTED, tolerance: float = 1.0) -> CalibrationResult:
-    """Search the parameters the paper does not report for the best match to its numbers.
-
-    A full grid over the force profile (:func:`force_profile`: BPF amplitude, 2 BPF and
-    other-harmonic ratios), the record length and the FFT window; each point is measured
-    as the paper did (whole record from rest). Records are simulated once per force
-    profile at the longest length and cut, since a record from rest is a prefix of any
-    longer one. ``r_other`` must stay positive: with no force at the neighbouring
-    harmonics their "attenuation" would be a ratio of leakage.
+def figure_data(scenario: Scenario, absorbers: Mapping[str, Absorber],
+                dva: str = "DVA") -> FigureData:
+    """The data of the paper's Figs. 5–7 (Section 4) for named absorbers.
 
     Parameters
     ----------
     scenario : Scenario
-        Supplies the primary, the DVA and the sampling; its F0 is replaced point by point.
-    ndva : Absorber, optional
-        The NDVA; default the paper's Table 1 absorber with the scenario's m2 and zeta2
-        (:func:`ndva_study.paper.table1_absorber`).
-    F_bpf : sequence of float
-        Force amplitudes at the BPF (N).
-    r_2bpf, r_other : sequence of float
-        Ratios of the 2 BPF and of the other harmonics' amplitudes to ``F_bpf`` (-).
-    t_ends : sequence of float
-        Record lengths from rest (s).
-    windows : sequence of str
-        :func:`scipy.signal.get_window` names.
-    target : mapping of str to float
-        The numbers to match (%), by the keys of :func:`paper_measures`; default the
-        paper's.
-    tolerance : float
-        Margin on the best residual (percentage points) for ``near_best``.
+        Primary, excitation and record length.
+    absorbers : mapping of str to Absorber
+        The absorbers, by the names the figures show.
+    dva : str
+        The name of the absorber whose largest |x1| normalises the displacements.
 
     Returns
     -------
-    CalibrationResult
+    FigureData
 
     Raises
     ------
-    ValueError
-        If some ``r_other`` is not positive.
+    KeyError
+        If ``dva`` is not among ``absorbers``.
     """
-    if min(r_other) <= 0:
-        raise ValueError(f"r_other: expected positive ratios, got {list(r_other)}")
-    ndva = table1_absorber(scenario) if ndva is None else ndva
-    keys = list(target)
-    goal = np.array([target[k] for k in keys])
-    rows = []
-    for Fb in F_bpf:
-        for r2 in r_2bpf:
-            for ro in r_other:
-                s = dataclasses.replace(scenario, F0=force_profile(scenario, Fb, r2, ro))
-                r = _records(s, ndva, max(t_ends))
-                for T in t_ends:
-                    n = int(round(T / s.dt))
-                    for w in windows:
-                        if r.ok:
-                            A0, A1, A2 = (_bins(x, s, n, 0, w)
-                                          for x in (r.x_none, r.x_dva, r.x_ndva))
-                            m = _measures(s, attenuation_ratio(A1, A0),
-                                          attenuation_ratio(A2, A0))
-                        else:
-                            m = dict.fromkeys(keys, np.nan)
-                        ours = np.array([m[k] for k in keys])
-                        res = float(np.sqrt(np.mean((ours - goal) ** 2)))
-                        rows.append({"F_bpf": Fb, "r_2bpf": r2, "r_other": ro,
-                                     "record_s": T, "window": w, **m, "residual": res})
-    table = pd.DataFrame(rows).sort_values("residual", kind="stable", na_position="last")
-    return CalibrationResult(table.reset_index(drop=True), tolerance)
+    histories = {k: simulate(scenario, ab, method="fast") for k, ab in absorbers.items()}
+    spectra = {k: amplitude_spectrum(h.x1[:-1], scenario.dt) for k, h in histories.items()}
+    designs = {k: [ab.m2, ab.a1, ab.a3, ab.a5] for k, ab in absorbers.items()}
+    steady = compare_designs(scenario, designs)
+    record = compare_designs(scenario, designs, measurement="record").attenuation
+    return FigureData(histories, spectra,
+                      {k: steady.attenuation[k].to_numpy() for k in absorbers},
+                      {k: record[k].to_numpy() for k in absorbers},
+                      float(np.max(np.abs(histories[dva].x1))), steady)

@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from ..design.comparison import compare_designs
+from ..design.comparison import DVA, TABLE1_NDVA, compare_designs
 from ..design.ga import GAResult
 from ..errors import DataError
 from ..io import read_toml
@@ -52,12 +52,11 @@ __all__ = [
     "load_claims",
     "replication_table",
     "verdict_for",
+    "verdict_table",
 ]
 
 VERDICTS = ("reproduced", "partly", "not reproduced", "not checkable")
 
-#: Design names in the evidence tables.
-DVA, TABLE1_NDVA = "DVA", "Table 1 NDVA"
 
 
 def verdict_for(paper: float, ours: float, close: float = 2.0, near: float = 10.0) -> str:
@@ -187,6 +186,20 @@ class Spread:
             return f"{self.median:{fmt}}{unit}"
         return f"{self.median:{fmt}}{unit} ({self.min:{fmt}}..{self.max:{fmt}})"
 
+    def triple(self, fmt: str = ".1f", unit: str = "") -> str:
+        """``"min / median / max"`` in ``fmt``, then ``unit``; "" without seeds.
+
+        Parameters
+        ----------
+        fmt : str
+            A format spec for each number.
+        unit : str
+            Appended once, at the end.
+        """
+        if not math.isfinite(self.median):
+            return ""
+        return f"{self.min:{fmt}} / {self.median:{fmt}} / {self.max:{fmt}}{unit}"
+
 
 @dataclass(frozen=True, eq=False)
 class Evidence:
@@ -201,13 +214,20 @@ class Evidence:
         ``"Table 1 NDVA"`` and every GA seed (``"equal seed0"``, ``"free seed3"``, ...).
     record_attenuation : pandas.DataFrame
         The paper's whole-record measurement (%) for the DVA and the Table 1 NDVA.
+    amplitudes : pandas.DataFrame
+        Steady-state x1 amplitude (m) per harmonic (rows, by order) for the primary alone
+        (``"none"``) and every design of ``attenuation``.
     designs : pandas.DataFrame
         One row per design: ``m2, a1, a3, a5`` (kg, N/m, N/m³, N/m⁵), ``fitness`` (Eq. (12),
         m), ``status``, ``stroke`` (m), ``variant`` (``"equal"``, ``"free"`` or ``""``).
     measures : mapping of str to float
         Scalars: ``dva_exact`` (%), ``zeta_for_paper`` (-), ``record_dva_bpf``,
         ``record_ndva_bpf``, ``record_ndva_neighbour`` (%), ``peak_ratio`` (-),
-        ``side_ratio`` (-), ``side_f`` (Hz), ``scan_peak`` (%), ``scan_peak_F`` (N).
+        ``side_ratio`` (-), ``side_f`` (Hz), ``scan_peak`` (%), ``scan_peak_F`` (N);
+        for what the paper's figures would show (:func:`figure_signature`), the tallest
+        line of each whole-record spectrum (``fig6_peak_dva``, ``fig6_peak_ndva``, f/f_n)
+        and the BPF line over it (``fig6_bpf_share_dva``, -), and the largest |x1| in the
+        record's first quarter over its last quarter (``fig5_decay_dva``, -).
     crossings : tuple of float
         Forces at the BPF (N) at which the Table 1 NDVA reaches the paper's 55.4 %.
     """
@@ -215,6 +235,7 @@ class Evidence:
     scenario: Scenario
     attenuation: pd.DataFrame
     record_attenuation: pd.DataFrame
+    amplitudes: pd.DataFrame
     designs: pd.DataFrame
     measures: Mapping[str, float]
     crossings: tuple[float, ...]
@@ -271,6 +292,7 @@ def gather_evidence(scenario: Scenario, ga_equal: Sequence[GAResult],
             variant[key] = name
     comp = compare_designs(s, designs)
     att = comp.attenuation.drop(columns=["F0"]).set_index("harmonic")
+    amps = comp.amplitudes.drop(columns=["F0"]).set_index("harmonic")
     summary = comp.summary.assign(variant=[variant[k] for k in comp.summary.index])
     rec = compare_designs(s, {DVA: designs[DVA], TABLE1_NDVA: designs[TABLE1_NDVA]},
                           measurement="record").attenuation.drop(columns=["F0"]).set_index(
@@ -285,6 +307,9 @@ def gather_evidence(scenario: Scenario, ga_equal: Sequence[GAResult],
     band = (freq > s.f[b - 1] + 0.1 * s.f_rot) & (freq < s.f[b] - 0.1 * s.f_rot)
     ratio_band = spec_t1[band] / spec_dva[band]
     scan = table1_force_scan(s)
+    fn = s.omega_n / (2.0 * np.pi)
+    bpf_bin = int(np.argmin(np.abs(freq - s.BPF)))
+    quarter = r.x_dva.size // 4
     measures = {
         "dva_exact": dva_bpf_attenuation_exact(s),
         "zeta_for_paper": dva_damping_for_attenuation(s),
@@ -293,8 +318,13 @@ def gather_evidence(scenario: Scenario, ga_equal: Sequence[GAResult],
         "peak_ratio": peak_ratio, "side_ratio": float(np.max(ratio_band)),
         "side_f": float(freq[band][np.argmax(ratio_band)]),
         "scan_peak": float(scan.bpf.max()), "scan_peak_F": float(scan.F_bpf[scan.bpf.idxmax()]),
+        "fig6_peak_dva": float(freq[1:][np.argmax(spec_dva[1:])] / fn),
+        "fig6_peak_ndva": float(freq[1:][np.argmax(spec_t1[1:])] / fn),
+        "fig6_bpf_share_dva": float(spec_dva[bpf_bin] / np.max(spec_dva[1:])),
+        "fig5_decay_dva": float(np.max(np.abs(r.x_dva[:quarter]))
+                                / np.max(np.abs(r.x_dva[-quarter:]))),
     }
-    return Evidence(s, att, rec, summary, MappingProxyType(measures),
+    return Evidence(s, att, rec, amps, summary, MappingProxyType(measures),
                     tuple(crossings(scan.F_bpf, scan.bpf, REPORTED["ndva_bpf"])))
 
 
@@ -314,6 +344,9 @@ class Verdict:
         Why, in a sentence or two.
     free_mass : str
         The free-mass GA's number, shown beside the verdict ("" where it does not apply).
+    spread : str
+        The spread over the equal-mass GA's seeds, min / median / max, of the number the
+        verdict rests on ("" where it rests on no GA number).
     """
 
     id: str
@@ -321,6 +354,7 @@ class Verdict:
     verdict: str
     reason: str
     free_mass: str = ""
+    spread: str = ""
 
     def __post_init__(self) -> None:
         if self.verdict not in VERDICTS:
@@ -397,6 +431,7 @@ def _coefficient_claim(ev: Evidence, c: Claim, name: str, power: int) -> Verdict
         return abs(float(ev.designs.loc[d, name])) * x**power / float(ev.designs.loc[d, "a1"])
 
     ours = f"{coef.text('.3g', ' ' + unit)} (equal-mass GA)"
+    spread = coef.triple(".3g", " " + unit)
     if power:
         eff = ev.over_seeds("equal", effect)
         if not eff.median >= c.thresholds["effect"]:
@@ -405,14 +440,15 @@ def _coefficient_claim(ev: Evidence, c: Claim, name: str, power: int) -> Verdict
                            f"{100 * eff.median:.1f} % of the linear force (median over seeds): "
                            f"below {100 * c.thresholds['effect']:g} %, it does nothing there, "
                            "so its value is not determined by the optimisation.",
-                           f"{free.text('.3g', ' ' + unit)} (free-mass GA)")
+                           f"{free.text('.3g', ' ' + unit)} (free-mass GA)", spread)
     v = verdict_for(0.0, coef.median / paper - 1.0, c.thresholds["close"], c.thresholds["near"])
     reason = ("Our m2 is derived from Table 1's a1 (sqrt(a1/m2) = BPF), so Table 1's a1 is "
               "tuned to the BPF by construction; the GA's depends on what Eq. (12) rewards."
               if name == "a1" else
               "The optimum depends on the unreported forces (the stroke sets how much the term "
               "matters) and on the GA's bounds: compare fitness, not coefficients.")
-    return Verdict(c.id, ours, v, reason, f"{free.text('.3g', ' ' + unit)} (free-mass GA)")
+    return Verdict(c.id, ours, v, reason, f"{free.text('.3g', ' ' + unit)} (free-mass GA)",
+                   spread)
 
 
 def _dva_bpf(ev: Evidence, c: Claim) -> Verdict:
@@ -494,7 +530,8 @@ def _c1(ev: Evidence, c: Claim) -> Verdict:
                          f"equal-mass GA {ga.text(unit=' %')}, DVA {dva:.1f} %", v,
                    "Steady-state attenuation at the BPF and its two neighbours. With the paper's "
                    "equal weights the GA spends the absorber on the largest harmonic, wherever "
-                   "that is.", f"{free.text(unit=' %')} (free-mass GA)" if ev.seeds("free") else "")
+                   "that is.", f"{free.text(unit=' %')} (free-mass GA)" if ev.seeds("free") else "",
+                   ga.triple(unit=" %"))
 
 
 def _c2(ev: Evidence, c: Claim) -> Verdict:
@@ -503,13 +540,15 @@ def _c2(ev: Evidence, c: Claim) -> Verdict:
     t1 = _effective(ev, TABLE1_NDVA, limit)
     med = _median_seed(ev, "equal", lambda d: len(_effective(ev, d, limit)))
     ga = _effective(ev, med, limit) if med else []
+    count = ev.over_seeds("equal", lambda d: len(_effective(ev, d, limit)))
     only_bpf = dva == [ev.scenario.n_blades]
     wider = max(len(t1), len(ga)) > len(dva)
     v = _judged([only_bpf, wider])
     return Verdict(c.id, f"harmonics above {limit:g} %: DVA {dva}, Table 1 NDVA {t1}, "
                          f"equal-mass GA (median seed) {ga}", v,
                    "Where the primary's resonance sits on a harmonic, the DVA also detunes "
-                   "that resonance, so it is not effective at its tuned frequency only.")
+                   "that resonance, so it is not effective at its tuned frequency only.",
+                   spread=count.triple(".0f", " harmonics"))
 
 
 def _c3(ev: Evidence, c: Claim) -> Verdict:
@@ -530,7 +569,7 @@ def _c3(ev: Evidence, c: Claim) -> Verdict:
                    "Far below the absorber's and the primary's resonances an absorber of a few "
                    "per cent of the mass changes the response little. Measured the paper's "
                    "way, from a record started at rest, the low harmonics are swamped by "
-                   "leakage of the start-up transient.")
+                   "leakage of the start-up transient.", spread=ga.triple(unit=" %"))
 
 
 def _c4(ev: Evidence, c: Claim) -> Verdict:
@@ -540,7 +579,7 @@ def _c4(ev: Evidence, c: Claim) -> Verdict:
                          f"{ga.text(unit=' %')}", "not checkable",
                    "Advice rather than a finding: every absorber amplifies the harmonics just "
                    "above its coupled resonances; the Pareto front of notebook 06 quantifies "
-                   "the trade-off instead.")
+                   "the trade-off instead.", spread=ga.triple(unit=" %"))
 
 
 #: The judging function of each claim of ``data/claims.toml``.
@@ -582,10 +621,38 @@ def claims_table(claims: Mapping[str, Claim] | None = None) -> pd.DataFrame:
                          for c in claims.values()]).set_index("id")
 
 
+def verdict_table(evidence: Evidence, claims: Mapping[str, Claim] | None = None
+                  ) -> pd.DataFrame:
+    """One row per statement of the paper with our verdict, from one reading's evidence.
+
+    Parameters
+    ----------
+    evidence : Evidence
+        From :func:`gather_evidence`.
+    claims : mapping of str to Claim, optional
+        Default :func:`load_claims`.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``id, claim, paper, ours, verdict, reason, free_mass, spread``.
+    """
+    claims = load_claims() if claims is None else claims
+    rows = []
+    for v in judge(evidence, claims):
+        c = claims[v.id]
+        rows.append({"id": v.id, "claim": c.statement, "paper": c.paper, "ours": v.ours,
+                     "verdict": v.verdict, "reason": v.reason, "free_mass": v.free_mass,
+                     "spread": v.spread})
+    return pd.DataFrame(rows)
+
+
 def replication_table(scenario: Scenario, ga_equal: Sequence[GAResult],
                       ga_free: Sequence[GAResult] = (),
                       claims: Mapping[str, Claim] | None = None) -> pd.DataFrame:
     """One row per statement of the paper with our verdict, for one reading.
+
+    :func:`gather_evidence`, then :func:`verdict_table`.
 
     Parameters
     ----------
@@ -601,12 +668,6 @@ def replication_table(scenario: Scenario, ga_equal: Sequence[GAResult],
     Returns
     -------
     pandas.DataFrame
-        Columns ``id, claim, paper, ours, verdict, reason, free_mass``.
+        Columns ``id, claim, paper, ours, verdict, reason, free_mass, spread``.
     """
-    claims = load_claims() if claims is None else claims
-    rows = []
-    for v in judge(gather_evidence(scenario, ga_equal, ga_free), claims):
-        c = claims[v.id]
-        rows.append({"id": v.id, "claim": c.statement, "paper": c.paper, "ours": v.ours,
-                     "verdict": v.verdict, "reason": v.reason, "free_mass": v.free_mass})
-    return pd.DataFrame(rows)
+    return verdict_table(gather_evidence(scenario, ga_equal, ga_free), claims)

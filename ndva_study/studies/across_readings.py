@@ -1,0 +1,482 @@
+"""The study's whole chain in every reading of the paper, and which conclusions survive.
+
+A *reading* (:mod:`ndva_study.readings`) fills what the paper leaves out. For one reading,
+:func:`run_reading` runs the GA at the paper's equal absorber mass (``m2/m1 = 0.055``) and
+with the mass free, over several seeds; gathers the evidence for the DVA, the Table 1 NDVA
+and every GA optimum (:func:`ndva_study.studies.verdicts.gather_evidence`); judges every
+claim; tabulates the vibration per harmonic in µm and in g (:func:`acceleration_table`);
+and states what the paper's Fig. 5 and Fig. 6 would have to show under that reading
+(:func:`figure_signature`), so that a reader with the published figures can tell the
+readings apart. :func:`write_reading_result` saves it as one JSON file per reading.
+
+Across readings, :func:`verdict_matrix` puts the verdicts side by side,
+:func:`readings_table` gives the long table of ``data/results/readings.csv``, and
+:func:`robustness` says, per claim, whether its verdict holds in every reading or on which
+readings it hinges.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from ..design.ga import GAResult, run_ga
+from ..design.genes import GABounds, load_bounds, with_fixed_mass_ratio
+from ..errors import DataError
+from ..io import read_json, write_json_atomic
+from ..paper import TABLE1
+from ..scenario import Scenario
+from ..spectrum import acceleration_g
+from ..tuning import tuned_scenario
+from .verdicts import DVA, TABLE1_NDVA, VERDICTS, Evidence, gather_evidence, verdict_table
+
+__all__ = [
+    "EQUAL_GA",
+    "FREE_GA",
+    "PLAUSIBLE_G",
+    "PRIMARY_ALONE",
+    "VARIANTS",
+    "ReadingResult",
+    "acceleration_table",
+    "figure_signature",
+    "ga_variants",
+    "median_seed",
+    "read_reading_result",
+    "read_reading_results",
+    "reading_scalars",
+    "readings_table",
+    "robustness",
+    "run_reading",
+    "verdict_matrix",
+    "write_reading_result",
+]
+
+#: Largest plausible acceleration (g) of the bare fuselage section at one harmonic. Cockpit
+#: N/rev vibration is of the order of 0.1 g and specifications (MIL-H-8501A and its
+#: successors) ask for about that or less (../STUDY_NOTES.md); ten times that at one
+#: harmonic of a section without any absorber marks a reading as implausible.
+PLAUSIBLE_G = 1.0
+#: The GA variants of every reading: the paper's equal absorber mass, and the mass free.
+VARIANTS = ("equal", "free")
+#: The labels of the designs in the tables of this module.
+PRIMARY_ALONE = "primary alone"
+EQUAL_GA, FREE_GA = "GA, equal mass", "GA, free mass"
+
+
+def ga_variants(scenario: Scenario, seeds: Sequence[int], pop_size: int = 50,
+                n_gen: int = 50, bounds: GABounds | None = None,
+                progress: bool = False) -> dict[str, list[GAResult]]:
+    """The GA at the paper's equal absorber mass and with the mass free, per seed.
+
+    ``"equal"`` fixes the mass-ratio gene at Table 1's 0.055 (the paper: "for a fair
+    comparison, both models use the same absorber mass"); ``"free"`` keeps the bounds'
+    mass range (``data/ga_bounds.toml``).
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The reading's scenario (its ``m2/m1`` is set to 0.055 for the equal-mass GA).
+    seeds : sequence of int
+        One GA run per seed and variant.
+    pop_size, n_gen : int
+        Population and generations of each run.
+    bounds : GABounds, optional
+        Default :func:`ndva_study.design.genes.load_bounds`.
+    progress : bool
+        Print one line per run.
+
+    Returns
+    -------
+    dict
+        ``{"equal": [GAResult, ...], "free": [...]}``, in seed order.
+    """
+    bounds = load_bounds() if bounds is None else bounds
+    mu = TABLE1["mu"]
+    equal_s = scenario if math.isclose(scenario.mu, mu, rel_tol=1e-9) else \
+        tuned_scenario(scenario, "bpf", mu=mu)
+    setups = {"equal": (equal_s, with_fixed_mass_ratio(bounds, mu)), "free": (scenario, bounds)}
+    out: dict[str, list[GAResult]] = {}
+    for variant, (s, b) in setups.items():
+        out[variant] = []
+        for seed in seeds:
+            r = run_ga(s, int(seed), pop_size=pop_size, n_gen=n_gen, bounds=b, verbose=False)
+            out[variant].append(r)
+            if progress:
+                print(f"{scenario.name}: {variant}-mass GA seed {seed}: I = "
+                      f"{1e6 * r.best_fitness:.2f} um ({r.best_status}, {r.wall_time:.1f} s)",
+                      flush=True)
+    return out
+
+
+def median_seed(result: Evidence | ReadingResult, variant: str) -> str | None:
+    """The design name of a GA variant's median seed by Eq. (12) (the lower middle one).
+
+    Parameters
+    ----------
+    result : Evidence or ReadingResult
+        Holds ``designs`` with ``variant`` and ``fitness`` columns.
+    variant : {"equal", "free"}
+        The GA variant.
+
+    Returns
+    -------
+    str or None
+        None when the variant has no seeds.
+    """
+    d = result.designs
+    names = sorted(d.index[d["variant"] == variant], key=lambda k: float(d.loc[k, "fitness"]))
+    return names[(len(names) - 1) // 2] if names else None
+
+
+def acceleration_table(evidence: Evidence) -> pd.DataFrame:
+    """The steady vibration of the primary per harmonic, in µm and in g.
+
+    For the primary alone, the DVA, the Table 1 NDVA and the median seed (by Eq. (12)) of
+    each GA variant (``"GA, equal mass"``, ``"GA, free mass"``). The acceleration
+    amplitude of a harmonic of amplitude ``x`` at frequency ``f`` is ``(2 pi f)^2 x``
+    (:func:`ndva_study.spectrum.acceleration_g`).
+
+    Parameters
+    ----------
+    evidence : Evidence
+        One reading's evidence (:func:`~ndva_study.studies.verdicts.gather_evidence`).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Long format, one row per harmonic and design: ``harmonic`` (per rev), ``f`` (Hz),
+        ``design``, ``x_um`` (µm), ``a_g`` (g).
+    """
+    s = evidence.scenario
+    amps = evidence.amplitudes
+    columns = {PRIMARY_ALONE: "none", DVA: DVA, TABLE1_NDVA: TABLE1_NDVA}
+    for label, variant in ((EQUAL_GA, "equal"), (FREE_GA, "free")):
+        name = median_seed(evidence, variant)
+        if name is not None:
+            columns[label] = name
+    rows = []
+    for label, col in columns.items():
+        for h, f in zip(s.harmonics, s.f, strict=True):
+            x = float(amps.loc[int(h), col])
+            rows.append({"harmonic": int(h), "f": float(f), "design": label,
+                         "x_um": 1e6 * x, "a_g": float(acceleration_g(f, x))})
+    return pd.DataFrame(rows)
+
+
+def figure_signature(evidence: Evidence) -> dict[str, Any]:
+    """What the paper's Fig. 5 and Fig. 6 would have to show under this reading.
+
+    The paper normalises frequency by the primary's natural frequency f_n (Section 4).
+    Fig. 6 is the whole-record FFT of x1 from rest; its tallest line and the height of the
+    BPF line (f/f_n = ω_DVA/ω_n) relative to it tell the readings apart. Fig. 5 is the
+    record itself: the ratio of the two absorbers' largest |x1|, and how much larger the
+    first quarter's largest |x1| is than the last quarter's (a start-up transient).
+
+    Parameters
+    ----------
+    evidence : Evidence
+        One reading's evidence.
+
+    Returns
+    -------
+    dict
+        ``fig6_peak_dva``, ``fig6_peak_ndva`` (f/f_n of the tallest line), their orders
+        (``..._per_rev``), ``fig6_bpf_at`` (f/f_n of the BPF), ``fig6_bpf_share_dva`` (-),
+        ``fig5_peak_ratio`` (-), ``fig5_decay_dva`` (-), ``bare_peak_g`` and
+        ``bare_peak_per_rev`` (the bare primary's largest harmonic acceleration, g, and
+        its order), ``plausible`` (that acceleration at most :data:`PLAUSIBLE_G`), and
+        ``text``, the check in a sentence or three.
+    """
+    s = evidence.scenario
+    m = evidence.measures
+    fn = s.omega_n / (2.0 * math.pi)
+    bare = acceleration_g(s.f, evidence.amplitudes["none"].to_numpy())
+    k = int(np.argmax(bare))
+    sig = {
+        "fig6_peak_dva": m["fig6_peak_dva"], "fig6_peak_ndva": m["fig6_peak_ndva"],
+        "fig6_peak_dva_per_rev": m["fig6_peak_dva"] * fn / s.f_rot,
+        "fig6_peak_ndva_per_rev": m["fig6_peak_ndva"] * fn / s.f_rot,
+        "fig6_bpf_at": s.BPF / fn, "fig6_bpf_share_dva": m["fig6_bpf_share_dva"],
+        "fig5_peak_ratio": m["peak_ratio"], "fig5_decay_dva": m["fig5_decay_dva"],
+        "bare_peak_g": float(bare[k]), "bare_peak_per_rev": int(s.harmonics[k]),
+        "plausible": bool(bare[k] <= PLAUSIBLE_G),
+    }
+    sig["text"] = (
+        f"Fig. 6(a) would show its tallest line at f/f_n = {sig['fig6_peak_dva']:.2f} "
+        f"({sig['fig6_peak_dva_per_rev']:.1f}/rev), the BPF line (f/f_n = "
+        f"{sig['fig6_bpf_at']:.2f}) at {100 * sig['fig6_bpf_share_dva']:.0f} % of it; "
+        f"Fig. 6(b) its tallest at f/f_n = {sig['fig6_peak_ndva']:.2f}. In Fig. 5 the "
+        f"NDVA's largest |x1| would be {sig['fig5_peak_ratio']:.2f} times the DVA's, and "
+        f"the DVA's record {sig['fig5_decay_dva']:.1f} times larger in its first quarter "
+        f"than in its last. The bare section would shake at {sig['bare_peak_g']:.2g} g at "
+        f"{sig['bare_peak_per_rev']}/rev"
+        + ("." if sig["plausible"] else
+           f", beyond the {PLAUSIBLE_G:g} g a fuselage section plausibly reaches."))
+    return sig
+
+
+@dataclass(frozen=True, eq=False)
+class ReadingResult:
+    """The whole chain in one reading.
+
+    Attributes
+    ----------
+    name : str
+        The reading's name (``data/readings.toml``).
+    statement : str
+        What it assumes.
+    scenario : dict
+        Its key numbers: ``f_rot``, ``BPF``, ``f_n`` (Hz), ``n_blades``, ``m1``, ``m2``
+        (kg), ``k1``, ``k2`` (N/m), ``zeta1``, ``zeta2`` (-), ``F0`` (N), ``t_end`` (s).
+    designs : pandas.DataFrame
+        One row per design (:attr:`Evidence.designs`), indexed by design name.
+    verdicts : pandas.DataFrame
+        :func:`~ndva_study.studies.verdicts.verdict_table`.
+    accelerations : pandas.DataFrame
+        :func:`acceleration_table`.
+    signature : dict
+        :func:`figure_signature`.
+    ga : dict
+        Per variant, one record per seed: ``seed``, ``X``, ``fitness`` (m), ``status``,
+        ``active_bounds``, ``status_counts``, ``n_evals``, ``wall_time`` (s).
+    settings : dict
+        ``seeds``, ``pop_size``, ``n_gen``.
+    """
+
+    name: str
+    statement: str
+    scenario: dict[str, Any]
+    designs: pd.DataFrame
+    verdicts: pd.DataFrame
+    accelerations: pd.DataFrame
+    signature: dict[str, Any]
+    ga: dict[str, list[dict[str, Any]]]
+    settings: dict[str, Any]
+
+    def to_dict(self) -> dict[str, Any]:
+        """A JSON-ready document (tables as lists of records)."""
+        return {"name": self.name, "statement": self.statement, "scenario": self.scenario,
+                "designs": self.designs.reset_index().to_dict("records"),
+                "verdicts": self.verdicts.to_dict("records"),
+                "accelerations": self.accelerations.to_dict("records"),
+                "signature": self.signature, "ga": self.ga, "settings": self.settings}
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> ReadingResult:
+        """The result of :meth:`to_dict`.
+
+        Parameters
+        ----------
+        d : mapping
+            A document written by :func:`write_reading_result`.
+
+        Raises
+        ------
+        DataError
+            Naming the first missing field.
+        """
+        need = [f.name for f in dataclasses.fields(cls)]
+        missing = [k for k in need if k not in d]
+        if missing:
+            raise DataError(f"reading result {d.get('name', '?')!r}: no {missing[0]!r}")
+        return cls(d["name"], d["statement"], dict(d["scenario"]),
+                   pd.DataFrame(d["designs"]).set_index("design"),
+                   pd.DataFrame(d["verdicts"]), pd.DataFrame(d["accelerations"]),
+                   dict(d["signature"]), dict(d["ga"]), dict(d["settings"]))
+
+
+def _ga_record(r: GAResult) -> dict[str, Any]:
+    return {"seed": r.seed, "X": [float(v) for v in r.best_X], "fitness": r.best_fitness,
+            "status": r.best_status, "active_bounds": list(r.active_bounds),
+            "status_counts": dict(r.status_counts), "n_evals": r.n_evals,
+            "wall_time": r.wall_time}
+
+
+def _scenario_numbers(s: Scenario) -> dict[str, Any]:
+    return {"f_rot": s.f_rot, "BPF": s.BPF, "f_n": s.omega_n / (2.0 * math.pi),
+            "n_blades": s.n_blades, "m1": s.m1, "m2": s.m2, "zeta1": s.zeta1,
+            "zeta2": s.zeta2, "k1": s.k1, "k2": s.k2,
+            "F0": [float(v) for v in s.F0], "t_end": s.t_end}
+
+
+def run_reading(name: str, statement: str, scenario: Scenario, seeds: Sequence[int],
+                pop_size: int = 50, n_gen: int = 50, progress: bool = False
+                ) -> ReadingResult:
+    """The whole chain in one reading: the GA variants, the evidence, every verdict.
+
+    Parameters
+    ----------
+    name, statement : str
+        The reading's name and what it assumes.
+    scenario : Scenario
+        Its scenario (:func:`ndva_study.readings.reading_scenario`).
+    seeds : sequence of int
+        GA seeds, for each variant.
+    pop_size, n_gen : int
+        Population and generations of each GA run.
+    progress : bool
+        Print one line per GA run.
+
+    Returns
+    -------
+    ReadingResult
+    """
+    ga = ga_variants(scenario, seeds, pop_size, n_gen, progress=progress)
+    ev = gather_evidence(scenario, ga["equal"], ga["free"])
+    return ReadingResult(
+        name=name, statement=statement, scenario=_scenario_numbers(scenario),
+        designs=ev.designs, verdicts=verdict_table(ev), accelerations=acceleration_table(ev),
+        signature=figure_signature(ev),
+        ga={v: [_ga_record(r) for r in runs] for v, runs in ga.items()},
+        settings={"seeds": [int(s) for s in seeds], "pop_size": int(pop_size),
+                  "n_gen": int(n_gen)})
+
+
+def write_reading_result(result: ReadingResult, path: str | Path) -> Path:
+    """Write a reading's result as JSON, atomically.
+
+    Parameters
+    ----------
+    result : ReadingResult
+        From :func:`run_reading`.
+    path : str or pathlib.Path
+        The file (``data/results/readings/<name>.json``).
+    """
+    return write_json_atomic(path, result.to_dict())
+
+
+def read_reading_result(path: str | Path) -> ReadingResult:
+    """A reading's result written by :func:`write_reading_result`.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file.
+    """
+    return ReadingResult.from_dict(read_json(path))
+
+
+def read_reading_results(folder: str | Path, names: Iterable[str]) -> dict[str, ReadingResult]:
+    """The saved results of the readings ``names``, in that order, from ``folder``.
+
+    Parameters
+    ----------
+    folder : str or pathlib.Path
+        Where ``<name>.json`` are.
+    names : iterable of str
+        The readings, in the order wanted.
+
+    Raises
+    ------
+    DataError
+        Naming a reading without a result file, and the command that makes it.
+    """
+    out = {}
+    for name in names:
+        path = Path(folder) / f"{name}.json"
+        if not path.is_file():
+            raise DataError(f"{path}: no result for reading {name!r}; expected one from "
+                            "`make readings`")
+        out[name] = read_reading_result(path)
+    return out
+
+
+def reading_scalars(result: ReadingResult) -> dict[str, Any]:
+    """Flat numbers of one reading, for a sweep's summary table.
+
+    ``n_<verdict>`` (claims with each verdict), ``fitness_<design>`` (Eq. (12), m, for
+    the DVA, the Table 1 NDVA and the median seed of each GA variant), ``bare_peak_g``
+    (g) and ``plausible``.
+
+    Parameters
+    ----------
+    result : ReadingResult
+        From :func:`run_reading`.
+    """
+    out: dict[str, Any] = {"reading": result.name}
+    counts = result.verdicts["verdict"].value_counts()
+    out.update({f"n_{v.replace(' ', '_')}": int(counts.get(v, 0)) for v in VERDICTS})
+    d = result.designs
+    for key, name in (("dva", DVA), ("table1", TABLE1_NDVA),
+                      ("ga_equal", median_seed(result, "equal")),
+                      ("ga_free", median_seed(result, "free"))):
+        if name is not None:
+            out[f"fitness_{key}"] = float(d.loc[name, "fitness"])
+    out["bare_peak_g"] = result.signature["bare_peak_g"]
+    out["plausible"] = result.signature["plausible"]
+    return out
+
+
+def verdict_matrix(results: Mapping[str, ReadingResult]) -> pd.DataFrame:
+    """The verdict on every claim (rows, by id) in every reading (columns).
+
+    Parameters
+    ----------
+    results : mapping of str to ReadingResult
+        By reading name, in column order.
+    """
+    return pd.DataFrame({name: r.verdicts.set_index("id")["verdict"]
+                         for name, r in results.items()})
+
+
+def readings_table(results: Mapping[str, ReadingResult]) -> pd.DataFrame:
+    """Claims × readings in long format: the table of ``data/results/readings.csv``.
+
+    Parameters
+    ----------
+    results : mapping of str to ReadingResult
+        By reading name.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``claim, reading, statement, paper, ours, verdict, spread, free_mass``:
+        ``spread`` is min / median / max over the equal-mass GA's seeds of the number the
+        verdict rests on.
+    """
+    rows = []
+    for name, r in results.items():
+        for rec in r.verdicts.to_dict("records"):
+            rows.append({"claim": rec["id"], "reading": name, "statement": rec["claim"],
+                         "paper": rec["paper"], "ours": rec["ours"],
+                         "verdict": rec["verdict"], "spread": rec["spread"],
+                         "free_mass": rec["free_mass"]})
+    return pd.DataFrame(rows)
+
+
+def robustness(matrix: pd.DataFrame, reference: str = "reference") -> pd.DataFrame:
+    """Per claim: does its verdict hold in every reading, or on which readings does it hinge?
+
+    Parameters
+    ----------
+    matrix : pandas.DataFrame
+        :func:`verdict_matrix`.
+    reference : str
+        The column whose verdict the others are compared with.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Index the claim ids; ``verdict`` (the reference's), ``robust`` (the same verdict
+        in every reading), ``hinges_on`` (the readings with another verdict, and theirs,
+        ``"name: verdict"`` joined by ``"; "``), ``counts`` (how many readings give each
+        verdict).
+    """
+    if reference not in matrix.columns:
+        raise DataError(f"robustness: no reading {reference!r}; expected one of "
+                        f"{list(matrix.columns)}")
+    rows = {}
+    for cid, row in matrix.iterrows():
+        ref = row[reference]
+        other = [f"{name}: {v}" for name, v in row.items() if v != ref]
+        counts = row.value_counts()
+        rows[cid] = {"verdict": ref, "robust": not other, "hinges_on": "; ".join(other),
+                     "counts": ", ".join(f"{v} {n}" for v, n in counts.items())}
+    return pd.DataFrame.from_dict(rows, orient="index").rename_axis("claim")
