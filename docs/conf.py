@@ -29,7 +29,8 @@ extensions = [
 
 
 def _copy_chapters(src: Path, dst: Path) -> None:
-    """Copy the study's notebooks ``NN_*.ipynb`` into ``dst``, byte for byte.
+    """Copy the study's notebooks (``NN_*.ipynb`` and the reading-chain template) into
+    ``dst``, byte for byte.
 
     Sphinx reads documents only from its source folder (and resolves symbolic links out
     of it), so the chapters are copies of the committed notebooks, refreshed at every
@@ -37,7 +38,8 @@ def _copy_chapters(src: Path, dst: Path) -> None:
     so an incremental build rereads only what changed.
     """
     dst.mkdir(exist_ok=True)
-    wanted = {p.name: p for p in sorted(src.glob("[0-9][0-9]_*.ipynb"))}
+    wanted = {p.name: p for p in sorted([*src.glob("[0-9][0-9]_*.ipynb"),
+                                         src / "reading_chain.ipynb"])}
     for old in dst.glob("*.ipynb"):
         if old.name not in wanted:
             old.unlink()
