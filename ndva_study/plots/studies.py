@@ -17,7 +17,7 @@ from numpy.typing import NDArray
 from ..frf import linear_amplitudes, receptance
 from ..model import Absorber
 from ..scenario import Scenario
-from .style import COLORS
+from .style import COLORS, LINESTYLES
 
 if TYPE_CHECKING:
     from ..studies.optimisers import OptimiserComparison
@@ -40,6 +40,9 @@ def frf_plot(scenario: Scenario, absorbers: Mapping[str, str | Absorber | None],
 
     Shows where the excitation harmonics fall on the primary's and the DVA's frequency
     response: in the reference reading of Table 1 the primary's resonance sits on 2 BPF.
+    Every curve has its own colour (:data:`~ndva_study.plots.style.COLORS`); a curve
+    within 5 % of an earlier one at every frequency (e.g. Den Hartog's and the numerical
+    H∞ optimum) is drawn dashed on top of it, so both stay visible.
 
     Parameters
     ----------
@@ -64,13 +67,17 @@ def frf_plot(scenario: Scenario, absorbers: Mapping[str, str | Absorber | None],
     """
     r = np.linspace(0.02, ratio_max, n)
     w = r * scenario.omega_n
+    curves = {lab: np.abs(receptance(scenario, ab, w)) * scenario.k1
+              for lab, ab in absorbers.items()}
+    styles = _coincidence_styles(list(curves.values()))
     fig, ax = plt.subplots(figsize=(7.0, 3.0))
-    for i, (lab, ab) in enumerate(absorbers.items()):
-        ax.semilogy(r, np.abs(receptance(scenario, ab, w)) * scenario.k1, lw=0.9,
-                    color=COLORS[i % len(COLORS)], label=lab)
+    for i, ((lab, y), ls) in enumerate(zip(curves.items(), styles, strict=True)):
+        ax.semilogy(r, y, lw=1.2 if ls == LINESTYLES[0] else 1.0, ls=ls,
+                    color=COLORS[i % len(COLORS)], label=lab, zorder=2 + 0.01 * i)
     for h, fi in zip(scenario.harmonics, scenario.f, strict=True):
         x = 2.0 * np.pi * fi / scenario.omega_n
-        ax.axvline(x, color="0.3" if h == scenario.n_blades else "0.75", lw=0.6, ls=":")
+        ax.axvline(x, color="0.3" if h == scenario.n_blades else "0.75", lw=0.6, ls=":",
+                   zorder=1)
         ax.annotate(f"{h}", (x, 1.0), xycoords=("data", "axes fraction"), ha="center",
                     va="bottom", fontsize=6)
     ax.set_xlabel("$\\omega / \\omega_n$  (dotted: rotor harmonics, per rev)")
@@ -78,6 +85,21 @@ def frf_plot(scenario: Scenario, absorbers: Mapping[str, str | Absorber | None],
     ax.legend(loc="upper left")
     fig.tight_layout()
     return fig
+
+
+def _coincidence_styles(curves: list[NDArray], rtol: float = 0.05) -> list:
+    """A line style per curve: solid, or the next of :data:`LINESTYLES` for a curve within
+    ``rtol`` of an earlier one everywhere (drawn later, so the earlier shows through)."""
+    styles: list = []
+    for i, y in enumerate(curves):
+        level = 0
+        for j in range(i):
+            with np.errstate(divide="ignore", invalid="ignore"):
+                d = np.abs(np.log(np.asarray(y, dtype=float) / np.asarray(curves[j], dtype=float)))
+            if np.all(np.isfinite(d)) and float(np.max(d)) < np.log1p(rtol):
+                level = max(level, LINESTYLES.index(styles[j]) + 1)
+        styles.append(LINESTYLES[level % len(LINESTYLES)])
+    return styles
 
 
 def ga_convergence_plot(histories: Mapping[str, Mapping[str, NDArray]]) -> Figure:
@@ -94,11 +116,11 @@ def ga_convergence_plot(histories: Mapping[str, Mapping[str, NDArray]]) -> Figur
     matplotlib.figure.Figure
     """
     fig, ax = plt.subplots(figsize=(7.0, 3.0))
-    cmap = plt.get_cmap("tab10")
+    colors = COLORS if len(histories) <= len(COLORS) else plt.get_cmap("tab10").colors
     for i, (label, h) in enumerate(histories.items()):
-        ax.plot(h["n_gen"], 1e6 * np.asarray(h["best"]), color=cmap(i % 10), lw=1.0,
-                label=label)
-        ax.plot(h["n_gen"], 1e6 * np.asarray(h["mean"]), color=cmap(i % 10), lw=0.6, ls=":")
+        c = colors[i % len(colors)]
+        ax.plot(h["n_gen"], 1e6 * np.asarray(h["best"]), color=c, lw=1.0, label=label)
+        ax.plot(h["n_gen"], 1e6 * np.asarray(h["mean"]), color=c, lw=0.6, ls=":")
     ax.set_yscale("log")
     ax.set_xlabel("generation")
     ax.set_ylabel("Eq. (12) $I$ (µm)")

@@ -16,6 +16,7 @@ from matplotlib.figure import Figure
 __all__ = [
     "COLORS",
     "FIGURE_FORMATS",
+    "LINESTYLES",
     "save_figure",
     "use_style",
 ]
@@ -30,7 +31,15 @@ _METADATA = {
 }
 
 
-COLORS = ("#1f77b4", "#d62728", "#2ca02c", "#9467bd")
+#: Line colours, one per curve, in order: the colour-blind-safe palette of Okabe & Ito
+#: (2008) without its black and yellow (black is kept for references such as "primary
+#: alone", yellow is too light on white): blue, vermillion, bluish green, reddish purple,
+#: orange, sky blue. Also the default colour cycle of :func:`use_style`.
+COLORS = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9")
+
+#: Line styles that tell apart curves which coincide or share a colour, in order of use:
+#: solid, dashed, dotted, dash-dotted.
+LINESTYLES = ("-", "--", ":", "-.")
 
 
 def use_style() -> None:
@@ -47,6 +56,7 @@ def use_style() -> None:
         "axes.spines.top": False,
         "axes.spines.right": False,
         "legend.frameon": False,
+        "axes.prop_cycle": mpl.cycler(color=list(COLORS)),
     })
 
 
