@@ -5,9 +5,12 @@ from __future__ import annotations
 import matplotlib.colors as mcolors
 import matplotlib.pyplot as plt
 import numpy as np
+import pandas as pd
+import pytest
 
 from ndva_study import plots, tuning
 from ndva_study.plots.style import COLORS, LINESTYLES
+from ndva_study.studies import optimisers
 
 
 def _tuning_curves(ref):
@@ -69,4 +72,37 @@ def test_identical_curves_get_three_different_styles(ref):
     styles = [ln.get_linestyle() for ln in fig.axes[0].get_lines()[:3]]
     assert len(set(styles)) == 3
     assert len(LINESTYLES) >= 3
+    plt.close(fig)
+
+
+def _comparison(scale: float = 1.0):
+    runs = pd.DataFrame({"optimiser": ["GA", "GA", "DE", "DE"], "seed": [0, 1, 0, 1],
+                         "best_fitness": np.array([36e-6, 46e-6, 37e-6, 38e-6]) * scale,
+                         "n_evals": [500] * 4, "feasible": True})
+    n = np.arange(1, 501)
+    rows = []
+    for name in ("GA", "DE"):
+        for seed in (0, 1):
+            best = (36e-6 + 120e-6 * np.exp(-n / (40.0 + 10 * seed))) * scale
+            rows.append(pd.DataFrame({"optimiser": name, "seed": seed, "n_evals": n,
+                                      "best": best}))
+    return optimisers.OptimiserComparison(runs, pd.concat(rows, ignore_index=True), {})
+
+
+def _labelled_ticks(fig, ax, axis: str = "y") -> list[str]:
+    fig.canvas.draw()
+    lo, hi = getattr(ax, f"get_{axis}lim")()
+    ticks = getattr(ax, f"get_{axis}ticklabels")()
+    pos = getattr(ax, f"get_{axis}ticks")()
+    return [t.get_text() for t, v in zip(ticks, pos, strict=True)
+            if t.get_text() and min(lo, hi) <= v <= max(lo, hi)]
+
+
+@pytest.mark.parametrize("scale", [1.0, 0.01, 30.0])
+def test_optimiser_plot_axes_have_at_least_three_labelled_ticks(scale):
+    fig = plots.optimiser_comparison_plot(_comparison(scale), reference_fitness=35.5e-6 * scale)
+    for ax in fig.axes:
+        labels = _labelled_ticks(fig, ax)
+        assert len(labels) >= 3, labels
+        assert len(set(labels)) == len(labels), labels  # no two ticks read the same
     plt.close(fig)

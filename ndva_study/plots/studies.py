@@ -11,7 +11,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
-from matplotlib.ticker import NullFormatter, ScalarFormatter
+from matplotlib.ticker import FixedLocator, FuncFormatter, NullFormatter, NullLocator
 from numpy.typing import NDArray
 
 from ..frf import linear_amplitudes, receptance
@@ -319,9 +319,39 @@ def pareto_plot(pareto: ParetoResult, designs: pd.DataFrame | None = None,
     return fig
 
 
+_LOG_MANTISSAS = ((1.0,), (1.0, 2.0, 5.0), (1.0, 1.5, 2.0, 3.0, 5.0, 7.0),
+                  (1.0, 1.2, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0))
+
+
+def _readable_log_y(ax, min_ticks: int = 4, min_ratio: float = 3.0) -> None:
+    """A log y axis with at least ``min_ticks`` labelled values in view (the coarsest of
+    1-2-5-like sequences that gives them), or a linear axis for a range narrower than a
+    factor ``min_ratio``."""
+    ax.autoscale_view()
+    lo, hi = sorted(ax.get_ylim())
+    if not (lo > 0 and np.isfinite(hi)) or hi / lo < min_ratio:
+        ax.set_yscale("linear")
+        return
+    ax.set_yscale("log")
+    ax.set_ylim(lo, hi)
+    decades = np.arange(np.floor(np.log10(lo)), np.ceil(np.log10(hi)) + 1)
+    for mantissas in _LOG_MANTISSAS:
+        ticks = [m * 10.0 ** d for d in decades for m in mantissas]
+        ticks = [t for t in ticks if lo <= t <= hi]
+        if len(ticks) >= min_ticks:
+            break
+    ax.yaxis.set_major_locator(FixedLocator(ticks))
+    ax.yaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:.3g}"))
+    ax.yaxis.set_minor_locator(NullLocator())
+    ax.yaxis.set_minor_formatter(NullFormatter())
+
+
 def optimiser_comparison_plot(comparison: OptimiserComparison,
                               reference_fitness: float | None = None) -> Figure:
     """Best Eq. (12) per run (strip plot with medians) and best-so-far vs evaluations.
+
+    The best-so-far panel is on a log axis with at least four labelled values (a linear
+    axis if its range is narrower than a factor 3).
 
     Parameters
     ----------
@@ -353,9 +383,7 @@ def optimiser_comparison_plot(comparison: OptimiserComparison,
     for a in (ax, bx):
         if reference_fitness is not None:
             a.axhline(1e6 * reference_fitness, color="k", ls="--", lw=0.8)
-    bx.set_yscale("log")
-    bx.yaxis.set_major_formatter(ScalarFormatter())
-    bx.yaxis.set_minor_formatter(NullFormatter())
+    _readable_log_y(bx)
     ax.set_xticks(range(len(names)), names)
     ax.set_ylabel("best Eq. (12) I (µm)")
     n = int(runs["n_evals"].max())
