@@ -2,11 +2,15 @@
 
 from __future__ import annotations
 
+import re
+
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 
-from ndva_study import plots
+from ndva_study import Absorber, plots
+from ndva_study.model import spring_force
+from ndva_study.paper import table1_absorber
 from ndva_study.simulate import TimeHistory
 
 
@@ -28,4 +32,102 @@ def test_fig7_labels_each_bar_with_its_percentage(reference):
     fig = plots.attenuation_plot(reference, {"DVA": att})
     texts = [t.get_text() for t in fig.axes[0].texts]
     assert texts == [f"{v:.1f}%" for v in att]
+    plt.close(fig)
+
+
+# -- Fig. 4 ------------------------------------------------------------------------------
+
+def _ga_like(ref):
+    """A spring like our GA optimum: hardens within a millimetre, barely softens."""
+    return Absorber(34.4, ref.zeta2, 6.79e5, -3.13e9, 2.48e18)
+
+
+def _stroke_where_nonlinear_part_equals_linear(ab) -> float:
+    """Independently of the plot: first stroke on a fine grid where |F / (a1 x) - 1| >= 1."""
+    x = np.geomspace(1e-7, 1e-1, 200_001)
+    dev = np.abs(spring_force(x, ab.a1, ab.a3, ab.a5) / (ab.a1 * x) - 1.0)
+    return float(x[np.argmax(dev >= 1.0)])
+
+
+def _curves(ax):
+    by = {ln.get_label(): ln for ln in ax.get_lines()}
+    solid = next(ln for lab, ln in by.items() if lab.startswith("$F_s"))
+    return solid, by.get("$a_1 x$")
+
+
+def _x_ref_mm(ax) -> float:
+    m = re.search(r"x_\{ref\}\$ = ([0-9.eE+-]+) mm", ax.get_xlabel())
+    assert m, ax.get_xlabel()
+    return float(m.group(1))
+
+
+@pytest.mark.parametrize("order", [("GA", "Table 1"), ("Table 1", "GA")])
+def test_fig4_shows_each_ndva_at_its_own_characteristic_stroke(reference, order):
+    springs = {"GA": _ga_like(reference), "Table 1": table1_absorber(reference)}
+    ndvas = {k: springs[k] for k in order}
+    fig = plots.force_displacement_plot(reference, ndvas)
+    assert len(fig.axes) == 1 + len(ndvas)  # panel (a) is the linear spring, then one each
+    assert fig.axes[0].get_title(loc="left").startswith("(a)")
+    for ax, (label, ab) in zip(fig.axes[1:], ndvas.items(), strict=True):
+        assert label in ax.get_title(loc="left")
+        x_c = _stroke_where_nonlinear_part_equals_linear(ab)
+        assert _x_ref_mm(ax) == pytest.approx(1e3 * x_c, rel=2e-3)
+        solid, dashed = _curves(ax)
+        u = solid.get_xdata()
+        assert u.min() <= -1.0 and u.max() >= 1.0          # spans +-x_ref
+        assert ax.get_xlim()[1] >= 1.0
+        # The spring's nonlinearity is visible: the curve leaves its dashed linear part by
+        # as much as the linear part itself at the panel's edge.
+        gap = np.max(np.abs(solid.get_ydata() - dashed.get_ydata()))
+        assert gap >= 0.9 * np.max(np.abs(dashed.get_ydata()))
+        assert dashed.get_linestyle() == "--"
+    plt.close(fig)
+
+
+def test_fig4_table1_panel_shows_the_softening(reference):
+    fig = plots.force_displacement_plot(reference, {"Table 1": table1_absorber(reference)})
+    ax = fig.axes[1]
+    solid, dashed = _curves(ax)
+    u, y, y_lin = solid.get_xdata(), solid.get_ydata(), dashed.get_ydata()
+    inner = (u > 0.05) & (u < 0.75)
+    assert np.all(y[inner] < y_lin[inner])          # softer than a1 x ...
+    assert y[-1] > 1.5 * y_lin[-1]                  # ... then harder
+    softest = [ln for ln in ax.get_lines() if ln.get_label().startswith("softest")]
+    assert softest and "0.45" in softest[0].get_label()
+    assert _x_ref_mm(fig.axes[0]) == pytest.approx(5.0)
+    plt.close(fig)
+
+
+def _band(ax) -> tuple[float, float]:
+    (patch,) = ax.patches
+    x0, x1 = ax.transData.inverted().transform(patch.get_extents())[:, 0]
+    return x0, x1
+
+
+def test_fig4_marks_the_steady_state_strokes(reference):
+    ndvas = {"GA": _ga_like(reference), "Table 1": table1_absorber(reference)}
+    strokes = {"DVA": 4.4e-3, "GA": 0.52e-3, "Table 1": 20e-3}  # Table 1: beyond x_ref
+    fig = plots.force_displacement_plot(reference, ndvas, strokes=strokes)
+    for ax, label in zip(fig.axes, strokes, strict=True):
+        x_ref = 1e-3 * _x_ref_mm(ax)
+        lo, hi = _band(ax)
+        assert lo == pytest.approx(-strokes[label] / x_ref, rel=1e-2)
+        assert hi == pytest.approx(strokes[label] / x_ref, rel=1e-2)
+        assert ax.get_xlim()[1] > strokes[label] / x_ref  # the used part is in view
+        assert any(f"{1e3 * strokes[label]:.2f} mm" in t.get_text()
+                   for t in ax.get_legend().get_texts())
+    plt.close(fig)
+    # Without strokes, no band.
+    fig = plots.force_displacement_plot(reference, ndvas, strokes={"GA": float("nan")})
+    assert all(not ax.patches for ax in fig.axes)
+    plt.close(fig)
+
+
+def test_fig4_x_ref_of_the_caller(reference):
+    ndvas = {"GA": _ga_like(reference), "Table 1": table1_absorber(reference)}
+    fig = plots.force_displacement_plot(reference, ndvas, x_ref=2e-3)
+    assert [_x_ref_mm(ax) for ax in fig.axes] == pytest.approx([2.0, 2.0, 2.0])
+    plt.close(fig)
+    fig = plots.force_displacement_plot(reference, ndvas, x_ref={"GA": 1e-3})
+    assert [_x_ref_mm(ax) for ax in fig.axes][:2] == pytest.approx([5.0, 1.0])
     plt.close(fig)

@@ -26,47 +26,114 @@ __all__ = [
 ]
 
 
-def force_displacement_plot(scenario: Scenario, ndvas: Mapping[str, Absorber],
-                            x_ref: float | None = None) -> Figure:
-    """Fig. 4: normalised force–displacement of (a) the linear and (b) the nonlinear springs.
+_DEFAULT_X_REF = 5e-3  # m, for a spring without a characteristic stroke
 
-    Displacement is normalised by ``x_ref`` (default: 1.25 times the stroke where the
-    first NDVA's spring force returns to its linear part ``a1 x``, ``sqrt(-a3/a5)``, or
-    5 mm if it has no such stroke); force by ``k2 x_ref``. Each NDVA's own linear part
-    ``a1 x`` is dashed for reference.
+
+def _characteristic_stroke(a1: float, a3: float, a5: float) -> float | None:
+    """Smallest stroke (m) where the nonlinear part of Eq. (5) is as large as the linear
+    part, ``|a3 x² + a5 x⁴| = a1`` (the force twice, or none, of ``a1 x``); None if never."""
+    roots = []
+    for sign in (-1.0, 1.0):
+        for u in np.roots([a5, a3, sign * a1]) if (a3 or a5) else ():
+            if abs(u.imag) <= 1e-9 * abs(u) and u.real > 0:
+                roots.append(float(u.real))
+    return float(np.sqrt(min(roots))) if roots else None
+
+
+def _softest(ab: Absorber) -> tuple[float, float] | None:
+    """Stroke (m) of the smallest tangent stiffness of Eq. (8) and that stiffness over a1,
+    for a spring that softens then hardens (``a3 < 0 < a5``); else None."""
+    if not ab.a3 < 0 < ab.a5:
+        return None
+    return float(np.sqrt(-3.0 * ab.a3 / (10.0 * ab.a5))), ab.k_eff_min / ab.a1
+
+
+def force_displacement_plot(scenario: Scenario, ndvas: Mapping[str, Absorber],
+                            x_ref: float | Mapping[str, float] | None = None,
+                            strokes: Mapping[str, float] | None = None,
+                            linear_label: str = "DVA") -> Figure:
+    """Fig. 4: normalised force–displacement of (a) the linear and (b, c, ...) each
+    nonlinear spring, one panel each, each at its own scale.
+
+    As in the paper, a panel's displacement is normalised by its reference stroke
+    ``x_ref`` (given in mm in its axis label) and its force by ``k2 x_ref``. By default an
+    NDVA's ``x_ref`` is its characteristic stroke, the smallest stroke where the nonlinear
+    part of Eq. (5) is as large as the linear part ``a1 x`` (for the Table 1 spring, which
+    softens then hardens, 1.24 times ``sqrt(-a3/a5)``, where the force returns to
+    ``a1 x``; for a spring that only hardens, about ``(a1/a5)^(1/4)``), so every panel
+    shows its spring's nonlinearity; the linear spring's is 5 mm (as is that of an NDVA
+    with ``a3 = a5 = 0``). Each NDVA's linear part ``a1 x`` is dashed, and its softest
+    point (smallest tangent stiffness, Eq. (8)) marked and given in the legend, or a note
+    says it does not soften visibly. With ``strokes``, a band marks the strokes the
+    absorber uses in the steady state, and the axis extends to them.
 
     Parameters
     ----------
     scenario : Scenario
-        Supplies the DVA's stiffness ``k2`` of panel (a), Eq. (4).
+        Supplies the DVA's stiffness ``k2`` of panel (a), Eq. (4), and the force scale.
     ndvas : mapping of str to Absorber
-        The nonlinear springs of panel (b), by legend label; not empty.
-    x_ref : float, optional
-        Reference stroke (m); the plotted range is ``±x_ref``.
+        The nonlinear springs, one panel each, by title; not empty.
+    x_ref : float or mapping of str to float, optional
+        Reference stroke (m) of every panel, or by title (``linear_label`` for panel (a));
+        a title not in the mapping gets the default above. The axis spans ``±x_ref``.
+    strokes : mapping of str to float, optional
+        Largest steady-state stroke ``|x2 - x1|`` (m) by title (``linear_label`` for panel
+        (a)), e.g. ``design.compare_designs(...).summary["stroke"].to_dict()``; titles
+        not in it, and NaN values, get no band.
+    linear_label : str
+        Title of panel (a), and its key in ``x_ref`` and ``strokes``.
 
     Returns
     -------
     matplotlib.figure.Figure
     """
-    first = next(iter(ndvas.values()))
-    if x_ref is None:
-        x_ref = 1.25 * np.sqrt(-first.a3 / first.a5) if first.a3 < 0 < first.a5 else 5e-3
-    x = np.linspace(-x_ref, x_ref, 401)
-    F_ref = scenario.k2 * x_ref
-    fig, axes = plt.subplots(1, 2, figsize=(7.0, 3.0), sharey=True)
-    axes[0].plot(x / x_ref, spring_force(x, scenario.k2) / F_ref, color=COLORS[0])
-    axes[0].set_title("(a) Linear spring (DVA), Eq. (4)")
-    for i, (label, ab) in enumerate(ndvas.items()):
-        color = COLORS[(i + 1) % len(COLORS)]
-        axes[1].plot(x / x_ref, spring_force(x, ab.a1, ab.a3, ab.a5) / F_ref, color=color,
-                     label=label)
-        axes[1].plot(x / x_ref, spring_force(x, ab.a1) / F_ref, "--", color=color, lw=0.7,
-                     alpha=0.6)
-    axes[1].set_title("(b) Nonlinear spring (NDVA), Eq. (5); dashed: $a_1 x$")
-    axes[1].legend(loc="upper left")
-    for ax in axes:
-        ax.set_xlabel(f"$x_{{rel}} / x_{{ref}}$  ($x_{{ref}}$ = {x_ref * 1e3:.2f} mm)")
-    axes[0].set_ylabel("$F_s / (k_2 x_{ref})$")
+    springs: dict[str, Absorber] = {linear_label: Absorber(scenario.m2, scenario.zeta2,
+                                                           scenario.k2)}
+    springs.update(ndvas)
+    n = len(springs)
+    fig, axes = plt.subplots(1, n, figsize=(max(7.0, 2.9 * n), 3.3))
+    axes = np.atleast_1d(axes)
+    for i, (ax, (label, ab)) in enumerate(zip(axes, springs.items(), strict=True)):
+        linear = i == 0
+        if isinstance(x_ref, Mapping) and label in x_ref:
+            xr = float(x_ref[label])
+        elif x_ref is not None and not isinstance(x_ref, Mapping):
+            xr = float(x_ref)
+        else:
+            xc = None if linear else _characteristic_stroke(ab.a1, ab.a3, ab.a5)
+            xr = _DEFAULT_X_REF if xc is None else xc
+        stroke = None if strokes is None else strokes.get(label)
+        stroke = float(stroke) if stroke is not None and np.isfinite(stroke) else None
+        span = max(1.0, 1.15 * stroke / xr) if stroke else 1.0
+        u = np.linspace(-span, span, 801)
+        F_ref = scenario.k2 * xr
+        color = COLORS[i % len(COLORS)]
+        if stroke:
+            ax.axvspan(-stroke / xr, stroke / xr, color=color, alpha=0.12, lw=0, zorder=0,
+                       label=f"steady-state stroke, ±{stroke * 1e3:.2f} mm")
+        if not linear:  # the linear spring is its own linear part
+            ax.plot(u, spring_force(u * xr, ab.a1) / F_ref, ls="--", color=color, lw=0.9,
+                    alpha=0.8, label="$a_1 x$", zorder=2)
+        ax.plot(u, spring_force(u * xr, ab.a1, ab.a3, ab.a5) / F_ref, color=color, lw=1.5,
+                label="$F_s = k_2 x$, Eq. (4)" if linear else "$F_s$, Eq. (5)", zorder=3)
+        ax.set_title(f"({chr(97 + i)}) {label}" + (": linear spring" if linear else ""),
+                     loc="left", fontsize=9)
+        if not linear:
+            soft = _softest(ab)
+            if soft is not None and soft[1] < 0.995 and soft[0] / xr <= span:
+                xs, ratio = soft
+                ax.plot([-xs / xr, xs / xr],
+                        spring_force(np.array([-xs, xs]), ab.a1, ab.a3, ab.a5) / F_ref,
+                        "o", ms=4, mfc="white", mec=color, mew=1.0, zorder=4,
+                        label=f"softest: $k_{{eff}}$ = {ratio:.2f} $a_1$, {xs * 1e3:.2f} mm")
+            elif ab.k_eff_min >= 0.995 * ab.a1:
+                ax.text(0.97, 0.04, f"smallest $k_{{eff}}$ = {ab.k_eff_min / ab.a1:.3f} "
+                        "$a_1$:\nno softening to see", transform=ax.transAxes, ha="right",
+                        va="bottom", fontsize=7)
+        ax.legend(loc="upper left", fontsize=7, handlelength=1.6)
+        ax.set_xlim(-span, span)
+        ax.set_xlabel(f"$x_{{rel}} / x_{{ref}}$, $x_{{ref}}$ = {xr * 1e3:.3g} mm")
+        ax.set_ylabel("$F_s / (k_2 x_{ref})$")
     fig.tight_layout()
     return fig
 
