@@ -131,3 +131,93 @@ def test_fig4_x_ref_of_the_caller(reference):
     fig = plots.force_displacement_plot(reference, ndvas, x_ref={"GA": 1e-3})
     assert [_x_ref_mm(ax) for ax in fig.axes][:2] == pytest.approx([5.0, 1.0])
     plt.close(fig)
+
+
+# -- Fig. 7 ------------------------------------------------------------------------------
+
+# Values from the review: a large negative bar (-103 %), small negative ones (-5.5 %, -8.2 %)
+# next to the tick labels, a bar near 100 %, and tick marks just beyond bar ends.
+_ATT = {"DVA": [-0.1, -0.5, -2.1, 52.0, 5.9, 5.4, 8.0, 52.6, -6.9, -3.0, -1.8],
+        "NDVA (GA)": [-0.3, -0.9, -1.6, -7.4, -103.0, 34.1, 37.9, 99.5, -31.3, -16.4, -15.1],
+        "NDVA (Table 1)": [-0.1, -0.5, -2.3, 18.2, 4.6, 4.5, 7.0, 49.2, -5.5, -8.2, 0.0]}
+_MARKS = {"DVA": [-21, -21, -22, 44, -17, -17, -13, 49, -33, -28, -27],
+          "NDVA (GA)": [-30, -30, -31, -8.5, -47, 14, 12, 100.5, -47, -20, -18]}
+
+
+def _bar_label_texts(ax):
+    return [t for t in ax.texts if t.get_text().endswith("%") or t.get_text() == "n/a"]
+
+
+def _overlap(a, b) -> bool:
+    return a.x0 < b.x1 and b.x0 < a.x1 and a.y0 < b.y1 and b.y0 < a.y1
+
+
+@pytest.mark.parametrize("panels", [["NDVA (Table 1)"], ["DVA", "NDVA (GA)", "NDVA (Table 1)"]])
+@pytest.mark.parametrize("with_marks", [False, True])
+def test_fig7_labels_lie_inside_the_axes_clear_of_ticks_and_tick_marks(reference, panels,
+                                                                        with_marks):
+    att = {k: np.array(_ATT[k]) for k in panels}
+    marks = {k: np.array(v) for k, v in _MARKS.items() if k in panels} if with_marks else None
+    fig = plots.attenuation_plot(reference, att, markers=marks)
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    tick_boxes = [t.get_window_extent(renderer) for ax in fig.axes
+                  for t in ax.get_xticklabels() + ax.get_yticklabels()
+                  if t.get_visible() and t.get_text()]
+    assert tick_boxes
+    for ax, label in zip(fig.axes, panels, strict=True):
+        box = ax.get_window_extent(renderer)
+        texts = _bar_label_texts(ax)
+        assert [t.get_text() for t in texts] == [f"{v:.1f}%" for v in att[label]]
+        lines = [ln for ln in ax.get_lines() if ln.get_marker() == "_"]
+        mark_px = []
+        for ln in lines:
+            xy = ax.transData.transform(np.column_stack([ln.get_xdata(), ln.get_ydata()]))
+            half_w = 0.5 * ln.get_markersize() * fig.dpi / 72
+            half_h = 0.5 * ln.get_markeredgewidth() * fig.dpi / 72
+            mark_px += [(x - half_w, y - half_h, x + half_w, y + half_h) for x, y in xy]
+        for t in texts:
+            bb = t.get_window_extent(renderer)
+            # inside the axes with 3 px (at 100 dpi) to spare: not clipped, and clear of
+            # every tick label ...
+            assert box.y0 + 3.0 <= bb.y0 and bb.y1 <= box.y1 - 3.0, t.get_text()
+            assert box.x0 <= bb.x0 and bb.x1 <= box.x1, t.get_text()
+            for tb in tick_boxes:
+                assert not _overlap(bb, tb), (t.get_text(), tb)
+            # ... and clear of the tick marks of the second measurement.
+            for x0, y0, x1, y1 in mark_px:
+                assert not (bb.x0 < x1 and x0 < bb.x1 and bb.y0 < y1 and y0 < bb.y1), \
+                    t.get_text()
+    plt.close(fig)
+
+
+def test_fig7_labels_stay_next_to_their_bars(reference):
+    att = {k: np.array(v) for k, v in _ATT.items()}
+    fig = plots.attenuation_plot(reference, att)
+    fig.canvas.draw()
+    for ax, a in zip(fig.axes, att.values(), strict=True):
+        for t, v in zip(_bar_label_texts(ax), a, strict=True):
+            bb = t.get_window_extent()
+            end = ax.transData.transform((0.0, v))[1]
+            gap = bb.y0 - end if v >= 0 else end - bb.y1
+            assert 0.0 <= gap <= 6.0, (t.get_text(), gap)  # pixels, beyond the bar's end
+    plt.close(fig)
+
+
+def test_fig7_every_panel_explains_the_grey_bpf_bar(reference):
+    att = {k: np.array(v) for k, v in _ATT.items()}
+    fig = plots.attenuation_plot(reference, att, markers={"DVA": np.array(_MARKS["DVA"])})
+    for ax in fig.axes:
+        bars = list(ax.patches)
+        grey = bars[reference.bpf_index].get_facecolor()
+        assert all(b.get_facecolor() != grey for i, b in enumerate(bars)
+                   if i != reference.bpf_index)
+        legend = ax.get_legend()
+        assert legend is not None
+        entries = dict(zip([t.get_text() for t in legend.get_texts()], legend.legend_handles,
+                           strict=True))
+        (bpf,) = [k for k in entries if k.startswith("BPF")]
+        assert f"{reference.harmonics[reference.bpf_index]}/rev" in bpf
+        assert entries[bpf].get_facecolor() == grey
+    assert "whole-record FFT" in [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    plt.close(fig)

@@ -11,6 +11,7 @@ from collections.abc import Mapping
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.figure import Figure
+from matplotlib.patches import Patch
 from numpy.typing import NDArray
 
 from ..model import Absorber, spring_force
@@ -217,19 +218,27 @@ def spectrum_plot(scenario: Scenario, spectra: Mapping[str, tuple[NDArray, NDArr
     return fig
 
 
+_BPF_GREY = "0.3"
+_LABEL_PAD = 2.0  # points between a bar's (or a tick mark's) end and its label
+_MARKER_MEW = 1.2  # points, thickness of the second measurement's tick marks
+
+
 def attenuation_plot(scenario: Scenario, attenuations: Mapping[str, NDArray],
                      markers: Mapping[str, NDArray] | None = None,
                      marker_label: str = "whole-record FFT") -> Figure:
     """Fig. 7: attenuation ratio (%) per harmonic for each absorber, as labelled bars.
 
-    The BPF's bar is dark grey.
+    The BPF's bar is dark grey, with a legend entry in every panel. Each bar is labelled
+    with its value beyond its end (above a positive bar, below a negative one), beyond the
+    tick mark of ``markers`` too when the mark would cover it; the shared y axis extends
+    until every label lies inside its panel, so none is clipped or meets a tick label.
 
     Parameters
     ----------
     scenario : Scenario
         Supplies the ``f_i``, their harmonic orders and the BPF.
     attenuations : mapping of str to ndarray
-        Attenuation (%) per ``f_i`` by panel label.
+        Attenuation (%) per ``f_i`` by panel label; a NaN is labelled "n/a".
     markers : mapping of str to ndarray, optional
         A second measurement (%) for some of the same labels, drawn as black ticks.
     marker_label : str
@@ -240,25 +249,72 @@ def attenuation_plot(scenario: Scenario, attenuations: Mapping[str, NDArray],
     matplotlib.figure.Figure
     """
     labels = list(attenuations)
-    fig, axes = plt.subplots(len(labels), 1, figsize=(7.0, 2.2 * len(labels)), sharex=True,
-                             sharey=True)
+    fig, axes = plt.subplots(len(labels), 1, figsize=(7.0, 0.3 + 2.2 * len(labels)),
+                             sharex=True, sharey=True)
     axes = np.atleast_1d(axes)
     pos = np.arange(scenario.f.size)
-    lo = min(-10.0, *(float(np.min(a)) for a in attenuations.values()))
+    shown = [np.asarray(v, dtype=float) for v in attenuations.values()]
+    shown += [np.asarray(markers[k], dtype=float) for k in labels
+              if markers is not None and k in markers]
+    finite = np.concatenate([v[np.isfinite(v)] for v in shown] + [np.zeros(1)])
+    bpf_order = scenario.harmonics[scenario.bpf_index]
+    placed = []  # (axes, label, column, tick-mark value or NaN)
     for i, (ax, lab) in enumerate(zip(axes, labels, strict=True)):
         a = np.asarray(attenuations[lab], dtype=float)
-        colors = ["0.3" if k == scenario.bpf_index else COLORS[i % len(COLORS)]
-                  for k in range(a.size)]
-        bars = ax.bar(pos, a, color=colors, width=0.7)
-        ax.bar_label(bars, labels=[f"{v:.1f}%" for v in a], fontsize=6.5, padding=1)
+        color = COLORS[i % len(COLORS)]
+        colors = [_BPF_GREY if k == scenario.bpf_index else color for k in range(a.size)]
+        ax.bar(pos, np.nan_to_num(a), color=colors, width=0.7, zorder=2)
+        handles = [Patch(color=_BPF_GREY, label=f"BPF ({bpf_order}/rev)")]
+        m = np.full(a.size, np.nan)
         if markers is not None and lab in markers:
-            ax.plot(pos, markers[lab], "k_", ms=10, mew=1.2, label=marker_label)
-            ax.legend(loc="lower right", fontsize=7)
-        ax.axhline(0.0, color="k", lw=0.6)
-        ax.set_title(f"({chr(97 + i)}) {lab}", loc="left")
+            m = np.asarray(markers[lab], dtype=float)
+            (tick,) = ax.plot(pos, m, "k_", ms=10, mew=_MARKER_MEW, zorder=3,
+                              label=marker_label)
+            handles.append(tick)
+        for k, v in enumerate(a):
+            up = not v < 0  # NaN: "n/a" above the axis
+            t = ax.annotate("n/a" if np.isnan(v) else f"{v:.1f}%",
+                            (k, 0.0 if np.isnan(v) else v),
+                            xytext=(0.0, _LABEL_PAD if up else -_LABEL_PAD),
+                            textcoords="offset points", ha="center",
+                            va="bottom" if up else "top", fontsize=6.5, zorder=4)
+            placed.append((ax, t, k, m[k]))
+        ax.axhline(0.0, color="k", lw=0.6, zorder=2.5)
+        ax.set_title(f"({chr(97 + i)}) {lab}", loc="left", fontsize=9)
         ax.set_ylabel("attenuation (%)")
-        ax.set_ylim(lo - 10.0, 110.0)
+        ax.legend(handles=handles, loc="lower right", bbox_to_anchor=(1.0, 1.0), ncol=2,
+                  fontsize=7, borderaxespad=0.2, handlelength=1.4)
+    axes[0].set_ylim(min(0.0, float(finite.min())) - 2.0, max(100.0, float(finite.max())) + 2.0)
     axes[-1].set_xticks(pos, [f"{h}/rev\n{fi:.1f} Hz" for h, fi in
                               zip(scenario.harmonics, scenario.f, strict=True)], fontsize=7)
     fig.tight_layout()
+    _fit_bar_labels(axes[0], placed)
+    fig.tight_layout()
+    _fit_bar_labels(axes[0], placed)
     return fig
+
+
+def _fit_bar_labels(ax_y, placed, max_iter: int = 30) -> None:
+    """Move labels beyond a tick mark that would cover them, and widen the shared y axis of
+    ``ax_y`` until every label lies inside its axes (4 px to spare)."""
+    for _ in range(max_iter):
+        low = high = 0.0  # pixels by which labels stick out below / above their axes
+        for ax, t, k, m in placed:
+            up = t.get_va() == "bottom"
+            bb = t.get_window_extent()
+            if np.isfinite(m):
+                ym = ax.transData.transform((k, m))[1]
+                half = 0.5 * _MARKER_MEW * ax.figure.dpi / 72.0
+                beyond = (m >= t.xy[1]) if up else (m <= t.xy[1])
+                if beyond and bb.y0 - half - 1.0 <= ym <= bb.y1 + half + 1.0:
+                    t.xy = (k, m)
+                    t.xyann = (0.0, (1.0 if up else -1.0) * (_LABEL_PAD + _MARKER_MEW))
+                    bb = t.get_window_extent()
+            box = ax.get_window_extent()
+            low = max(low, box.y0 + 4.0 - bb.y0)
+            high = max(high, bb.y1 - (box.y1 - 4.0))
+        if low <= 0.0 and high <= 0.0:
+            return
+        lo, hi = ax_y.get_ylim()
+        per_px = (hi - lo) / ax_y.get_window_extent().height
+        ax_y.set_ylim(lo - 1.2 * max(low, 0.0) * per_px, hi + 1.2 * max(high, 0.0) * per_px)
