@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import re
 
+import matplotlib.colors as mcolors
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
@@ -220,4 +221,48 @@ def test_fig7_every_panel_explains_the_grey_bpf_bar(reference):
         assert f"{reference.harmonics[reference.bpf_index]}/rev" in bpf
         assert entries[bpf].get_facecolor() == grey
     assert "whole-record FFT" in [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    plt.close(fig)
+
+
+# -- Fig. 6 ------------------------------------------------------------------------------
+
+def _spectra(reference, peak_at_bpf: float):
+    """Synthetic spectra with a peak at every f_i, the largest (``peak_at_bpf``) at the BPF."""
+    fr = np.linspace(0.0, 60.0, 6001)
+    base = 1e-4 * np.ones_like(fr)
+    out = {}
+    for j, lab in enumerate(("DVA", "NDVA")):
+        amp = base.copy()
+        for k, fi in enumerate(reference.f):
+            amp[np.argmin(np.abs(fr - fi))] = (peak_at_bpf if k == reference.bpf_index
+                                               else 1e-2) * (1 + j)
+        out[lab] = (fr, amp)
+    return out
+
+
+@pytest.mark.parametrize("peak_at_bpf", [1e-2, 1.0])
+def test_fig6_bpf_is_marked_in_every_panel_without_hiding_data(reference, peak_at_bpf):
+    fig = plots.spectrum_plot(reference, _spectra(reference, peak_at_bpf), norm=1.0)
+    fig.canvas.draw()
+    x_bpf = 2.0 * np.pi * reference.BPF / reference.omega_n
+    for ax in fig.axes:
+        data = max(ax.get_lines(), key=lambda ln: len(ln.get_xdata()))
+        xy = ax.transData.transform(np.column_stack([data.get_xdata(), data.get_ydata()]))
+        data_top = xy[:, 1].max()
+        # Labelled in every panel, above all the data.
+        (label,) = [t for t in ax.texts if t.get_text() == "BPF"]
+        assert label.get_window_extent().y0 > data_top
+        assert label.get_window_extent().y1 <= ax.get_window_extent().y1 + 1.0
+        # The marker is a triangle at the BPF, above all the data.
+        (tri,) = [ln for ln in ax.get_lines() if ln.get_marker() == "v"]
+        tx, ty = tri.get_transform().transform((tri.get_xdata()[0], tri.get_ydata()[0]))
+        assert tx == pytest.approx(ax.transData.transform((x_bpf, 1.0))[0], abs=0.5)
+        assert ty - 0.5 * tri.get_markersize() * fig.dpi / 72 > data_top
+        # Any line through the BPF is drawn behind the data, and light.
+        for ln in ax.get_lines():
+            if ln is data or ln is tri:
+                continue
+            if np.allclose(ln.get_xdata(), x_bpf):
+                assert ln.get_zorder() < data.get_zorder()
+                assert np.mean(mcolors.to_rgb(ln.get_color())) >= 0.6
     plt.close(fig)

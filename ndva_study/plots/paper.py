@@ -12,6 +12,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.patches import Patch
+from matplotlib.transforms import ScaledTranslation
 from numpy.typing import NDArray
 
 from ..model import Absorber, spring_force
@@ -177,7 +178,8 @@ def spectrum_plot(scenario: Scenario, spectra: Mapping[str, tuple[NDArray, NDArr
                   norm: float, f_max_ratio: float = 1.6) -> Figure:
     """Fig. 6: amplitude spectrum of x1 for each absorber, frequency over ω_n.
 
-    Dotted lines mark the f_i; the BPF is dashed and labelled.
+    Light dotted lines behind the spectra mark the f_i; in every panel a labelled
+    triangle in a band above the data marks the BPF, so no marker covers a peak.
 
     Parameters
     ----------
@@ -204,16 +206,24 @@ def spectrum_plot(scenario: Scenario, spectra: Mapping[str, tuple[NDArray, NDArr
         fr, amp = spectra[lab]
         keep = fr * to_ratio <= f_max_ratio
         ax.semilogy(fr[keep] * to_ratio, amp[keep] / norm, lw=0.6,
-                    color=COLORS[i % len(COLORS)])
+                    color=COLORS[i % len(COLORS)], zorder=2)
         for fi in scenario.f:
-            ax.axvline(fi * to_ratio, color="0.7", lw=0.5, ls=":", zorder=0)
-        ax.axvline(scenario.BPF * to_ratio, color="0.3", lw=0.7, ls="--", zorder=0)
+            ax.axvline(fi * to_ratio, color="0.8", lw=0.5, ls=":", zorder=0)
         ax.set_title(f"({chr(97 + i)}) {lab}", loc="left")
         ax.set_ylabel("amplitude / max$|x_1^{DVA}|$")
-    axes[0].annotate("BPF", (scenario.BPF * to_ratio, 1.0), xycoords=("data", "axes fraction"),
-                     ha="left", va="top", fontsize=8)
     axes[-1].set_xlabel("$2\\pi f / \\omega_n$")
     axes[-1].set_xlim(0, f_max_ratio)
+    # A band above the data (16 % of the log range) for the BPF's triangle and label.
+    lo, hi = axes[0].get_ylim()
+    axes[0].set_ylim(lo, hi * (hi / lo) ** 0.16)
+    x_bpf = scenario.BPF * to_ratio
+    for ax in axes:
+        # 5 points below the top edge, in the band: x in data, y in axes coordinates.
+        top = ax.get_xaxis_transform() + ScaledTranslation(0.0, -5.0 / 72.0,
+                                                           fig.dpi_scale_trans)
+        ax.plot([x_bpf], [1.0], "v", color="0.25", ms=5, transform=top, zorder=3)
+        ax.annotate("BPF", (x_bpf, 1.0), xycoords=top, xytext=(4.0, 0.0),
+                    textcoords="offset points", ha="left", va="center", fontsize=7)
     fig.tight_layout()
     return fig
 
