@@ -12,11 +12,13 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
-from matplotlib.ticker import ScalarFormatter
+from matplotlib.lines import Line2D
+from matplotlib.ticker import FuncFormatter
+from numpy.typing import NDArray
 
 from ..pipeline.sweep_spec import SUMMARY_COLUMNS, SweepSpec
 from ..studies.robustness import swept_variable
-from .style import COLORS
+from .style import COLORS, LINESTYLES
 
 __all__ = [
     "force_level_plot",
@@ -29,17 +31,30 @@ _LABELS = {"att_bpf": "attenuation at BPF (%)", "att_mean": "mean attenuation (%
            "att_mean_other": "mean attenuation, other harmonics (%)"}
 
 
+_OPEN = {"marker": "o", "ms": 3.5, "mfc": "none", "mew": 0.8, "ls": "none"}
+
+
+def _isolated(flags: NDArray) -> NDArray:
+    """Points flagged True with no flagged neighbour (a line through them draws nothing)."""
+    prev = np.r_[False, flags[:-1]]
+    nxt = np.r_[flags[1:], False]
+    return flags & ~prev & ~nxt
+
+
 def sweep_plot(sweep_df: pd.DataFrame, panels: Sequence[str] = ("att_bpf", "fitness"), *,
                fitness: str = "absolute", threshold: float | None = None,
                periodic: Mapping[str, pd.DataFrame] | None = None,
                title: str | None = None) -> Figure:
-    """Metrics of a sweep against its variable, one line per absorber.
+    """Metrics of a sweep against its variable, one line per absorber, one panel a quantity.
 
-    Filled markers: T-periodic steady states; open markers: not periodic, sensitive or
-    not converged (the last period's amplitudes, flagged in ``status``). Eq. (12) is
-    drawn in µm with the primary alone dashed (``fitness="absolute"``) or relative to the
-    primary alone (``"relative"``, invariant to the force scale for a linear system).
-    The force scale is on a log axis.
+    Colours tell the absorbers apart (then line styles, after six). Lines join the
+    T-periodic steady states reached from rest (a small dot marks one with no periodic
+    neighbour); open circles, not joined, are responses that are not periodic, sensitive
+    or not converged (the last period's amplitudes, flagged in ``status``). Eq. (12) is
+    drawn in µm, the primary alone's as a wide light grey line (``fitness="absolute"``),
+    or relative to the primary alone's (``"relative"``, invariant to the force scale for
+    a linear system). The force scale is on a log axis. The legend, right of the panels,
+    gives the absorbers' colours, then what each kind of line and marker is.
 
     Parameters
     ----------
@@ -47,17 +62,18 @@ def sweep_plot(sweep_df: pd.DataFrame, panels: Sequence[str] = ("att_bpf", "fitn
         From :func:`ndva_study.studies.robustness.rotor_speed_robustness` or
         :func:`~ndva_study.studies.robustness.force_level_sweep`.
     panels : sequence of str
-        One panel each, top to bottom: ``"att_bpf"``, ``"att_mean"``, ``"att_mean_other"``
-        or ``"fitness"``.
+        One panel each, top to bottom, sharing the x axis: ``"att_bpf"``, ``"att_mean"``,
+        ``"att_mean_other"`` or ``"fitness"``.
     fitness : {"absolute", "relative"}
         How the ``"fitness"`` panel draws Eq. (12).
     threshold : float, optional
-        An attenuation (%) drawn dotted on the ``"att_bpf"`` panel.
+        An attenuation (%) drawn dash-dotted on the ``"att_bpf"`` panel.
     periodic : mapping of str to pandas.DataFrame, optional
         :func:`ndva_study.studies.robustness.periodic_rotor_sweep` tables by absorber
-        name, drawn as thin lines (up solid, down dotted).
+        name, drawn as thin lines in the absorber's colour (slow run-up dashed, run-down
+        dotted).
     title : str, optional
-        First line of the title above the notes.
+        Title above the first panel.
 
     Returns
     -------
@@ -76,62 +92,80 @@ def sweep_plot(sweep_df: pd.DataFrame, panels: Sequence[str] = ("att_bpf", "fitn
         if p not in (*_LABELS, "fitness"):
             raise ValueError(f"panels: expected names among {[*_LABELS, 'fitness']}, got {p!r}")
     names = list(dict.fromkeys(sweep_df["absorber"]))
-    fig, axes = plt.subplots(len(panels), 1, figsize=(7.0, 2.4 * len(panels)), sharex=True)
+    fig, axes = plt.subplots(len(panels), 1, figsize=(7.0, 0.4 + 2.2 * len(panels)),
+                             sharex=True)
     axes = np.atleast_1d(axes)
     scale = 1e6 if fitness == "absolute" else 1.0
+    colours: dict[str, Any] = {}  # legend: one entry per absorber ...
+    kinds: dict[str, Any] = {}    # ... then one per kind of line or marker
+    any_open = any_lone = False
     for ax, p in zip(axes, panels, strict=True):
         col = p if p != "fitness" else ("fitness" if fitness == "absolute" else "fitness_ratio")
+        f = scale if col == "fitness" else 1.0
         for i, name in enumerate(names):
             g = sweep_df[sweep_df["absorber"] == name].sort_values(by)
-            c = COLORS[i % len(COLORS)] if i < len(COLORS) else plt.get_cmap("tab10")(i % 10)
-            y = g[col].to_numpy(dtype=float) * (scale if col == "fitness" else 1.0)
+            c = COLORS[i % len(COLORS)]
+            ls = LINESTYLES[(i // len(COLORS)) % len(LINESTYLES)]
+            y = g[col].to_numpy(dtype=float) * f
             x = g[by].to_numpy(dtype=float)
             per = g["periodic"].to_numpy(dtype=bool)
-            ax.plot(x, y, color=c, lw=1.0, label=name)
-            ax.plot(x[per], y[per], "o", color=c, ms=3)
+            ax.plot(x, np.where(per, y, np.nan), color=c, ls=ls, lw=1.1, zorder=3)
+            colours.setdefault(name, Line2D([], [], color=c, ls=ls, lw=3.0))
+            lone = _isolated(per)
+            if np.any(lone):
+                any_lone = True
+                ax.plot(x[lone], y[lone], "o", color=c, ms=2.5, zorder=3)
             if np.any(~per):
-                ax.plot(x[~per], y[~per], "o", mfc="none", mec=c, ms=5)
+                any_open = True
+                ax.plot(x[~per], y[~per], mec=c, zorder=4, **_OPEN)
             q = None if periodic is None else periodic.get(name)
             if q is not None and col in q.columns:
-                for d, ls in (("up", "-"), ("down", ":")):
+                for d, dls in (("up", "--"), ("down", ":")):
                     qq = q[q["direction"] == d].sort_values("factor")
-                    yy = qq[col].to_numpy(dtype=float) * (scale if col == "fitness" else 1.0)
-                    ax.plot(qq["factor"], yy, ls, color=c, lw=0.6, alpha=0.8)
+                    if not len(qq):
+                        continue
+                    ax.plot(qq["factor"], qq[col].to_numpy(dtype=float) * f, ls=dls,
+                            color=c, lw=0.9, alpha=0.9, zorder=2)
+                    kinds.setdefault(f"slow run-{d}, periodic continuation",
+                                     Line2D([], [], color="0.3", ls=dls, lw=0.9))
         if col == "fitness":
             g = sweep_df[sweep_df["absorber"] == names[0]].sort_values(by)
-            ax.plot(g[by], g["fitness_none"] * scale, "k--", lw=0.8, label="primary alone")
+            (ref,) = ax.plot(g[by], g["fitness_none"] * scale, color="0.75", lw=2.2,
+                             zorder=1)
+            kinds.setdefault("primary alone", ref)
             ax.set_ylabel("Eq. (12) I (µm)")
             ax.set_ylim(bottom=0.0)
         elif col == "fitness_ratio":
-            ax.axhline(1.0, color="k", ls="--", lw=0.8, label="primary alone")
+            kinds.setdefault("primary alone", ax.axhline(1.0, color="0.75", lw=2.2, zorder=1))
             ax.set_ylabel("I / I_none, Eq. (12)")
-            ax.set_ylim(bottom=0.0)
+            ax.set_ylim(0.0, max(1.1, ax.get_ylim()[1]))
         else:
             ax.set_ylabel(_LABELS[col])
-            ax.axhline(0.0, color="k", lw=0.5)
+            ax.axhline(0.0, color="k", lw=0.5, zorder=1)
             if threshold is not None and col == "att_bpf":
-                ax.axhline(threshold, color="0.4", ls=":", lw=0.8,
-                           label=f"{threshold:g} % threshold")
+                kinds.setdefault(f"{threshold:g} % threshold",
+                                 ax.axhline(threshold, color="0.4", ls="-.", lw=0.8,
+                                            zorder=1))
+    periodic_kind = {"from rest, T-periodic steady state"
+                     + ("\n(dot: no periodic neighbour)" if any_lone else ""):
+                     Line2D([], [], color="0.3", lw=1.1, marker="o" if any_lone else "",
+                            ms=2.5)}
+    if any_open:
+        periodic_kind["from rest, not T-periodic or not\nconverged (last period's amplitudes)"] \
+            = Line2D([], [], mec="0.3", **_OPEN)
+    handles = {**colours, **periodic_kind, **kinds}
     if by == "scale":
         axes[-1].set_xscale("log")
-        axes[-1].xaxis.set_major_formatter(ScalarFormatter())
+        axes[-1].xaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
         axes[-1].set_xlabel("force scale on every F0_i (-)")
     else:
         axes[-1].set_xlabel("rotor-speed factor (-)")
-    handles: dict[str, Any] = {}
-    for ax in axes:
-        for h, lab in zip(*ax.get_legend_handles_labels(), strict=True):
-            handles.setdefault(lab, h)
-    notes = ["dots: T-periodic steady state from rest; open circles: not T-periodic or not "
-             "converged (last period)"]
-    if periodic:
-        notes.append("thin lines: periodic continuation, run-up solid, run-down dotted")
-    top = (0.45 + 0.12 * len(notes)) / fig.get_figheight()
-    fig.tight_layout(rect=(0.0, 0.0, 1.0, 1.0 - top))
-    fig.legend(list(handles.values()), list(handles), loc="upper center", ncol=4, fontsize=7,
-               bbox_to_anchor=(0.5, 1.0))
-    axes[0].set_title((title + "\n" if title else "") + "\n".join(notes), loc="left",
-                      fontsize=6.5)
+    if title:
+        axes[0].set_title(title, loc="left", fontsize=8)
+    fig.tight_layout()
+    # Right of the panels, outside them (saved with bbox_inches="tight").
+    fig.legend(list(handles.values()), list(handles), loc="center left", fontsize=7,
+               bbox_to_anchor=(1.0, 0.5))
     return fig
 
 
