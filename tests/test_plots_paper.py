@@ -142,7 +142,7 @@ _ATT = {"DVA": [-0.1, -0.5, -2.1, 52.0, 5.9, 5.4, 8.0, 52.6, -6.9, -3.0, -1.8],
         "NDVA (GA)": [-0.3, -0.9, -1.6, -7.4, -103.0, 34.1, 37.9, 99.5, -31.3, -16.4, -15.1],
         "NDVA (Table 1)": [-0.1, -0.5, -2.3, 18.2, 4.6, 4.5, 7.0, 49.2, -5.5, -8.2, 0.0]}
 _MARKS = {"DVA": [-21, -21, -22, 44, -17, -17, -13, 49, -33, -28, -27],
-          "NDVA (GA)": [-30, -30, -31, -8.5, -47, 14, 12, 100.5, -47, -20, -18]}
+          "NDVA (GA)": [-30, -30, -31, -8.5, -47, 14, 12, 100.5, -47, -20, -118]}
 
 
 def _bar_label_texts(ax):
@@ -177,6 +177,8 @@ def test_fig7_labels_lie_inside_the_axes_clear_of_ticks_and_tick_marks(reference
             half_w = 0.5 * ln.get_markersize() * fig.dpi / 72
             half_h = 0.5 * ln.get_markeredgewidth() * fig.dpi / 72
             mark_px += [(x - half_w, y - half_h, x + half_w, y + half_h) for x, y in xy]
+        # every tick mark of the second measurement is in view
+        assert all(box.y0 <= y0 and y1 <= box.y1 for _, y0, _, y1 in mark_px)
         for t in texts:
             bb = t.get_window_extent(renderer)
             # inside the axes with 3 px (at 100 dpi) to spare: not clipped, and clear of

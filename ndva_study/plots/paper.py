@@ -294,7 +294,8 @@ def attenuation_plot(scenario: Scenario, attenuations: Mapping[str, NDArray],
         ax.set_ylabel("attenuation (%)")
         ax.legend(handles=handles, loc="lower right", bbox_to_anchor=(1.0, 1.0), ncol=2,
                   fontsize=7, borderaxespad=0.2, handlelength=1.4)
-    axes[0].set_ylim(min(0.0, float(finite.min())) - 2.0, max(100.0, float(finite.max())) + 2.0)
+    lo, hi = min(0.0, float(finite.min())), max(100.0, float(finite.max()))
+    axes[0].set_ylim(lo - 0.03 * (hi - lo), hi + 0.02 * (hi - lo))  # every bar and tick mark
     axes[-1].set_xticks(pos, [f"{h}/rev\n{fi:.1f} Hz" for h, fi in
                               zip(scenario.harmonics, scenario.f, strict=True)], fontsize=7)
     fig.tight_layout()
