@@ -19,12 +19,13 @@ from .studies import (
     periodic_branches_plot,
     table1_force_plot,
 )
-from .style import COLORS, FIGURE_FORMATS, save_figure, use_style
+from .style import COLORS, FIGURE_FORMATS, LINESTYLES, save_figure, use_style
 from .sweeps import force_level_plot, rotor_speed_plot, sweep_plot, sweep_summary_plot
 
 __all__ = [
     "COLORS",
     "FIGURE_FORMATS",
+    "LINESTYLES",
     "attenuation_plot",
     "force_displacement_plot",
     "force_level_plot",
