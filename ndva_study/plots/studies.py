@@ -11,13 +11,13 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
-from matplotlib.ticker import NullFormatter, ScalarFormatter
+from matplotlib.ticker import FixedLocator, FuncFormatter, NullFormatter, NullLocator
 from numpy.typing import NDArray
 
 from ..frf import linear_amplitudes, receptance
 from ..model import Absorber
 from ..scenario import Scenario
-from .style import COLORS
+from .style import COLORS, LINESTYLES
 
 if TYPE_CHECKING:
     from ..studies.optimisers import OptimiserComparison
@@ -40,6 +40,9 @@ def frf_plot(scenario: Scenario, absorbers: Mapping[str, str | Absorber | None],
 
     Shows where the excitation harmonics fall on the primary's and the DVA's frequency
     response: in the reference reading of Table 1 the primary's resonance sits on 2 BPF.
+    Every curve has its own colour (:data:`~ndva_study.plots.style.COLORS`); a curve
+    within 5 % of an earlier one at every frequency (e.g. Den Hartog's and the numerical
+    H∞ optimum) is drawn dashed on top of it, so both stay visible.
 
     Parameters
     ----------
@@ -64,13 +67,17 @@ def frf_plot(scenario: Scenario, absorbers: Mapping[str, str | Absorber | None],
     """
     r = np.linspace(0.02, ratio_max, n)
     w = r * scenario.omega_n
+    curves = {lab: np.abs(receptance(scenario, ab, w)) * scenario.k1
+              for lab, ab in absorbers.items()}
+    styles = _coincidence_styles(list(curves.values()))
     fig, ax = plt.subplots(figsize=(7.0, 3.0))
-    for i, (lab, ab) in enumerate(absorbers.items()):
-        ax.semilogy(r, np.abs(receptance(scenario, ab, w)) * scenario.k1, lw=0.9,
-                    color=COLORS[i % len(COLORS)], label=lab)
+    for i, ((lab, y), ls) in enumerate(zip(curves.items(), styles, strict=True)):
+        ax.semilogy(r, y, lw=1.2 if ls == LINESTYLES[0] else 1.0, ls=ls,
+                    color=COLORS[i % len(COLORS)], label=lab, zorder=2 + 0.01 * i)
     for h, fi in zip(scenario.harmonics, scenario.f, strict=True):
         x = 2.0 * np.pi * fi / scenario.omega_n
-        ax.axvline(x, color="0.3" if h == scenario.n_blades else "0.75", lw=0.6, ls=":")
+        ax.axvline(x, color="0.3" if h == scenario.n_blades else "0.75", lw=0.6, ls=":",
+                   zorder=1)
         ax.annotate(f"{h}", (x, 1.0), xycoords=("data", "axes fraction"), ha="center",
                     va="bottom", fontsize=6)
     ax.set_xlabel("$\\omega / \\omega_n$  (dotted: rotor harmonics, per rev)")
@@ -78,6 +85,21 @@ def frf_plot(scenario: Scenario, absorbers: Mapping[str, str | Absorber | None],
     ax.legend(loc="upper left")
     fig.tight_layout()
     return fig
+
+
+def _coincidence_styles(curves: list[NDArray], rtol: float = 0.05) -> list:
+    """A line style per curve: solid, or the next of :data:`LINESTYLES` for a curve within
+    ``rtol`` of an earlier one everywhere (drawn later, so the earlier shows through)."""
+    styles: list = []
+    for i, y in enumerate(curves):
+        level = 0
+        for j in range(i):
+            with np.errstate(divide="ignore", invalid="ignore"):
+                d = np.abs(np.log(np.asarray(y, dtype=float) / np.asarray(curves[j], dtype=float)))
+            if np.all(np.isfinite(d)) and float(np.max(d)) < np.log1p(rtol):
+                level = max(level, LINESTYLES.index(styles[j]) + 1)
+        styles.append(LINESTYLES[level % len(LINESTYLES)])
+    return styles
 
 
 def ga_convergence_plot(histories: Mapping[str, Mapping[str, NDArray]]) -> Figure:
@@ -94,11 +116,11 @@ def ga_convergence_plot(histories: Mapping[str, Mapping[str, NDArray]]) -> Figur
     matplotlib.figure.Figure
     """
     fig, ax = plt.subplots(figsize=(7.0, 3.0))
-    cmap = plt.get_cmap("tab10")
+    colors = COLORS if len(histories) <= len(COLORS) else plt.get_cmap("tab10").colors
     for i, (label, h) in enumerate(histories.items()):
-        ax.plot(h["n_gen"], 1e6 * np.asarray(h["best"]), color=cmap(i % 10), lw=1.0,
-                label=label)
-        ax.plot(h["n_gen"], 1e6 * np.asarray(h["mean"]), color=cmap(i % 10), lw=0.6, ls=":")
+        c = colors[i % len(colors)]
+        ax.plot(h["n_gen"], 1e6 * np.asarray(h["best"]), color=c, lw=1.0, label=label)
+        ax.plot(h["n_gen"], 1e6 * np.asarray(h["mean"]), color=c, lw=0.6, ls=":")
     ax.set_yscale("log")
     ax.set_xlabel("generation")
     ax.set_ylabel("Eq. (12) $I$ (µm)")
@@ -297,9 +319,39 @@ def pareto_plot(pareto: ParetoResult, designs: pd.DataFrame | None = None,
     return fig
 
 
+_LOG_MANTISSAS = ((1.0,), (1.0, 2.0, 5.0), (1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 7.0),
+                  (1.0, 1.2, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0))
+
+
+def _readable_log_y(ax, min_ticks: int = 4, min_ratio: float = 3.0) -> None:
+    """A log y axis with at least ``min_ticks`` labelled values in view (the coarsest of
+    1-2-5-like sequences that gives them), or a linear axis for a range narrower than a
+    factor ``min_ratio``."""
+    ax.autoscale_view()
+    lo, hi = sorted(ax.get_ylim())
+    if not (lo > 0 and np.isfinite(hi)) or hi / lo < min_ratio:
+        ax.set_yscale("linear")
+        return
+    ax.set_yscale("log")
+    ax.set_ylim(lo, hi)
+    decades = np.arange(np.floor(np.log10(lo)), np.ceil(np.log10(hi)) + 1)
+    for mantissas in _LOG_MANTISSAS:
+        ticks = [m * 10.0 ** d for d in decades for m in mantissas]
+        ticks = [t for t in ticks if lo <= t <= hi]
+        if len(ticks) >= min_ticks:
+            break
+    ax.yaxis.set_major_locator(FixedLocator(ticks))
+    ax.yaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:.3g}"))
+    ax.yaxis.set_minor_locator(NullLocator())
+    ax.yaxis.set_minor_formatter(NullFormatter())
+
+
 def optimiser_comparison_plot(comparison: OptimiserComparison,
                               reference_fitness: float | None = None) -> Figure:
     """Best Eq. (12) per run (strip plot with medians) and best-so-far vs evaluations.
+
+    The best-so-far panel is on a log axis with at least four labelled values (a linear
+    axis if its range is narrower than a factor 3).
 
     Parameters
     ----------
@@ -331,9 +383,7 @@ def optimiser_comparison_plot(comparison: OptimiserComparison,
     for a in (ax, bx):
         if reference_fitness is not None:
             a.axhline(1e6 * reference_fitness, color="k", ls="--", lw=0.8)
-    bx.set_yscale("log")
-    bx.yaxis.set_major_formatter(ScalarFormatter())
-    bx.yaxis.set_minor_formatter(NullFormatter())
+    _readable_log_y(bx)
     ax.set_xticks(range(len(names)), names)
     ax.set_ylabel("best Eq. (12) I (µm)")
     n = int(runs["n_evals"].max())
