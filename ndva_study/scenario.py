@@ -16,6 +16,7 @@ inconsistent one.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from dataclasses import dataclass, field
 from fractions import Fraction
@@ -188,9 +189,10 @@ class Scenario:
         """Mass ratio ``m2/m1`` (-), Table 1."""
         return self.m2 / self.m1
 
-    @property
+    @functools.cached_property
     def f_rot(self) -> float:
         """Fundamental frequency of the excitation, the rotor frequency (Hz)."""
+        # Cached: a rational reconstruction per call, and the batched paths ask often.
         return _fundamental(self.f)
 
     @property

@@ -23,6 +23,10 @@ Which function to call
   ``zeta2`` and ``m2`` are shared with the NDVA (Eq. (7)), so an optimum other than
   ``"bpf"`` also changes the NDVA's damping, and ``mu`` changes its mass.
 * :func:`tuning_table` — every method side by side, for notebook 02.
+
+The module is longer than the others (about 640 lines) because it holds the five tuning
+rules, their numerical counterparts and the tables that set them side by side: one
+concept, the linear absorber's tuning, which readers look up as a whole.
 """
 
 from __future__ import annotations

@@ -38,6 +38,7 @@ from .objective import DESIGN_UNITS, DESIGN_VARIABLES, evaluate, validate_weight
 __all__ = [
     "CROSSOVER_ETA",
     "CROSSOVER_PROB",
+    "GA_MAX_WINDOWS",
     "MUTATION_ETA",
     "GAResult",
     "NDVAProblem",
@@ -55,6 +56,10 @@ __all__ = [
 CROSSOVER_PROB = 0.9
 CROSSOVER_ETA = 15.0
 MUTATION_ETA = 20.0
+#: Steady-state windows a GA candidate gets (11 s after the transient) before it counts as
+#: not periodic: periodic candidates agree within two, so the cap only shortens the futile
+#: integration of chaotic ones, which are rejected anyway.
+GA_MAX_WINDOWS = 6
 
 
 def variation(crossover_prob: float = CROSSOVER_PROB, crossover_eta: float = CROSSOVER_ETA,
@@ -283,7 +288,8 @@ def run_ga(scenario: Scenario, seed: int, pop_size: int = 50, n_gen: int = 50, *
            measurement: str = "steady", not_converged: str = "reject",
            crossover_eta: float = CROSSOVER_ETA, crossover_prob: float = CROSSOVER_PROB,
            mutation_eta: float = MUTATION_ETA, chunk: int = 256, verbose: bool = True,
-           scenario_path: str | None = None, max_windows: int | None = 6) -> GAResult:
+           scenario_path: str | None = None,
+           max_windows: int | None = GA_MAX_WINDOWS) -> GAResult:
     """One seeded run of pymoo's single-objective GA on :class:`NDVAProblem`.
 
     The operators are pymoo's real-coded defaults (the paper names only "selection,

@@ -327,11 +327,13 @@ def design_to_genes(X: ArrayLike, scenario: Scenario) -> NDArray:
         ])
 
 
-def with_fixed_mass_ratio(bounds: GABounds, mu: float, rel_width: float = 1e-3) -> GABounds:
-    """The same bounds with the mass ratio pinned to ``mu`` (within ``rel_width``).
+def with_fixed_mass_ratio(bounds: GABounds, mu: float, rel_width: float = 1e-6) -> GABounds:
+    """The same bounds with the mass ratio pinned to ``mu`` (to within ``rel_width`` below).
 
-    For studies at a given absorber mass (the mass-ratio sweep): the GA then optimises
-    the spring ``(a1, a3, a5)`` only. pymoo needs lower < upper, hence the narrow band.
+    For studies at a given absorber mass (the equal-mass GA, the mass-ratio sweep): the GA
+    then optimises the spring ``(a1, a3, a5)`` only. pymoo needs lower < upper, hence a
+    band, and it lies below ``mu`` so that no design is heavier than the absorber it is
+    compared with (Eq. (12) rewards mass, so the GA sits at the band's top).
 
     Parameters
     ----------
@@ -340,12 +342,12 @@ def with_fixed_mass_ratio(bounds: GABounds, mu: float, rel_width: float = 1e-3) 
     mu : float
         Mass ratio ``m2 / m1`` (-).
     rel_width : float
-        Half-width of the band, relative to ``mu`` (-), in (0, 1).
+        Width of the band below ``mu``, relative to ``mu`` (-), in (0, 1).
 
     Returns
     -------
     GABounds
-        ``mu`` in ``(mu (1 - rel_width), mu (1 + rel_width))``.
+        ``mu`` in ``(mu (1 - rel_width), mu)``.
 
     Raises
     ------
@@ -354,4 +356,6 @@ def with_fixed_mass_ratio(bounds: GABounds, mu: float, rel_width: float = 1e-3) 
     """
     if not (math.isfinite(mu) and mu > 0):
         raise BoundsError(f"mu: expected a positive mass ratio, got {mu!r}")
-    return dataclasses.replace(bounds, mu=(mu * (1 - rel_width), mu * (1 + rel_width)))
+    if not 0.0 < rel_width < 1.0:
+        raise BoundsError(f"rel_width: expected a number in (0, 1), got {rel_width!r}")
+    return dataclasses.replace(bounds, mu=(mu * (1 - rel_width), mu))

@@ -1,8 +1,14 @@
 """The study's questions, one module each.
 
 * :mod:`~ndva_study.studies.replication` — the paper's three percentages measured our way,
-  what moves them, and the calibration of what the paper leaves out;
-* :mod:`~ndva_study.studies.verdicts` — a verdict on each of the paper's statements;
+  what moves them, and the data of Figs. 5–7;
+* :mod:`~ndva_study.studies.verdicts` — a verdict on each of the paper's statements, one
+  small function per claim of ``data/claims.toml``;
+* :mod:`~ndva_study.studies.consistency` — the reading most consistent with the paper,
+  found by differential evolution;
+* :mod:`~ndva_study.studies.across_readings` — the whole chain in every reading, and
+  which verdicts survive them all; :mod:`~ndva_study.studies.readings_report` its tables
+  and prose;
 * :mod:`~ndva_study.studies.robustness` — rotor-speed drift and excitation level;
 * :mod:`~ndva_study.studies.pareto` — the trade-off as an NSGA-II front;
 * :mod:`~ndva_study.studies.optimisers` — the GA against differential evolution and CMA-ES.

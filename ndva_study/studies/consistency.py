@@ -21,11 +21,12 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import dataclasses
 import math
 import multiprocessing
 import sys
 import time
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any
@@ -34,6 +35,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.optimize import differential_evolution
 
+from ..design.ga import GA_MAX_WINDOWS
 from ..design.genes import GABounds, design_to_genes, genes_to_design, load_bounds
 from ..design.objective import evaluate
 from ..paper import REPORTED, TABLE1, table1_absorber
@@ -46,6 +48,7 @@ __all__ = [
     "CONVENTIONS",
     "UNKNOWNS",
     "ConsistencyResult",
+    "agreement",
     "optimality_gap",
     "paper_residual",
     "reading_of",
@@ -58,7 +61,7 @@ __all__ = [
 UNKNOWNS = MappingProxyType({
     "log10_F_bpf": (math.log10(50.0), math.log10(5000.0)),
     "r_2bpf": (0.0, 1.5),
-    "log10_r_other": (-2.0, 0.0),
+    "log10_r_other": (-3.0, 0.0),
     "t_end": (2.0, 40.0),
     "frequency_ratio": (0.45, 0.55),
 })
@@ -70,8 +73,8 @@ CONVENTIONS = ("ratio", "primary", "loss_factor")
 _BPF = 17.2
 #: The search's default budget: seeds, generations after the first, population per unknown.
 SEEDS = (0, 1, 2)
-MAXITER = 30
-POPSIZE = 10
+MAXITER = 20
+POPSIZE = 8
 #: A gene step of this fraction of its range defines the neighbours of the Table 1 NDVA.
 _STEP = 0.02
 
@@ -167,7 +170,10 @@ def optimality_gap(scenario: Scenario, bounds: GABounds | None = None,
     G = np.vstack([g0] + [g0 + sign * step * span[j] * np.eye(4)[j]
                           for j in range(4) for sign in (1.0, -1.0)])
     X = np.vstack([t1, genes_to_design(G[1:], scenario, bounds.a3_sign)])
-    I = evaluate(X, scenario, k_eff_margin=bounds.k_eff_margin).fitness
+    # The GA's own cap on steady-state windows (run_ga): a chaotic neighbour is rejected
+    # after it as after twenty, only sooner.
+    capped = dataclasses.replace(scenario, max_windows=GA_MAX_WINDOWS)
+    I = evaluate(X, capped, k_eff_margin=bounds.k_eff_margin).fitness
     if not math.isfinite(I[0]):
         return 1.0
     return float(max(0.0, (I[0] - np.min(I[1:])) / I[0]))
@@ -274,6 +280,36 @@ def search(seeds: Sequence[int] = SEEDS, maxiter: int = MAXITER, popsize: int = 
                 "blades": list(BLADES), "conventions": list(CONVENTIONS),
                 "bpf_Hz": _BPF, "gene_step": _STEP}
     return ConsistencyResult(best, runs, bool(unique), on_bounds, settings)
+
+
+def agreement(doc: Mapping[str, Any], rel: float = 0.1) -> dict[str, bool]:
+    """Per unknown, whether every seed's best point agrees with the best one.
+
+    Continuous unknowns agree within ``rel`` of their range, discrete ones exactly.
+
+    Parameters
+    ----------
+    doc : mapping
+        A document of :func:`result_document` (its ``runs``, ``best`` and ``settings``).
+    rel : float
+        Tolerance, as a fraction of each continuous unknown's range (-).
+
+    Returns
+    -------
+    dict of str to bool
+        By unknown: the names of :data:`UNKNOWNS`, then ``"n_blades"`` and
+        ``"damping_convention"``.
+    """
+    ranges = doc["settings"]["ranges"]
+    names = list(UNKNOWNS)   # the order of x (a JSON file may have sorted the ranges' keys)
+    xb = doc["best"]["x"]
+    out = {}
+    for j, name in enumerate(names):
+        lo, hi = ranges[name]
+        out[name] = all(abs(r["x"][j] - xb[j]) <= rel * (hi - lo) for r in doc["runs"])
+    for j, name in enumerate(("n_blades", "damping_convention"), start=len(names)):
+        out[name] = all(round(r["x"][j]) == round(xb[j]) for r in doc["runs"])
+    return out
 
 
 def result_document(result: ConsistencyResult, wall_time: float = math.nan) -> dict[str, Any]:

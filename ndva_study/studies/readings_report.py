@@ -14,6 +14,7 @@ import re
 import sys
 from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -31,6 +32,7 @@ from .across_readings import (
     robustness,
     verdict_matrix,
 )
+from .consistency import agreement
 from .verdicts import load_claims
 
 __all__ = [
@@ -41,6 +43,7 @@ __all__ = [
     "consistent_reading_text",
     "findings_markdown",
     "ga_spread_table",
+    "key_numbers_markdown",
     "robustness_text",
     "signature_table",
     "update_readme",
@@ -103,12 +106,15 @@ def consistent_reading_text(result: ReadingResult, search_path: str | Path) -> s
     counts = result.verdicts["verdict"].value_counts()
     n = sc["n_blades"]
     F0 = sc["F0"]
+    agree = agreement(pc)
+    same = [k for k, v in agree.items() if v]
+    differ = [k for k, v in agree.items() if not v]
     unique = ("The seeds agree on it, so it is unique at the search's resolution."
               if pc["unique"] else
-              f"The {len(pc['runs'])} seeds end at different readings (residuals "
+              f"The {len(pc['runs'])} seeds (residuals "
               + ", ".join(f"{r['residual']:.1f}" for r in pc["runs"])
-              + " points), so the best reading is **not unique**: quite different choices "
-                "of the unknowns explain the paper almost as well.")
+              + f" points) agree on {', '.join(same) or 'nothing'} but not on "
+              + ", ".join(differ) + ": the best reading is **not unique** in those.")
     edges = (f" The search ends at a range end in {', '.join(pc['on_bounds'])}."
              if pc["on_bounds"] else " No unknown ends at the end of its range.")
     return (
@@ -270,25 +276,103 @@ def conclusions_text(rob: pd.DataFrame, results: Mapping[str, ReadingResult]) ->
     ])
 
 
-def findings_markdown(results: Mapping[str, ReadingResult]) -> str:
-    """The README's findings table: each claim's verdict, and how it fares across readings.
+def _spread_um(runs: Sequence[Mapping[str, Any]]) -> str:
+    I = 1e6 * np.array([g["fitness"] for g in runs], dtype=float)
+    return f"{np.nanmedian(I):.1f} µm ({np.nanmin(I):.1f}–{np.nanmax(I):.1f} over {I.size} seeds)"
+
+
+def _bounds_hit(runs: Sequence[Mapping[str, Any]], skip: str = "") -> str:
+    hits = sorted({b.split(" (")[0] for g in runs for b in g["active_bounds"]
+                   if not (skip and b.startswith(skip))})
+    return ", ".join(hits) or "no bound"
+
+
+def key_numbers_markdown(results: Mapping[str, ReadingResult],
+                         search: Mapping[str, Any]) -> str:
+    """The README's key numbers, as bullets: the reference reading, the search, the GA.
+
+    Parameters
+    ----------
+    results : mapping of str to ReadingResult
+        By reading name; needs ``"reference"`` and ``"paper_consistent"``.
+    search : mapping
+        The consistency search's document (``data/results/paper_consistent.json``).
+
+    Returns
+    -------
+    str
+        Markdown bullets.
+    """
+    from ..readings import reading_scenario
+    from .replication import dva_bpf_attenuation_exact, dva_damping_for_attenuation
+
+    ref, pc = results["reference"], results["paper_consistent"]
+    s = reading_scenario("reference")
+    bpf = int(ref.scenario["n_blades"])
+    top = ref.signature["bare_peak_per_rev"]
+    d = ref.designs
+    I = {k: 1e6 * float(d.loc[k, "fitness"]) for k in (DVA, TABLE1_NDVA)}
+    b = search["best"]
+    plausible = [n for n, r in results.items() if r.signature["plausible"]]
+    pc_changes = search["changes"]
+    return "\n".join([
+        f"- **The reference reading is not a plausible fuselage.** Its bare section shakes "
+        f"at {ref.signature['bare_peak_g']:.1f} g at {top}/rev, on its own resonance, and "
+        f"at {_at(ref, PRIMARY_ALONE, bpf):.2f} g at the BPF; with the DVA still "
+        f"{_at(ref, DVA, top):.1f} g. Of the {len(results)} readings, "
+        f"{len(plausible)} keep every harmonic of the bare section at or below "
+        f"{PLAUSIBLE_G:g} g: {', '.join(plausible) or 'none'}.",
+        f"- **The DVA's 67.1 % is out of reach of Table 1's DVA.** Its steady-state "
+        f"attenuation at the BPF is {dva_bpf_attenuation_exact(s):.1f} % for any forces; "
+        f"67.1 % needs ζ2 = {dva_damping_for_attenuation(s):.4f} instead of Table 1's "
+        f"{s.zeta2:g}, or another reading of the damping convention.",
+        f"- **The paper's own optimum loses on the paper's own objective.** In the reference "
+        f"reading the Table 1 NDVA scores {I[TABLE1_NDVA]:.1f} µm on Eq. (12), the DVA "
+        f"{I[DVA]:.1f} µm; our GA at the paper's equal mass reaches "
+        f"{_spread_um(ref.ga['equal'])}, on {_bounds_hit(ref.ga['equal'], 'mu')}; with "
+        f"the mass free it reaches {_spread_um(ref.ga['free'])}, on "
+        f"{_bounds_hit(ref.ga['free'])}.",
+        f"- **A reading that reproduces the paper's numbers exists, but not uniquely.** The "
+        f"consistency search finds one within {b['residual']:.2f} points RMS of the three "
+        f"percentages, with the Table 1 NDVA within {100 * b['gap']:.1f} % of a local "
+        f"optimum of Eq. (12): the absorber's damping read as "
+        f"{pc_changes['damping_convention']['value'].replace('_', ' ')}, "
+        f"{pc.scenario['F0'][int(pc.scenario['n_blades']) - 1]:.0f} N at the BPF and weak "
+        f"forces elsewhere. Its {len(search['runs'])} seeds "
+        + ("agree." if search["unique"] else
+           "agree on " + (", ".join(k for k, v in agreement(search).items() if v) or "nothing")
+           + " but not on " + ", ".join(k for k, v in agreement(search).items() if not v)
+           + " (residuals " + ", ".join(f"{r['residual']:.1f}" for r in search["runs"])
+           + " points)."),
+    ])
+
+
+def findings_markdown(results: Mapping[str, ReadingResult],
+                      search: Mapping[str, Any] | None = None) -> str:
+    """The README's findings: key numbers (with ``search``), then each claim across readings.
 
     Parameters
     ----------
     results : mapping of str to ReadingResult
         By reading name, the reference first.
+    search : mapping, optional
+        The consistency search's document; with it, :func:`key_numbers_markdown` comes
+        first.
 
     Returns
     -------
     str
-        A Markdown table, one row per claim.
+        Markdown: bullets, then a table with one row per claim.
     """
     claims = load_claims()
     matrix = verdict_matrix(results)
     rob = robustness(matrix)
     n = len(results)
-    lines = ["| claim | paper | reference reading | across the readings |",
-             "|---|---|---|---|"]
+    lines = []
+    if search is not None:
+        lines += [key_numbers_markdown(results, search), ""]
+    lines += ["| claim | paper | reference reading | across the readings |",
+              "|---|---|---|---|"]
     for cid, row in rob.iterrows():
         c = claims[cid]
         across = (f"the same in all {n}" if row.robust else
@@ -330,7 +414,8 @@ def update_readme(readme: str | Path = README, results_dir: str | Path = READING
     if not pattern.search(text):
         raise DataError(f"{path}: no findings block; expected {FINDINGS_START!r} ... "
                         f"{FINDINGS_END!r}")
-    table = findings_markdown(read_reading_results(results_dir, load_readings()))
+    search = read_json(Path(results_dir).parent / "paper_consistent.json")
+    table = findings_markdown(read_reading_results(results_dir, load_readings()), search)
     new = pattern.sub(lambda _: f"{FINDINGS_START}\n{table}\n{FINDINGS_END}", text)
     if new == text:
         return True

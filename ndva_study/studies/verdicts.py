@@ -7,6 +7,10 @@ evidence and its :class:`Claim` into a :class:`Verdict`. The verdicts compare th
 with designs of its equal absorber mass: the BPF-tuned DVA, the Table 1 NDVA and our GA
 at ``m2/m1 = 0.055``; the free-mass GA is shown beside them. A number that comes from a
 GA is a :class:`Spread` over its seeds, and a verdict uses its median.
+
+The module is longer than the others (about 650 lines) because it holds one concept in
+full: the evidence, and the fifteen judging functions of the claims, each a few lines,
+next to each other so that a reader can compare how the claims are judged.
 """
 
 from __future__ import annotations
