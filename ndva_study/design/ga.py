@@ -39,10 +39,12 @@ __all__ = [
     "CROSSOVER_ETA",
     "CROSSOVER_PROB",
     "GA_MAX_WINDOWS",
+    "GA_SENSITIVITY_MARGIN",
     "MUTATION_ETA",
     "GAResult",
     "NDVAProblem",
     "operator_settings",
+    "optimiser_scenario",
     "read_ga_result",
     "run_ga",
     "summarise_results",
@@ -60,6 +62,50 @@ MUTATION_ETA = 20.0
 #: not periodic: periodic candidates agree within two, so the cap only shortens the futile
 #: integration of chaotic ones, which are rejected anyway.
 GA_MAX_WINDOWS = 6
+#: An optimum must be robustly reproducible, not just inside the chaos test's threshold:
+#: an optimiser accepts a candidate only if a twin run from a perturbed start separates
+#: from it at most ``sensitivity_limit / GA_SENSITIVITY_MARGIN`` times. Eq. (12) improves
+#: towards the onset of a chaotic start-up, so without the margin the GA's optima sit on
+#: the threshold (growth 999 against 1000), where another integrator can tip them over.
+GA_SENSITIVITY_MARGIN = 10.0
+
+
+def optimiser_scenario(scenario: Scenario, max_windows: int | None = GA_MAX_WINDOWS,
+                       sensitivity_margin: float = GA_SENSITIVITY_MARGIN) -> Scenario:
+    """The scenario an optimiser evaluates its candidates in.
+
+    The same model and steady-state definition, with two settings of the search: at most
+    ``max_windows`` steady-state windows (periodic candidates agree within two, so the cap
+    only shortens the futile integration of chaotic ones), and the sensitivity limit
+    divided by ``sensitivity_margin`` (:data:`GA_SENSITIVITY_MARGIN`), so that an accepted
+    optimum passes the full limit with room to spare.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The reading's scenario.
+    max_windows : int or None
+        Steady-state windows per candidate (None keeps the scenario's).
+    sensitivity_margin : float
+        Factor (≥ 1) by which the optimiser's sensitivity limit is stricter (-).
+
+    Returns
+    -------
+    Scenario
+
+    Raises
+    ------
+    ValueError
+        For a margin below 1 or not finite.
+    """
+    if not (math.isfinite(sensitivity_margin) and sensitivity_margin >= 1.0):
+        raise ValueError(f"sensitivity_margin: expected a number >= 1, got "
+                         f"{sensitivity_margin!r}")
+    changes: dict[str, Any] = {
+        "sensitivity_limit": scenario.sensitivity_limit / float(sensitivity_margin)}
+    if max_windows is not None:
+        changes["max_windows"] = int(max_windows)
+    return dataclasses.replace(scenario, **changes)
 
 
 def variation(crossover_prob: float = CROSSOVER_PROB, crossover_eta: float = CROSSOVER_ETA,
@@ -289,7 +335,8 @@ def run_ga(scenario: Scenario, seed: int, pop_size: int = 50, n_gen: int = 50, *
            crossover_eta: float = CROSSOVER_ETA, crossover_prob: float = CROSSOVER_PROB,
            mutation_eta: float = MUTATION_ETA, chunk: int = 256, verbose: bool = True,
            scenario_path: str | None = None,
-           max_windows: int | None = GA_MAX_WINDOWS) -> GAResult:
+           max_windows: int | None = GA_MAX_WINDOWS,
+           sensitivity_margin: float = GA_SENSITIVITY_MARGIN) -> GAResult:
     """One seeded run of pymoo's single-objective GA on :class:`NDVAProblem`.
 
     The operators are pymoo's real-coded defaults (the paper names only "selection,
@@ -322,6 +369,9 @@ def run_ga(scenario: Scenario, seed: int, pop_size: int = 50, n_gen: int = 50, *
         11 s after the transient); None keeps the scenario's. Periodic candidates agree
         within two windows, so the cap only shortens the futile integration of chaotic
         ones, which are rejected anyway, and roughly halves the GA's time.
+    sensitivity_margin : float
+        The optimiser's sensitivity limit is the scenario's divided by this
+        (:func:`optimiser_scenario`), so that the optimum is robustly reproducible.
 
     Returns
     -------
@@ -342,8 +392,7 @@ def run_ga(scenario: Scenario, seed: int, pop_size: int = 50, n_gen: int = 50, *
         raise ValueError(f"seed: expected a non-negative whole number, got {seed!r}")
     bounds = load_bounds() if bounds is None else bounds
     w = validate_weights(weights, scenario)
-    if max_windows is not None:
-        scenario = dataclasses.replace(scenario, max_windows=int(max_windows))
+    scenario = optimiser_scenario(scenario, max_windows, sensitivity_margin)
     problem = NDVAProblem(scenario, bounds, w, measurement, not_converged, chunk)
     algorithm = GA(pop_size=int(pop_size),
                    **variation(crossover_prob, crossover_eta, mutation_eta))
@@ -373,6 +422,7 @@ def run_ga(scenario: Scenario, seed: int, pop_size: int = 50, n_gen: int = 50, *
         "survival": "FitnessSurvival (elitist mu+lambda)",
         "bounds": bounds.as_dict(), "genes": list(GENES), "weights": w.tolist(),
         "measurement": measurement, "not_converged": not_converged, "chunk": int(chunk),
+        "sensitivity_margin": float(sensitivity_margin),
         "penalty_objective": problem.penalty, "scenario_path": (None if scenario_path is None
                                                      else repo_relative(scenario_path)),
         "scenario": _scenario_record(scenario),

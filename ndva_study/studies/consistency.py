@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import argparse
 import contextlib
-import dataclasses
 import math
 import multiprocessing
 import sys
@@ -35,7 +34,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.optimize import differential_evolution
 
-from ..design.ga import GA_MAX_WINDOWS
+from ..design.ga import optimiser_scenario
 from ..design.genes import GABounds, design_to_genes, genes_to_design, load_bounds
 from ..design.objective import evaluate
 from ..paper import REPORTED, TABLE1, table1_absorber
@@ -170,10 +169,8 @@ def optimality_gap(scenario: Scenario, bounds: GABounds | None = None,
     G = np.vstack([g0] + [g0 + sign * step * span[j] * np.eye(4)[j]
                           for j in range(4) for sign in (1.0, -1.0)])
     X = np.vstack([t1, genes_to_design(G[1:], scenario, bounds.a3_sign)])
-    # The GA's own cap on steady-state windows (run_ga): a chaotic neighbour is rejected
-    # after it as after twenty, only sooner.
-    capped = dataclasses.replace(scenario, max_windows=GA_MAX_WINDOWS)
-    I = evaluate(X, capped, k_eff_margin=bounds.k_eff_margin).fitness
+    # Neighbours are judged as the GA judges its candidates (run_ga).
+    I = evaluate(X, optimiser_scenario(scenario), k_eff_margin=bounds.k_eff_margin).fitness
     if not math.isfinite(I[0]):
         return 1.0
     return float(max(0.0, (I[0] - np.min(I[1:])) / I[0]))

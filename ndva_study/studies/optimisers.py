@@ -26,14 +26,13 @@ from pymoo.optimize import minimize
 from scipy.optimize import differential_evolution
 from tqdm import tqdm
 
-from ..design.ga import operator_settings, variation
+from ..design.ga import GA_MAX_WINDOWS, operator_settings, optimiser_scenario, variation
 from ..design.genes import GENES, GABounds, genes_to_design, load_bounds
 from ..design.objective import Evaluation, evaluate, validate_weights
 from ..scenario import Scenario
 from ..simulate import divergence_limit
 from ..status import Status
 from ._checks import check_count
-from .pareto import _objective_scenario
 
 __all__ = [
     "OPTIMISERS",
@@ -291,7 +290,7 @@ def _execute(optimiser: str, obj: _Counted, seed: int, budget: int, population: 
 
 def run_optimiser(optimiser: str, scenario: Scenario, seed: int, budget: int = 500, *,
                   bounds: GABounds | None = None, population: int = 20, cma_popsize: int = 10,
-                  max_windows: int | None = 6) -> OptimiserRun:
+                  max_windows: int | None = GA_MAX_WINDOWS) -> OptimiserRun:
     """One seeded run of ``"GA"``, ``"DE"`` or ``"CMA-ES"`` on Eq. (12), equal weights.
 
     All three search the GA's genes in its box (:func:`ndva_study.design.genes.load_bounds`)
@@ -346,7 +345,7 @@ def run_optimiser(optimiser: str, scenario: Scenario, seed: int, budget: int = 5
     seed, budget, population, cma_popsize = _check_run(optimiser, seed, budget, population,
                                                        cma_popsize)
     bounds = load_bounds() if bounds is None else bounds
-    s = _objective_scenario(scenario, max_windows)
+    s = optimiser_scenario(scenario, max_windows)
     obj = _Counted(s, bounds, validate_weights(None, s))
     return _execute(optimiser, obj, seed, budget, population, cma_popsize)
 
@@ -392,7 +391,7 @@ class OptimiserComparison:
 def compare_optimisers(scenario: Scenario, seeds: Iterable[int] = range(10),
                        budget: int = 500, *, optimisers: Sequence[str] = OPTIMISERS,
                        bounds: GABounds | None = None, population: int = 20,
-                       cma_popsize: int = 10, max_windows: int | None = 6,
+                       cma_popsize: int = 10, max_windows: int | None = GA_MAX_WINDOWS,
                        progress: bool = False) -> OptimiserComparison:
     """GA, differential evolution and CMA-ES on Eq. (12) at an equal budget, over seeds.
 
@@ -445,7 +444,7 @@ def compare_optimisers(scenario: Scenario, seeds: Iterable[int] = range(10),
             raise ValueError(f"optimisers: expected names among {list(OPTIMISERS)}, got {o!r}")
         _check_run(o, 0, budget, population, cma_popsize)
     bounds = load_bounds() if bounds is None else bounds
-    s = _objective_scenario(scenario, max_windows)
+    s = optimiser_scenario(scenario, max_windows)
     w = validate_weights(None, s)
     pool = _Pool(s, w, bounds.k_eff_margin)
     jobs = [(o, seed, _Counted(s, bounds, w, pool)) for o in optimisers for seed in seeds]

@@ -7,7 +7,6 @@ on the same plane, and :func:`pareto_gap` measures how far each lies from the fr
 
 from __future__ import annotations
 
-import dataclasses
 import math
 import time
 from collections.abc import Mapping
@@ -21,7 +20,7 @@ from pymoo.algorithms.moo.nsga2 import NSGA2
 from pymoo.core.problem import Problem
 from pymoo.optimize import minimize
 
-from ..design.ga import operator_settings, variation
+from ..design.ga import GA_MAX_WINDOWS, operator_settings, optimiser_scenario, variation
 from ..design.genes import GENES, GABounds, design_to_genes, genes_to_design, load_bounds
 from ..design.objective import evaluate
 from ..model import as_absorbers
@@ -43,11 +42,6 @@ __all__ = [
 
 #: Tuning ratios of the linear-absorber family on the Pareto plot (the GA box of r).
 DEFAULT_TUNING_RATIOS = np.linspace(0.7, 1.3, 61)
-
-
-def _objective_scenario(scenario: Scenario, max_windows: int | None) -> Scenario:
-    return scenario if max_windows is None else dataclasses.replace(
-        scenario, max_windows=int(max_windows))
 
 
 def _primary_alone(scenario: Scenario) -> NDArray:
@@ -152,7 +146,7 @@ class ParetoResult:
 
 
 def pareto_front(scenario: Scenario, *, pop_size: int = 40, n_gen: int = 30, seed: int = 0,
-                 bounds: GABounds | None = None, max_windows: int | None = 6,
+                 bounds: GABounds | None = None, max_windows: int | None = GA_MAX_WINDOWS,
                  verbose: bool = False) -> ParetoResult:
     """NSGA-II of attenuation at the BPF against mean attenuation elsewhere (issue item 4).
 
@@ -196,7 +190,7 @@ def pareto_front(scenario: Scenario, *, pop_size: int = 40, n_gen: int = 30, see
     n_gen = check_count(n_gen, "n_gen")
     seed = check_count(seed, "seed", 0)
     bounds = load_bounds() if bounds is None else bounds
-    s = _objective_scenario(scenario, max_windows)
+    s = optimiser_scenario(scenario, max_windows)
     A0 = _primary_alone(s)
     problem = TradeOffProblem(s, bounds, A0)
     algorithm = NSGA2(pop_size=pop_size, **variation())
