@@ -159,6 +159,15 @@ def _searched_changes(path: Path, name: str, search: str) -> dict[str, Any]:
     return doc["changes"]
 
 
+def _blade_count(name: str, value: Any, n_harmonics: int) -> int:
+    """A reading's blade count: a whole number from 1 to the number of harmonics."""
+    if (isinstance(value, bool) or not isinstance(value, (int, float))
+            or not float(value).is_integer() or not 1 <= value <= n_harmonics):
+        raise DataError(f"{name}: n_blades = {value!r}; expected a whole number of blades "
+                        f"from 1 to {n_harmonics} (the BPF must be one of the harmonics)")
+    return int(value)
+
+
 def _record(value: Any, unit: str, provenance: str, note: str) -> dict[str, Any]:
     key = {"paper": "source", "derived": "formula", "assumed": "reason"}[provenance]
     return {"value": value, "unit": unit, "provenance": provenance, key: note}
@@ -203,7 +212,8 @@ def scenario_document(reading: Reading, reference: Mapping[str, Any] | None = No
 
     harmonics = np.rint(np.asarray(doc["f"]["value"]) / min(doc["f"]["value"])).astype(int)
     f_rot = num("f_rot") if "f_rot" in ch else float(min(doc["f"]["value"]))
-    n_blades = int(ch["n_blades"].value) if "n_blades" in ch else int(doc["n_blades"]["value"])
+    n_blades = (_blade_count(name, ch["n_blades"].value, int(harmonics.max())) if "n_blades" in ch
+                else int(doc["n_blades"]["value"]))
     r = num("frequency_ratio") if "frequency_ratio" in ch else TABLE1["freq_ratio"]
     mu, a1 = TABLE1["mu"], float(doc["a1"]["value"])
     bpf = n_blades * f_rot
@@ -266,6 +276,10 @@ def scenario_document(reading: Reading, reference: Mapping[str, Any] | None = No
         k1 = float(doc["k1"]["value"])
         zeta1 = float(doc["zeta1"]["value"])
         c1 = 2.0 * zeta1 * math.sqrt(k1 * m1)
+        if 2 * n_blades > harmonics.max():
+            raise DataError(f"{name}: F0_2bpf needs a harmonic at twice the BPF, "
+                            f"{2 * n_blades}/rev; expected a blade count of at most "
+                            f"{harmonics.max() // 2} with {harmonics.max()} harmonics")
         ib, i2 = int(np.flatnonzero(harmonics == n_blades)[0]), int(
             np.flatnonzero(harmonics == 2 * n_blades)[0])
         accel = [abs(w**2 * receptance_1dof(w, m1, k1, c1)) for w in

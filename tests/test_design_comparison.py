@@ -4,6 +4,7 @@ scalars read from the attenuation table."""
 from __future__ import annotations
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from ndva_study import design as O
@@ -39,3 +40,98 @@ def test_comparison_scalars_read_the_attenuation_table(reference):
                                                rel=1e-3)
     assert out["fitness_none"] == pytest.approx(np.mean(linear_amplitudes(reference, "none")),
                                                 rel=1e-3)
+
+
+# -- hand-built comparisons: the vibration table and the flat scalars ----------------------
+
+
+def _comparison(scenario, amps, att):
+    idx = pd.Index(scenario.f, name="f")
+    cols = {"harmonic": scenario.harmonics, "F0": scenario.F0}
+    summary = pd.DataFrame({"fitness": [1e-5 * (k + 1) for k in range(len(att))],
+                            "status": ["ok"] * (len(att) - 1) + ["not periodic"]},
+                           index=pd.Index(list(att), name="design"))
+    summary.attrs["fitness_none"] = 9e-5
+    return O.DesignComparison(pd.DataFrame({**cols, **att}, index=idx),
+                              pd.DataFrame({**cols, **amps}, index=idx), summary)
+
+
+def test_vibration_table_in_um_and_g(ref):
+    rng = np.random.default_rng(3)
+    amps = {k: rng.uniform(1e-7, 1e-4, ref.f.size) for k in ("none", "DVA", "mine")}
+    c = _comparison(ref, amps, {"DVA": np.zeros(ref.f.size), "mine": np.zeros(ref.f.size)})
+    t = O.vibration_table(c)
+    labels = ["primary alone", "DVA", "mine"]
+    assert list(t.columns) == [("x1 (um)", k) for k in labels] + [("a1 (g)", k) for k in labels]
+    assert t.index.name == "harmonic" and list(t.index) == list(range(1, 12))
+    for label, col in zip(labels, ("none", "DVA", "mine"), strict=True):
+        np.testing.assert_allclose(t[("x1 (um)", label)], 1e6 * amps[col], rtol=1e-12)
+        np.testing.assert_allclose(t[("a1 (g)", label)],
+                                   (2 * np.pi * ref.f) ** 2 * amps[col] / 9.80665, rtol=1e-12)
+    t = O.vibration_table(c, {"with mine": "mine", "bare": "none"})
+    assert list(t.columns) == [("x1 (um)", "with mine"), ("x1 (um)", "bare"),
+                               ("a1 (g)", "with mine"), ("a1 (g)", "bare")]
+    np.testing.assert_allclose(t[("x1 (um)", "bare")], 1e6 * amps["none"], rtol=1e-12)
+
+
+def test_comparison_scalars_default_to_the_studys_short_keys(ref):
+    assert O.SCALAR_KEYS == {"DVA": "dva", "GA NDVA": "ndva", "Table 1 NDVA": "table1",
+                             "GA NDVA (free mass)": "ndva_free",
+                             "GA NDVA (relative weights)": "ndva_relative"}
+    rng = np.random.default_rng(4)
+    att = {k: rng.uniform(-20, 80, ref.f.size) for k in ("DVA", "Table 1 NDVA",
+                                                          "GA NDVA (free mass)", "mine")}
+    rec = {k: rng.uniform(-20, 80, ref.f.size) for k in att}
+    zeros = {k: np.zeros(ref.f.size) for k in ("none", *att)}
+    out = O.comparison_scalars(ref, _comparison(ref, zeros, att), _comparison(ref, zeros, rec))
+    b = ref.bpf_index
+    for (name, a), k, fit in zip(att.items(), ("dva", "table1", "ndva_free", "mine"),
+                                 (1e-5, 2e-5, 3e-5, 4e-5), strict=True):
+        assert out[f"att_bpf_{k}"] == a[b] and out[f"fitness_{k}"] == pytest.approx(fit)
+        assert out[f"att_mean_{k}"] == pytest.approx(a.mean(), rel=1e-12)
+        assert out[f"att_mean_other_{k}"] == pytest.approx(np.delete(a, b).mean(), rel=1e-12)
+        assert out[f"att_neighbours_{k}"] == pytest.approx((a[b - 1] + a[b + 1]) / 2, rel=1e-12)
+        assert out[f"att_bpf_record_{k}"] == rec[name][b]
+        assert out[f"att_mean_record_{k}"] == pytest.approx(rec[name].mean(), rel=1e-12)
+    assert out["status_dva"] == "ok" and out["status_mine"] == "not periodic"
+    assert out["fitness_none"] == 9e-5
+    assert not any(key.endswith("_DVA") or "Table 1" in key for key in out)
+
+
+def _ga_file(path, X):
+    r = O.GAResult(scenario_name="t", seed=0, best_X=np.asarray(X, dtype=float),
+                   best_genes=np.zeros(4), best_fitness=1e-5, best_feasible=True,
+                   best_amplitudes=np.zeros(11), best_status="ok", best_stroke=1e-3,
+                   history={"best": np.array([1e-5])}, n_evals=1, status_counts={"ok": 1},
+                   settings={}, wall_time=0.0, versions={})
+    return O.write_ga_result(r, path)
+
+
+def test_reference_absorbers_read_the_free_mass_optimum_when_asked(ref, tmp_path):
+    X = {"ga": [19.0, 2.3e5, -5e9, 1e14], "rel": [18.0, 2.0e5, -4e9, 2e14],
+         "free": [34.0, 4.5e5, -7e9, 3e14]}
+    paths = {k: _ga_file(tmp_path / f"{k}.json", x) for k, x in X.items()}
+    got = O.reference_absorbers(ref, paths["ga"], paths["rel"], paths["free"],
+                                include_free=True)
+    assert list(got) == [O.DVA, O.GA_NDVA, O.TABLE1_NDVA, O.GA_RELATIVE, O.GA_FREE]
+    for name, key in ((O.GA_NDVA, "ga"), (O.GA_RELATIVE, "rel"), (O.GA_FREE, "free")):
+        ab = got[name]
+        assert [ab.m2, ab.a1, ab.a3, ab.a5] == X[key] and ab.zeta2 == ref.zeta2
+    assert got[O.DVA] == Absorber(ref.m2, ref.zeta2, ref.k2)
+    assert (got[O.TABLE1_NDVA].a1, got[O.TABLE1_NDVA].a3) == (2.21e5, -8.1e9)
+    got = O.reference_absorbers(ref, paths["ga"], free_path=paths["free"],
+                                include_relative=False, include_free=True)
+    assert list(got) == [O.DVA, O.GA_NDVA, O.TABLE1_NDVA, O.GA_FREE]
+    assert O.GA_FREE not in O.reference_absorbers(ref, paths["ga"], paths["rel"])
+    with pytest.raises(OSError):
+        O.reference_absorbers(ref, paths["ga"], paths["rel"], tmp_path / "absent.json",
+                              include_free=True)
+
+
+def test_the_default_free_mass_optimum_is_the_saved_one(ref):
+    from ndva_study.paths import RESULTS
+
+    path = RESULTS / "ga_reference_free_best.json"
+    assert path.is_file(), f"{path} is missing: notebook 03 writes it"
+    ab = O.reference_absorbers(ref, include_free=True)[O.GA_FREE]
+    np.testing.assert_array_equal([ab.m2, ab.a1, ab.a3, ab.a5], O.read_ga_result(path).best_X)

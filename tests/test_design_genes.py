@@ -62,7 +62,10 @@ def test_fixed_mass_ratio_pins_mu_and_rejects_nonsense():
     from ndva_study.design import load_bounds, with_fixed_mass_ratio
 
     b = with_fixed_mass_ratio(load_bounds(), 0.04)
-    assert b.mu[0] < 0.04 < b.mu[1] and b.mu[1] - b.mu[0] < 1e-4
+    # No design heavier than the absorber it is compared with, and at most 1e-6 lighter.
+    assert b.mu[1] == 0.04 and 0.04 * (1 - 1.5e-6) < b.mu[0] < 0.04
     assert b.r == load_bounds().r
     with pytest.raises(BoundsError, match="mu"):
         with_fixed_mass_ratio(load_bounds(), -1.0)
+    with pytest.raises(BoundsError, match="rel_width"):
+        with_fixed_mass_ratio(load_bounds(), 0.04, rel_width=0.0)

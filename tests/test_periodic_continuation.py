@@ -8,7 +8,6 @@ import pytest
 
 from ndva_study.periodic import (
     arclength_branch,
-    find_coexisting,
     natural_continuation,
 )
 
@@ -66,8 +65,6 @@ def test_bad_sweep_input_names_the_field(ref):
         natural_continuation(ref, "nonlinear", [0.9, 1.0], "sideways")
     with pytest.raises(ValueError, match="factors"):
         natural_continuation(ref, "nonlinear", [-1.0, 1.0], "up")
-    with pytest.raises(ValueError, match="n_starts"):
-        find_coexisting(ref, "nonlinear", n_starts=0)
 
 
 def test_hysteresis_finds_where_run_up_and_run_down_disagree():

@@ -19,7 +19,6 @@ from ndva_study import (
 from ndva_study.model import equations_of_motion
 from ndva_study.periodic import (
     PeriodicSolution,
-    find_coexisting,
     linear_guess,
     monodromy,
     periodic_orbit,
@@ -135,41 +134,6 @@ def test_attractor_reached_from_rest_has_all_multipliers_inside_unit_circle(ref)
     assert sol.converged
     assert np.all(np.abs(sol.floquet) < 1.0)
     assert sol.stable and sol.max_multiplier < 1.0
-
-
-def test_reference_ndva_has_two_coexisting_stable_solutions(ref, coexisting):
-    stable = [s for s in coexisting.solutions if s.stable]
-    assert len(stable) >= 2
-    small, large = stable[0], stable[-1]
-    assert large.stroke > 2.0 * small.stroke
-    bpf = ref.bpf_index
-    assert abs(large.amplitudes[bpf] / small.amplitudes[bpf] - 1.0) > 0.5
-    # each is a true periodic orbit of Eq. (10)-(11), not an artefact of the RK4 map
-    for s in (small, large):
-        yT = _flow_reference(ref, "nonlinear", s.y0).y[:, -1]
-        assert np.max(np.abs(yT - s.y0) / _scales(s.y0)) < 1e-3
-    # the one the paper's simulation from rest reaches is the small-stroke one
-    rest = solve_periodic(ref, "nonlinear", guess="rest")
-    assert rest.stroke == pytest.approx(small.stroke, rel=1e-6)
-
-
-def test_unstable_solution_perturbation_grows_as_its_multiplier(ref):
-    s = ref.with_rotor_speed(1.05)
-    found = find_coexisting(s, "nonlinear", n_starts=48, seed=0)
-    unstable = [x for x in found.solutions if not x.stable]
-    assert unstable, "expected a saddle between the two stable branches"
-    u = unstable[0]
-    assert u.instability == "fold"
-    _, Phi = monodromy(s, "nonlinear", u.y0, steps_per_period=u.steps_per_period)
-    lam, V = np.linalg.eig(Phi)
-    k = int(np.argmax(np.abs(lam)))
-    v = np.real(V[:, k])
-    d0 = 1e-7 * v / np.max(np.abs(v / _scales(u.y0)))  # an eigenvector, 1e-7 of the orbit
-    base = _flow_reference(s, "nonlinear", u.y0).y[:, -1]
-    pert = _flow_reference(s, "nonlinear", u.y0 + d0).y[:, -1]
-    growth = np.linalg.norm((pert - base) / _scales(u.y0)) / np.linalg.norm(d0 / _scales(u.y0))
-    assert growth == pytest.approx(abs(lam[k]), rel=0.05)
-    assert growth > 1.0
 
 
 def test_non_converging_newton_is_reported_not_raised(ref):

@@ -25,6 +25,7 @@ from ndva_study.design import read_rejected_designs
 from ndva_study.model import equations_of_motion
 from ndva_study.periodic import solve_periodic
 from ndva_study.spectrum import (
+    acceleration_g,
     amplitude_spectrum,
     record_amplitudes_batch,
     subharmonic_amplitudes,
@@ -278,3 +279,19 @@ def test_a_chaotic_start_up_is_sensitive_not_ok(reference):
     assert sep.max() > 1e5
     # The Table 1 NDVA's transient contracts: no twin separation, "ok".
     assert steady_state(reference, "nonlinear").growth <= 1.0 + 1e-9
+
+
+# -- accelerations in g ------------------------------------------------------------------
+
+
+def test_acceleration_in_g_is_omega_squared_x_over_standard_gravity():
+    g0 = 9.80665
+    assert acceleration_g(1.0, g0 / (2 * math.pi) ** 2) == pytest.approx(1.0, rel=1e-15)
+    assert acceleration_g(10.0, 1e-3) == pytest.approx((20 * math.pi) ** 2 * 1e-3 / g0)
+    assert acceleration_g(2.0, 1.0) == pytest.approx(4.0 * acceleration_g(1.0, 1.0))  # f in Hz
+    f = np.array([[4.3], [17.2], [34.4]])
+    x = np.array([1e-6, 1e-5, 1e-4, 1e-3])
+    a = acceleration_g(f, x)
+    assert a.shape == (3, 4)
+    np.testing.assert_allclose(a, (2 * np.pi * f) ** 2 * x / g0, rtol=1e-15)
+    np.testing.assert_array_equal(acceleration_g([17.2, 34.4], 0.0), [0.0, 0.0])

@@ -7,8 +7,12 @@ import dataclasses
 
 import numpy as np
 import pytest
+from scipy.integrate import solve_ivp
 
+from ndva_study import design as O
 from ndva_study import paper
+from ndva_study.frf import linear_amplitudes
+from ndva_study.model import Absorber, absorber_for, equations_of_motion
 from ndva_study.studies import replication as R
 
 
@@ -73,14 +77,57 @@ def test_long_hann_record_converges_to_the_exact_steady_state(reference):
     assert long == pytest.approx(exact, abs=0.2)
 
 
-def test_calibration_grid_is_complete_sorted_and_rejects_zero_neighbour_forces(reference):
-    cal = R.calibrate(reference, F_bpf=(500.0, 1000.0), r_2bpf=(0.25,), r_other=(0.1,),
-                      t_ends=(5.0, 10.0), windows=("boxcar",))
-    assert len(cal.table) == 4
-    assert cal.table.residual.is_monotonic_increasing
-    best = cal.best
-    ours = np.array([best.dva_bpf, best.ndva_bpf, best.ndva_neighbour])
-    goal = np.array([paper.REPORTED[k] for k in ("dva_bpf", "ndva_bpf", "ndva_neighbour")])
-    assert best.residual == pytest.approx(np.sqrt(np.mean((ours - goal) ** 2)))
-    with pytest.raises(ValueError, match="r_other"):
-        R.calibrate(reference, r_other=(0.0, 0.1))
+# -- the data of Figs. 5-7 -------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def figures(reference):
+    absorbers = {"DVA": absorber_for(reference, "linear"),
+                 "Table 1 NDVA": paper.table1_absorber(reference)}
+    return absorbers, R.figure_data(reference, absorbers)
+
+
+def test_figure_data_normalises_by_the_dvas_largest_displacement(figures, reference):
+    absorbers, fd = figures
+    assert list(fd.histories) == list(fd.spectra) == list(fd.steady) == list(fd.record) == \
+        list(absorbers)
+    h = fd.histories["DVA"]
+    assert fd.x_max_dva == float(np.max(np.abs(h.x1)))
+    # Independent: the same record from rest on DOP853.
+    ivp = solve_ivp(equations_of_motion(reference, absorbers["DVA"]), (0.0, h.t[-1]),
+                    np.zeros(4), method="DOP853", rtol=1e-10, atol=1e-14, t_eval=h.t)
+    assert fd.x_max_dva == pytest.approx(np.max(np.abs(ivp.y[0])), rel=1e-3)
+    assert h.t[-1] == pytest.approx(reference.t_end)
+    freq, amp = fd.spectra["DVA"]
+    assert freq[1] == pytest.approx(1.0 / (h.t.size - 1) / reference.dt, rel=1e-12)
+    assert amp.shape == freq.shape
+
+
+def test_figure_data_steady_bars_are_the_steady_state_comparison(figures, reference):
+    absorbers, fd = figures
+    designs = {k: [a.m2, a.a1, a.a3, a.a5] for k, a in absorbers.items()}
+    steady = O.compare_designs(reference, designs)
+    record = O.compare_designs(reference, designs, measurement="record")
+    for k in absorbers:
+        np.testing.assert_array_equal(fd.steady[k], steady.attenuation[k].to_numpy())
+        np.testing.assert_array_equal(fd.record[k], record.attenuation[k].to_numpy())
+    assert list(fd.comparison.summary.index) == list(absorbers)
+    exact = 100 * (1 - linear_amplitudes(reference, "linear") / linear_amplitudes(reference,
+                                                                                  "none"))
+    np.testing.assert_allclose(fd.steady["DVA"], exact, atol=0.05)
+
+
+def test_figure_data_bars_use_each_absorbers_own_damping(reference):
+    # Fig. 5-6 simulate each Absorber with its zeta2; Fig. 7's bars must show the same one.
+    damped = Absorber(reference.m2, 10 * reference.zeta2, reference.k2)
+    fd = R.figure_data(reference, {"DVA": damped})
+    exact = 100 * (1 - linear_amplitudes(reference, damped) / linear_amplitudes(reference,
+                                                                                "none"))
+    np.testing.assert_allclose(fd.steady["DVA"], exact, atol=0.05)
+
+
+def test_figure_data_needs_the_normalising_absorber(reference):
+    with pytest.raises(KeyError):
+        R.figure_data(reference, {"Table 1 NDVA": paper.table1_absorber(reference)})
+    with pytest.raises(KeyError):
+        R.figure_data(reference, {"DVA": absorber_for(reference, "linear")}, dva="nope")

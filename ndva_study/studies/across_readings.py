@@ -38,11 +38,14 @@ from ..tuning import tuned_scenario
 from .verdicts import DVA, TABLE1_NDVA, VERDICTS, Evidence, gather_evidence, verdict_table
 
 __all__ = [
+    "ACCELERATION_COLUMNS",
+    "DESIGN_COLUMNS",
     "EQUAL_GA",
     "FREE_GA",
     "PLAUSIBLE_G",
     "PRIMARY_ALONE",
     "VARIANTS",
+    "VERDICT_COLUMNS",
     "ReadingResult",
     "acceleration_table",
     "figure_signature",
@@ -287,9 +290,24 @@ class ReadingResult:
         if missing:
             raise DataError(f"reading result {d.get('name', '?')!r}: no {missing[0]!r}")
         return cls(d["name"], d["statement"], dict(d["scenario"]),
-                   pd.DataFrame(d["designs"]).set_index("design"),
-                   pd.DataFrame(d["verdicts"]), pd.DataFrame(d["accelerations"]),
+                   _table(d["designs"], DESIGN_COLUMNS).set_index("design"),
+                   _table(d["verdicts"], VERDICT_COLUMNS),
+                   _table(d["accelerations"], ACCELERATION_COLUMNS),
                    dict(d["signature"]), dict(d["ga"]), dict(d["settings"]))
+
+
+#: The tables' columns in their documented order (a JSON file keeps records' keys sorted).
+DESIGN_COLUMNS = ("design", "m2", "a1", "a3", "a5", "fitness", "status", "stroke",
+                  "k_eff_min", "variant")
+VERDICT_COLUMNS = ("id", "claim", "paper", "ours", "verdict", "reason", "free_mass", "spread")
+ACCELERATION_COLUMNS = ("harmonic", "f", "design", "x_um", "a_g")
+
+
+def _table(records: Sequence[Mapping[str, Any]], order: Sequence[str]) -> pd.DataFrame:
+    """Records as a table, the known columns first in ``order``, any others after."""
+    df = pd.DataFrame(records)
+    known = [c for c in order if c in df.columns]
+    return df[known + [c for c in df.columns if c not in known]]
 
 
 def _ga_record(r: GAResult) -> dict[str, Any]:

@@ -325,7 +325,8 @@ class FigureData(NamedTuple):
     x_max_dva : float
         The DVA's largest |x1| over its record (m), the paper's normalisation.
     comparison : DesignComparison
-        The steady-state comparison behind ``steady``: amplitudes, Eq. (12), strokes.
+        The steady-state comparison of the designs at the scenario's ``zeta2``:
+        amplitudes, Eq. (12), strokes.
     """
 
     histories: dict[str, TimeHistory]
@@ -362,8 +363,15 @@ def figure_data(scenario: Scenario, absorbers: Mapping[str, Absorber],
     spectra = {k: amplitude_spectrum(h.x1[:-1], scenario.dt) for k, h in histories.items()}
     designs = {k: [ab.m2, ab.a1, ab.a3, ab.a5] for k, ab in absorbers.items()}
     steady = compare_designs(scenario, designs)
-    record = compare_designs(scenario, designs, measurement="record").attenuation
-    return FigureData(histories, spectra,
-                      {k: steady.attenuation[k].to_numpy() for k in absorbers},
-                      {k: record[k].to_numpy() for k in absorbers},
+    bars, ticks = {}, {}
+    for k, ab in absorbers.items():
+        # compare_designs gives every design the scenario's zeta2; an absorber of its own
+        # damping is measured in a scenario with that damping.
+        s_k = scenario if ab.zeta2 == scenario.zeta2 else dataclasses.replace(
+            scenario, zeta2=ab.zeta2)
+        bars[k] = (steady.attenuation[k] if s_k is scenario
+                   else compare_designs(s_k, {k: designs[k]}).attenuation[k]).to_numpy()
+        ticks[k] = compare_designs(s_k, {k: designs[k]},
+                                   measurement="record").attenuation[k].to_numpy()
+    return FigureData(histories, spectra, bars, ticks,
                       float(np.max(np.abs(histories[dva].x1))), steady)

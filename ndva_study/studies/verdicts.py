@@ -132,6 +132,9 @@ def load_claims(path: str | Path = CLAIMS) -> dict[str, Claim]:
     texts = ("statement", "paper", "metric", "criterion")
     out = {}
     for cid, rec in doc.items():
+        if not isinstance(rec, dict):
+            raise DataError(f"{path}: [{cid}] = {rec!r}; expected a table with "
+                            f"{', '.join(texts)} and its thresholds")
         missing = [k for k in texts if not str(rec.get(k, "")).strip()]
         if missing:
             raise DataError(f"{path}: [{cid}] needs {missing[0]!r}")
@@ -413,7 +416,7 @@ def _t1_mu(ev: Evidence, c: Claim) -> Verdict:
                    "Table 1 lists 0.055 for both absorbers and the paper compares them at the "
                    "same mass, so the equal-mass GA keeps it; with the mass free, Eq. (12), which "
                    "has no mass penalty, drives the GA to a heavier absorber.",
-                   f"{mu.text('.3f')} (free-mass GA)")
+                   f"{mu.text('.3f')} (free-mass GA)" if ev.seeds("free") else "")
 
 
 def _input(ev: Evidence, c: Claim) -> Verdict:
@@ -436,6 +439,7 @@ def _coefficient_claim(ev: Evidence, c: Claim, name: str, power: int) -> Verdict
 
     ours = f"{coef.text('.3g', ' ' + unit)} (equal-mass GA)"
     spread = coef.triple(".3g", " " + unit)
+    free_text = f"{free.text('.3g', ' ' + unit)} (free-mass GA)" if ev.seeds("free") else ""
     if power:
         eff = ev.over_seeds("equal", effect)
         if not eff.median >= c.thresholds["effect"]:
@@ -444,15 +448,14 @@ def _coefficient_claim(ev: Evidence, c: Claim, name: str, power: int) -> Verdict
                            f"{100 * eff.median:.1f} % of the linear force (median over seeds): "
                            f"below {100 * c.thresholds['effect']:g} %, it does nothing there, "
                            "so its value is not determined by the optimisation.",
-                           f"{free.text('.3g', ' ' + unit)} (free-mass GA)", spread)
+                           free_text, spread)
     v = verdict_for(0.0, coef.median / paper - 1.0, c.thresholds["close"], c.thresholds["near"])
     reason = ("Our m2 is derived from Table 1's a1 (sqrt(a1/m2) = BPF), so Table 1's a1 is "
               "tuned to the BPF by construction; the GA's depends on what Eq. (12) rewards."
               if name == "a1" else
               "The optimum depends on the unreported forces (the stroke sets how much the term "
               "matters) and on the GA's bounds: compare fitness, not coefficients.")
-    return Verdict(c.id, ours, v, reason, f"{free.text('.3g', ' ' + unit)} (free-mass GA)",
-                   spread)
+    return Verdict(c.id, ours, v, reason, free_text, spread)
 
 
 def _dva_bpf(ev: Evidence, c: Claim) -> Verdict:

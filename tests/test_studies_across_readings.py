@@ -1,0 +1,287 @@
+"""The chain in every reading (ndva_study.studies.across_readings): the tables on hand-built
+inputs, a tiny run, and the saved results of `make readings` re-checked design by design."""
+
+from __future__ import annotations
+
+import io
+import math
+import tomllib
+from types import MappingProxyType
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from ndva_study import readings
+from ndva_study.design import evaluate, read_ga_result
+from ndva_study.errors import DataError
+from ndva_study.model import Absorber
+from ndva_study.paths import READINGS, READINGS_RESULTS, RESULTS
+from ndva_study.studies import across_readings as A
+from ndva_study.studies import verdicts
+from ndva_study.studies.verdicts import Evidence
+from ndva_study.tuning import tuned_scenario
+
+G0 = 9.80665
+MU = 0.055
+NAMES = list(tomllib.loads(READINGS.read_text(encoding="utf-8")))
+H = list(range(1, 12))
+
+
+def _accel(f, x):
+    return (2 * math.pi * f) ** 2 * x / G0
+
+
+# -- hand-built inputs ---------------------------------------------------------------------
+
+
+def _evidence(scenario, amplitudes, designs):
+    idx = pd.Index(H, name="harmonic")
+    att = pd.DataFrame({k: np.zeros(11) for k in amplitudes if k != "none"}, index=idx)
+    return Evidence(scenario, att, att[["DVA", "Table 1 NDVA"]], pd.DataFrame(amplitudes,
+                                                                            index=idx),
+                    pd.DataFrame.from_dict(designs, orient="index"), MappingProxyType({}), ())
+
+
+def _row(variant, fitness):
+    return {"m2": 1.0, "a1": 1.0, "a3": 0.0, "a5": 0.0, "fitness": fitness, "status": "ok",
+            "stroke": 1e-3, "variant": variant}
+
+
+def test_acceleration_table_in_um_and_g_from_the_closed_form(ref):
+    rng = np.random.default_rng(1)
+    names = ["none", "DVA", "Table 1 NDVA", "equal seed0", "equal seed1", "equal seed2",
+             "free seed0", "free seed1"]
+    amps = {k: rng.uniform(1e-7, 1e-4, 11) for k in names}
+    designs = {"DVA": _row("", 3e-5), "Table 1 NDVA": _row("", 4e-5),
+               "equal seed0": _row("equal", 3e-5), "equal seed1": _row("equal", 1e-5),
+               "equal seed2": _row("equal", 2e-5), "free seed0": _row("free", 2e-6),
+               "free seed1": _row("free", 1e-6)}
+    ev = _evidence(ref, amps, designs)
+    t = A.acceleration_table(ev)
+    assert list(t.columns) == ["harmonic", "f", "design", "x_um", "a_g"]
+    labels = ["primary alone", "DVA", "Table 1 NDVA", "GA, equal mass", "GA, free mass"]
+    assert list(dict.fromkeys(t.design)) == labels and len(t) == 5 * 11
+    # The GA rows are the median seed by Eq. (12): the middle of three, the lower of two.
+    source = dict(zip(labels, ["none", "DVA", "Table 1 NDVA", "equal seed2", "free seed1"],
+                      strict=True))
+    for label, col in source.items():
+        rows = t[t.design == label]
+        assert list(rows.harmonic) == H
+        np.testing.assert_allclose(rows.f, np.array(H) * ref.f_rot, rtol=1e-12)
+        np.testing.assert_allclose(rows.x_um, 1e6 * amps[col], rtol=1e-12)
+        np.testing.assert_allclose(rows.a_g, _accel(rows.f.to_numpy(), amps[col]), rtol=1e-12)
+    assert A.median_seed(ev, "equal") == "equal seed2"
+    assert A.median_seed(ev, "free") == "free seed1"
+    assert A.median_seed(ev, "other") is None
+    # Without GA seeds the table has the three fixed designs only.
+    bare = _evidence(ref, {k: amps[k] for k in names[:3]},
+                     {k: designs[k] for k in ("DVA", "Table 1 NDVA")})
+    assert list(dict.fromkeys(A.acceleration_table(bare).design)) == labels[:3]
+
+
+def _result(name, verdict_of):
+    v = pd.DataFrame([{"id": cid, "claim": f"claim {cid}", "paper": "yes", "ours": f"{name} {cid}",
+                       "verdict": verdict, "reason": "r", "free_mass": "", "spread": "1 / 2 / 3"}
+                      for cid, verdict in verdict_of.items()])
+    return A.ReadingResult(name, f"statement of {name}", {}, pd.DataFrame(), v, pd.DataFrame(),
+                           {}, {}, {})
+
+
+@pytest.fixture
+def hand_results():
+    return {"reference": _result("reference", {"C1": "reproduced", "C2": "partly",
+                                               "C3": "not checkable"}),
+            "b": _result("b", {"C1": "reproduced", "C2": "partly", "C3": "reproduced"}),
+            "c": _result("c", {"C1": "reproduced", "C2": "not reproduced", "C3": "partly"})}
+
+
+def test_verdict_matrix_and_robustness_on_a_hand_built_matrix(hand_results):
+    m = A.verdict_matrix(hand_results)
+    assert list(m.columns) == ["reference", "b", "c"] and list(m.index) == ["C1", "C2", "C3"]
+    assert m.loc["C3", "b"] == "reproduced" and m.loc["C2", "c"] == "not reproduced"
+    rob = A.robustness(m)
+    assert rob.index.name == "claim" and list(rob.index) == ["C1", "C2", "C3"]
+    assert list(rob.robust) == [True, False, False]
+    assert list(rob.verdict) == ["reproduced", "partly", "not checkable"]
+    assert list(rob.hinges_on) == ["", "c: not reproduced", "b: reproduced; c: partly"]
+    assert rob.loc["C1", "counts"] == "reproduced 3"
+    assert rob.loc["C2", "counts"] == "partly 2, not reproduced 1"
+    # Another reference column: the others are compared with it.
+    rob_b = A.robustness(m, reference="b")
+    assert rob_b.loc["C3", "hinges_on"] == "reference: not checkable; c: partly"
+    with pytest.raises(DataError, match="no reading 'zzz'"):
+        A.robustness(m, reference="zzz")
+    with pytest.raises(DataError, match="no reading 'reference'"):
+        A.robustness(m[["b", "c"]])
+
+
+def test_readings_table_is_one_row_per_claim_and_reading(hand_results):
+    t = A.readings_table(hand_results)
+    assert list(t.columns) == ["claim", "reading", "statement", "paper", "ours", "verdict",
+                               "spread", "free_mass"]
+    assert len(t) == 9
+    row = t[(t.claim == "C3") & (t.reading == "c")].iloc[0]
+    assert (row.verdict, row.ours, row.statement) == ("partly", "c C3", "claim C3")
+
+
+def test_read_reading_results_names_the_missing_reading_and_make_readings(tmp_path):
+    with pytest.raises(DataError, match=r"no result for reading 'reference'.*make readings"):
+        A.read_reading_results(tmp_path, ["reference"])
+
+
+def test_from_dict_names_the_first_missing_field(hand_results):
+    d = hand_results["b"].to_dict()
+    del d["ga"]
+    with pytest.raises(DataError, match="reading result 'b': no 'ga'"):
+        A.ReadingResult.from_dict(d)
+
+
+# -- a tiny run on the reference -------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def tiny(reference):
+    return A.run_reading("reference", "the reference", reference, [0, 1], pop_size=6, n_gen=2)
+
+
+def _ga_scenario(scenario, variant):
+    """The scenario each GA variant ran on: the equal-mass GA's has m2/m1 = 0.055."""
+    if variant == "equal" and not math.isclose(scenario.mu, MU, rel_tol=1e-9):
+        return tuned_scenario(scenario, "bpf", mu=MU)
+    return scenario
+
+
+def _check_ga_records(result, scenario):
+    for variant in A.VARIANTS:
+        runs = result.ga[variant]
+        X = np.array([g["X"] for g in runs])
+        names = [f"{variant} seed{g['seed']}" for g in runs]
+        assert list(result.designs.loc[names, "variant"]) == [variant] * len(runs)
+        np.testing.assert_array_equal(result.designs.loc[names, ["m2", "a1", "a3", "a5"]], X)
+        if variant == "equal":
+            np.testing.assert_allclose(X[:, 0] / scenario.m1, MU, rtol=1e-3)
+        ev = evaluate(X, _ga_scenario(scenario, variant))
+        assert [g["fitness"] for g in runs] == list(ev.fitness), variant
+        assert all(g["status"] == "ok" for g in runs)
+
+
+def _check_accelerations(result):
+    a = result.accelerations
+    np.testing.assert_allclose(a.f, a.harmonic * result.scenario["f_rot"], rtol=1e-12)
+    np.testing.assert_allclose(a.a_g, _accel(a.f.to_numpy(), 1e-6 * a.x_um.to_numpy()),
+                               rtol=1e-12)
+
+
+def test_a_tiny_run_has_both_variants_and_a_verdict_on_every_claim(tiny, reference):
+    d = tiny.designs
+    assert d.loc["DVA", "variant"] == "" and d.loc["Table 1 NDVA", "variant"] == ""
+    assert sorted(d.index[d.variant == "equal"]) == ["equal seed0", "equal seed1"]
+    assert sorted(d.index[d.variant == "free"]) == ["free seed0", "free seed1"]
+    _check_ga_records(tiny, reference)
+    assert list(tiny.verdicts.id) == list(verdicts.load_claims())
+    assert set(tiny.verdicts.verdict) <= set(verdicts.VERDICTS)
+    assert tiny.settings == {"seeds": [0, 1], "pop_size": 6, "n_gen": 2}
+    assert (tiny.scenario["BPF"], tiny.scenario["n_blades"]) == (pytest.approx(17.2), 4)
+    _check_accelerations(tiny)
+    sc = A.reading_scalars(tiny)
+    assert sum(sc[f"n_{v.replace(' ', '_')}"] for v in verdicts.VERDICTS) == len(tiny.verdicts)
+    assert sc["fitness_dva"] == d.loc["DVA", "fitness"]
+
+
+def test_the_bare_primary_in_g_against_its_exact_receptance(tiny, reference):
+    s = reference
+    w = 2 * math.pi * s.f
+    x = s.F0 / np.abs(s.k1 - s.m1 * w**2 + 1j * w * s.c1)
+    g = _accel(s.f, x)
+    sig = tiny.signature
+    assert sig["bare_peak_per_rev"] == int(s.harmonics[np.argmax(g)]) == 8
+    assert sig["bare_peak_g"] == pytest.approx(g.max(), rel=1e-3)
+    assert sig["plausible"] is bool(g.max() <= A.PLAUSIBLE_G) is False
+    bare = tiny.accelerations[tiny.accelerations.design == "primary alone"]
+    np.testing.assert_allclose(bare.a_g, g, rtol=1e-3)
+
+
+def test_a_reading_result_round_trips_through_json(tiny, tmp_path):
+    path = A.write_reading_result(tiny, tmp_path / "reference.json")
+    back = A.read_reading_result(path)
+    for key in ("name", "statement", "scenario", "signature", "ga", "settings"):
+        assert getattr(back, key) == getattr(tiny, key), key
+    for key in ("designs", "verdicts", "accelerations"):
+        pd.testing.assert_frame_equal(getattr(back, key), getattr(tiny, key), check_like=True)
+    assert A.read_reading_results(tmp_path, ["reference"])["reference"].name == "reference"
+
+
+def test_a_read_back_reading_result_keeps_its_column_order(tiny, tmp_path):
+    back = A.read_reading_result(A.write_reading_result(tiny, tmp_path / "reference.json"))
+    for key in ("designs", "verdicts", "accelerations"):
+        assert list(getattr(back, key).columns) == list(getattr(tiny, key).columns), key
+
+
+# -- the saved results of `make readings` ----------------------------------------------------
+
+
+def _saved(name):
+    path = READINGS_RESULTS / f"{name}.json"
+    assert path.is_file(), (f"{path} is missing: the saved results of every reading of "
+                            f"{READINGS.name} come from `make readings`")
+    return A.read_reading_result(path)
+
+
+def test_there_is_one_saved_result_per_reading_and_no_other():
+    assert READINGS_RESULTS.is_dir(), f"{READINGS_RESULTS} is missing: run `make readings`"
+    assert sorted(p.stem for p in READINGS_RESULTS.glob("*.json")) == sorted(NAMES)
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_a_saved_result_has_the_full_budget_and_every_verdict(name):
+    r = _saved(name)
+    assert r.name == name
+    assert r.statement == readings.load_readings()[name].statement
+    assert r.settings == {"seeds": [0, 1, 2, 3, 4], "pop_size": 50, "n_gen": 50}
+    for variant in A.VARIANTS:
+        assert [g["seed"] for g in r.ga[variant]] == [0, 1, 2, 3, 4]
+    assert list(r.verdicts.id) == list(verdicts.load_claims())
+    assert set(r.verdicts.verdict) <= set(verdicts.VERDICTS)
+    s = readings.reading_scenario(name)
+    assert r.scenario["F0"] == list(s.F0) and r.scenario["t_end"] == s.t_end
+    assert r.scenario["m1"] == s.m1 and r.scenario["zeta2"] == s.zeta2
+    _check_accelerations(r)
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_every_saved_ga_design_re_evaluates_to_its_fitness(name):
+    _check_ga_records(_saved(name), readings.reading_scenario(name))
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_each_readings_best_equal_mass_design_is_a_steady_state_under_dop853(
+        name, dop853_steady_state):
+    r = _saved(name)
+    s = _ga_scenario(readings.reading_scenario(name), "equal")
+    best = min(r.ga["equal"], key=lambda g: g["fitness"])
+    m2, a1, a3, a5 = best["X"]
+    res = dop853_steady_state(s, Absorber(m2, s.zeta2, a1, a3, a5))
+    assert res.status == "ok", (name, best["seed"], res.status, res.return_residual, res.growth)
+    fast = evaluate([best["X"]], s).amplitudes[0]
+    np.testing.assert_allclose(res.amplitudes, fast, rtol=5e-4)
+
+
+@pytest.mark.parametrize(("variant", "tag"), [("equal", ""), ("free", "_free")])
+def test_the_reference_readings_ga_is_the_ga_of_notebook_03(variant, tag):
+    # Two pipelines, the same seeds and budget: the same designs.
+    r = _saved("reference")
+    for g in r.ga[variant]:
+        path = RESULTS / f"ga_reference{tag}_seed{g['seed']}.json"
+        assert path.is_file(), f"{path} is missing: notebook 03 writes it"
+        nb = read_ga_result(path)
+        np.testing.assert_array_equal(g["X"], nb.best_X, err_msg=str(path))
+        assert g["fitness"] == nb.best_fitness, path
+
+
+def test_the_committed_readings_csv_is_the_table_of_the_saved_results():
+    path = RESULTS / "readings.csv"
+    assert path.is_file(), f"{path} is missing: notebook 07 writes it"
+    results = A.read_reading_results(READINGS_RESULTS, readings.load_readings())
+    expected = pd.read_csv(io.StringIO(A.readings_table(results).to_csv(index=False)))
+    pd.testing.assert_frame_equal(pd.read_csv(path), expected)

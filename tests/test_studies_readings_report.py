@@ -1,0 +1,155 @@
+"""The report across readings (ndva_study.studies.readings_report): the findings table on
+hand-built verdicts, the README block rewritten in a temporary copy, and the committed
+README held to the saved results."""
+
+from __future__ import annotations
+
+import json
+import tomllib
+
+import pandas as pd
+import pytest
+
+from ndva_study.errors import DataError
+from ndva_study.paths import READINGS, READINGS_RESULTS, README, RESULTS
+from ndva_study.readings import load_readings
+from ndva_study.studies import across_readings as A
+from ndva_study.studies import consistency as C
+from ndva_study.studies import readings_report as R
+from ndva_study.studies.verdicts import VERDICTS, load_claims
+
+NAMES = list(tomllib.loads(READINGS.read_text(encoding="utf-8")))
+CLAIMS = load_claims()
+IDS = list(CLAIMS)
+
+
+def _verdicts_of(k):
+    """Verdicts of reading number k: claim i gets VERDICTS[(i (k + 1)) % 4], except the
+    first five claims, "reproduced" in every reading."""
+    return {cid: VERDICTS[0 if i < 5 else (i * (k + 1)) % 4] for i, cid in enumerate(IDS)}
+
+
+def _result(name, verdict_of):
+    v = pd.DataFrame([{"id": cid, "claim": CLAIMS[cid].statement, "paper": CLAIMS[cid].paper,
+                       "ours": "o", "verdict": verdict, "reason": "r", "free_mass": "",
+                       "spread": ""} for cid, verdict in verdict_of.items()])
+    designs = pd.DataFrame.from_dict(
+        {"DVA": {"fitness": 3e-5, "variant": ""}, "Table 1 NDVA": {"fitness": 4e-5, "variant": ""},
+         "equal seed0": {"fitness": 2e-5, "variant": "equal"},
+         "free seed0": {"fitness": 1e-5, "variant": "free"}}, orient="index").rename_axis(
+             "design")
+    acc = pd.DataFrame([{"harmonic": h, "f": 4.3 * h, "design": d, "x_um": 1.0, "a_g": 0.1 * h}
+                        for d in ("primary alone", "DVA") for h in range(1, 12)])
+    ga = {v: [{"seed": 0, "X": [1.0, 2.0, -3.0, 4.0], "fitness": f, "status": "ok",
+               "active_bounds": [], "status_counts": {}, "n_evals": 1, "wall_time": 0.1}]
+          for v, f in (("equal", 2e-5), ("free", 1e-5))}
+    return A.ReadingResult(
+        name, f"statement of {name}",
+        {"f_rot": 4.3, "BPF": 17.2, "f_n": 34.4, "n_blades": 4, "m1": 344.0, "m2": 18.9,
+         "zeta1": 0.005, "zeta2": 0.005, "k1": 1.6e7, "k2": 2.21e5, "F0": [100.0] * 11,
+         "t_end": 10.0}, designs, v, acc,
+        {"bare_peak_g": 1.1, "bare_peak_per_rev": 8, "plausible": False}, ga,
+        {"seeds": [0], "pop_size": 1, "n_gen": 1})
+
+
+@pytest.fixture
+def three():
+    return {"reference": _result("reference", _verdicts_of(0)),
+            "b": _result("b", _verdicts_of(1)), "c": _result("c", _verdicts_of(2))}
+
+
+def _row_of(text, cid):
+    (row,) = [line for line in text.splitlines() if line.startswith(f"| {cid}: ")]
+    return row
+
+
+def test_findings_have_one_row_per_claim_with_the_reference_verdict(three):
+    text = R.findings_markdown(three)
+    lines = text.splitlines()
+    assert lines[:2] == ["| claim | paper | reference reading | across the readings |",
+                         "|---|---|---|---|"]
+    assert len(lines) == 2 + len(IDS)
+    ref = _verdicts_of(0)
+    for cid in IDS:
+        cells = [c.strip() for c in _row_of(text, cid).strip("|").split("|")]
+        verdicts = [_verdicts_of(k)[cid] for k in range(3)]
+        assert cells[:3] == [f"{cid}: {CLAIMS[cid].statement}", CLAIMS[cid].paper, ref[cid]]
+        if len(set(verdicts)) == 1:
+            assert cells[3] == "the same in all 3"
+        else:
+            agree = sum(v == ref[cid] for v in verdicts)
+            others = ", ".join(f"{n}: {v}" for n, v in zip(("b", "c"), verdicts[1:], strict=True)
+                               if v != ref[cid])
+            assert cells[3] == f"{agree} of 3 agree; {others}"
+
+
+def test_robustness_text_lists_every_claim_exactly_once(three):
+    rob = A.robustness(A.verdict_matrix(three))
+    text = R.robustness_text(rob, three)
+    head, hinge = text.split("**Hinging on the reading:**")
+    robust = [cid for cid in IDS if len({_verdicts_of(k)[cid] for k in range(3)}) == 1]
+    assert len(robust) >= 5 and len(robust) < len(IDS)
+    for cid in IDS:
+        assert text.count(f"**{cid}**") == 1, cid
+        assert (f"**{cid}**" in head) == (cid in robust), cid
+        assert (f"**{cid}**" in hinge) == (cid not in robust), cid
+    assert f"({len(robust)} of {len(IDS)} claims)" in head
+    assert "all 3 readings" in head
+
+
+def test_update_readme_without_markers_is_a_data_error(tmp_path):
+    readme = tmp_path / "README.md"
+    readme.write_text(f"# x\n\n{R.FINDINGS_START}\nno end marker\n", encoding="utf-8")
+    with pytest.raises(DataError, match="no findings block"):
+        R.update_readme(readme, tmp_path, check=True)
+    readme.write_text("# x\n", encoding="utf-8")
+    with pytest.raises(DataError, match="no findings block"):
+        R.update_readme(readme, tmp_path)
+    assert readme.read_text(encoding="utf-8") == "# x\n"
+
+
+def test_update_readme_rewrites_only_its_block(tmp_path):
+    results = {n: _result(n, _verdicts_of(k % 3)) for k, n in enumerate(NAMES)}
+    folder = tmp_path / "results" / "readings"
+    for n, r in results.items():
+        A.write_reading_result(r, folder / f"{n}.json")
+    x = [2.0, 1.2, -1.9, 26.0, 0.4987, 2.0, 2.0]
+    search = {"best": {"residual": 1.05, "gap": 0.018, "x": x}, "unique": False,
+              "runs": [{"residual": 1.05, "x": x}, {"residual": 3.7, "x": [*x[:6], 0.0]}],
+              "on_bounds": [], "settings": {"ranges": {k: list(v) for k, v in
+                                                       C.UNKNOWNS.items()}},
+              "changes": {"damping_convention": {"value": "loss_factor", "reason": "r"}}}
+    (tmp_path / "results" / "paper_consistent.json").write_text(json.dumps(search),
+                                                                  encoding="utf-8")
+    readme = tmp_path / "README.md"
+    before = f"# Study\n\nIntro.\n\n{R.FINDINGS_START}\nstale table\n{R.FINDINGS_END}\n\nTail.\n"
+    readme.write_text(before, encoding="utf-8")
+    assert R.update_readme(readme, folder, check=True) is False
+    assert readme.read_text(encoding="utf-8") == before          # check writes nothing
+    assert R.update_readme(readme, folder) is False
+    loaded = A.read_reading_results(folder, NAMES)
+    table = R.findings_markdown(loaded, search)
+    assert readme.read_text(encoding="utf-8") == (
+        f"# Study\n\nIntro.\n\n{R.FINDINGS_START}\n{table}\n{R.FINDINGS_END}\n\nTail.\n")
+    assert R.update_readme(readme, folder, check=True) is True
+    # The table ends the block: one row per claim after the key numbers.
+    rows = [line for line in table.splitlines() if line.startswith("| ") and ": " in line]
+    assert [line.split(":")[0][2:] for line in rows] == IDS
+
+
+def test_the_readme_findings_are_generated_from_the_saved_results():
+    text = README.read_text(encoding="utf-8")
+    assert R.FINDINGS_START in text and R.FINDINGS_END in text, (
+        f"{README} has no findings block: run `make figures`")
+    block = text.split(R.FINDINGS_START, 1)[1].split(R.FINDINGS_END, 1)[0]
+    results = A.read_reading_results(READINGS_RESULTS, load_readings())
+    search = json.loads((RESULTS / "paper_consistent.json").read_text(encoding="utf-8"))
+    assert block == "\n" + R.findings_markdown(results, search) + "\n"
+    assert R.update_readme(check=True) is True
+
+
+def test_the_saved_robustness_text_lists_every_claim_exactly_once():
+    results = A.read_reading_results(READINGS_RESULTS, load_readings())
+    text = R.robustness_text(A.robustness(A.verdict_matrix(results)), results)
+    for cid in IDS:
+        assert text.count(f"**{cid}**") == 1, cid
