@@ -40,7 +40,7 @@ readings: $(STAMP)
 test: unit nbval lint browser
 
 unit: $(STAMP)
-	$(PY) -m pytest -q tests --ignore=tests/browser
+	$(PY) -m pytest -q -n auto tests --ignore=tests/browser
 
 nbval: $(STAMP)
 	$(PY) -m pytest -q -p no:cacheprovider --nbval --nbval-current-env \

@@ -123,8 +123,24 @@ def test_failed_write_leaves_old_file_intact(tiny_runs, tmp_path, monkeypatch):
 _RESULTS = Path(__file__).resolve().parent.parent / "data" / "results"
 
 
-@pytest.mark.parametrize("name", sorted(p.name for p in _RESULTS.glob("ga_*.json")
-                                        if "best_X" in json.loads(p.read_text())))
+_SAVED = sorted(p.name for p in _RESULTS.glob("ga_*.json") if "best_X" in json.loads(p.read_text()))
+_SEEDS = [n for n in _SAVED if "_seed" in n]
+
+
+def test_every_saved_best_design_is_one_of_its_seeds():
+    # The *_best.json files are copies of a seed's result, so the DOP853 check of the seed
+    # files below covers them.
+    bests = [n for n in _SAVED if n.endswith("_best.json")]
+    assert bests
+    for name in bests:
+        stem = name.removesuffix("_best.json")
+        seeds = [O.read_ga_result(_RESULTS / n) for n in _SEEDS
+                 if n.removesuffix(".json").rsplit("_seed", 1)[0] == stem]
+        best = O.read_ga_result(_RESULTS / name)
+        assert any(np.array_equal(best.best_X, r.best_X) for r in seeds), name
+
+
+@pytest.mark.parametrize("name", _SEEDS)
 def test_every_saved_design_is_a_reproducible_steady_state_under_dop853(ref, name):
     # Independent of the fast RK4 path the GA used: scipy's DOP853 at rtol 1e-10 through
     # the same procedure (settling, windows, one-period return, twin run from a perturbed
@@ -136,4 +152,6 @@ def test_every_saved_design_is_a_reproducible_steady_state_under_dop853(ref, nam
                        solver="DOP853", rtol=1e-10, atol=1e-14)
     assert res.status == "ok", (name, res.status, res.return_residual, res.growth)
     if r.settings["measurement"] == "steady":   # a record GA saves whole-record amplitudes
-        np.testing.assert_allclose(res.amplitudes, r.best_amplitudes, rtol=5e-4)
+        # within the steady state's own tolerance, steady_rtol |X| + steady_atol, tenfold
+        np.testing.assert_allclose(res.amplitudes, r.best_amplitudes, rtol=5e-4,
+                                   atol=10 * ref.steady_atol)

@@ -264,7 +264,9 @@ def test_each_readings_best_equal_mass_design_is_a_steady_state_under_dop853(
     res = dop853_steady_state(s, Absorber(m2, s.zeta2, a1, a3, a5))
     assert res.status == "ok", (name, best["seed"], res.status, res.return_residual, res.growth)
     fast = evaluate([best["X"]], s).amplitudes[0]
-    np.testing.assert_allclose(res.amplitudes, fast, rtol=5e-4)
+    # within the steady state's own tolerance, steady_rtol |X| + steady_atol, tenfold: a
+    # harmonic forced at a fraction of a newton moves nanometres
+    np.testing.assert_allclose(res.amplitudes, fast, rtol=5e-4, atol=10 * s.steady_atol)
 
 
 @pytest.mark.parametrize(("variant", "tag"), [("equal", ""), ("free", "_free")])
