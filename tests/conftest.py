@@ -160,3 +160,31 @@ def _square_spec_fixture(write_spec):
                                   f"[vary]\n{vary}\n")
 
     return square_spec
+
+
+@pytest.fixture(name="dop853_flow", scope="session")
+def _dop853_flow_fixture():
+    """scipy's DOP853 over whole rotor periods from a state: the independent integrator of
+    the periodic tests, and the state's scales (displacement, velocity) for comparisons."""
+    from types import SimpleNamespace
+
+    import numpy as np
+    from scipy.integrate import solve_ivp
+
+    from ndva_study.model import equations_of_motion
+
+    def flow(scenario, absorber, y0, periods=1.0, n_eval=None):
+        T = periods / scenario.f_rot
+        t_eval = None if n_eval is None else np.linspace(0.0, T, n_eval + 1)
+        sol = solve_ivp(equations_of_motion(scenario, absorber_for(scenario, absorber)),
+                        (0.0, T), np.asarray(y0, dtype=float), method="DOP853", rtol=1e-10,
+                        atol=1e-14, t_eval=t_eval)
+        assert sol.success
+        return sol
+
+    def scales(y0):
+        sx = max(abs(y0[0]), abs(y0[2]))
+        sv = max(abs(y0[1]), abs(y0[3]))
+        return np.array([sx, sv, sx, sv])
+
+    return SimpleNamespace(flow=flow, scales=scales)

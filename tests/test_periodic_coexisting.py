@@ -5,31 +5,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from scipy.integrate import solve_ivp
 
-from ndva_study import absorber_for
-from ndva_study.model import equations_of_motion
 from ndva_study.periodic import find_coexisting, monodromy, solve_periodic
 
 
-def _flow_reference(scenario, absorber, y0, periods=1.0, n_eval=None):
-    """scipy DOP853 over ``periods`` fundamental periods from y0: the independent integrator."""
-    T = periods / scenario.f_rot
-    t_eval = None if n_eval is None else np.linspace(0.0, T, n_eval + 1)
-    sol = solve_ivp(equations_of_motion(scenario, absorber_for(scenario, absorber)), (0.0, T),
-                    np.asarray(y0, dtype=float), method="DOP853", rtol=1e-10, atol=1e-14,
-                    t_eval=t_eval)
-    assert sol.success
-    return sol
-
-
-def _scales(y0):
-    sx = max(abs(y0[0]), abs(y0[2]))
-    sv = max(abs(y0[1]), abs(y0[3]))
-    return np.array([sx, sv, sx, sv])
-
-
-def test_reference_ndva_has_two_coexisting_stable_solutions(ref, coexisting):
+def test_reference_ndva_has_two_coexisting_stable_solutions(ref, coexisting, dop853_flow):
     stable = [s for s in coexisting.solutions if s.stable]
     assert len(stable) >= 2
     small, large = stable[0], stable[-1]
@@ -38,14 +18,14 @@ def test_reference_ndva_has_two_coexisting_stable_solutions(ref, coexisting):
     assert abs(large.amplitudes[bpf] / small.amplitudes[bpf] - 1.0) > 0.5
     # each is a true periodic orbit of Eq. (10)-(11), not an artefact of the RK4 map
     for s in (small, large):
-        yT = _flow_reference(ref, "nonlinear", s.y0).y[:, -1]
-        assert np.max(np.abs(yT - s.y0) / _scales(s.y0)) < 1e-3
+        yT = dop853_flow.flow(ref, "nonlinear", s.y0).y[:, -1]
+        assert np.max(np.abs(yT - s.y0) / dop853_flow.scales(s.y0)) < 1e-3
     # the one the paper's simulation from rest reaches is the small-stroke one
     rest = solve_periodic(ref, "nonlinear", guess="rest")
     assert rest.stroke == pytest.approx(small.stroke, rel=1e-6)
 
 
-def test_unstable_solution_perturbation_grows_as_its_multiplier(ref):
+def test_unstable_solution_perturbation_grows_as_its_multiplier(ref, dop853_flow):
     s = ref.with_rotor_speed(1.05)
     found = find_coexisting(s, "nonlinear", n_starts=48, seed=0)
     unstable = [x for x in found.solutions if not x.stable]
@@ -56,10 +36,11 @@ def test_unstable_solution_perturbation_grows_as_its_multiplier(ref):
     lam, V = np.linalg.eig(Phi)
     k = int(np.argmax(np.abs(lam)))
     v = np.real(V[:, k])
-    d0 = 1e-7 * v / np.max(np.abs(v / _scales(u.y0)))  # an eigenvector, 1e-7 of the orbit
-    base = _flow_reference(s, "nonlinear", u.y0).y[:, -1]
-    pert = _flow_reference(s, "nonlinear", u.y0 + d0).y[:, -1]
-    growth = np.linalg.norm((pert - base) / _scales(u.y0)) / np.linalg.norm(d0 / _scales(u.y0))
+    sc = dop853_flow.scales(u.y0)
+    d0 = 1e-7 * v / np.max(np.abs(v / sc))  # an eigenvector, 1e-7 of the orbit
+    base = dop853_flow.flow(s, "nonlinear", u.y0).y[:, -1]
+    pert = dop853_flow.flow(s, "nonlinear", u.y0 + d0).y[:, -1]
+    growth = np.linalg.norm((pert - base) / sc) / np.linalg.norm(d0 / sc)
     assert growth == pytest.approx(abs(lam[k]), rel=0.05)
     assert growth > 1.0
 

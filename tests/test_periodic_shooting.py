@@ -8,7 +8,6 @@ import math
 
 import numpy as np
 import pytest
-from scipy.integrate import solve_ivp
 
 from ndva_study import (
     Absorber,
@@ -16,7 +15,6 @@ from ndva_study import (
     harmonic_amplitudes,
     linear_amplitudes,
 )
-from ndva_study.model import equations_of_motion
 from ndva_study.periodic import (
     PeriodicSolution,
     linear_guess,
@@ -24,23 +22,6 @@ from ndva_study.periodic import (
     periodic_orbit,
     solve_periodic,
 )
-
-
-def _flow_reference(scenario, absorber, y0, periods=1.0, n_eval=None):
-    """scipy DOP853 over ``periods`` fundamental periods from y0: the independent integrator."""
-    T = periods / scenario.f_rot
-    t_eval = None if n_eval is None else np.linspace(0.0, T, n_eval + 1)
-    sol = solve_ivp(equations_of_motion(scenario, absorber_for(scenario, absorber)), (0.0, T),
-                    np.asarray(y0, dtype=float), method="DOP853", rtol=1e-10, atol=1e-14,
-                    t_eval=t_eval)
-    assert sol.success
-    return sol
-
-
-def _scales(y0):
-    sx = max(abs(y0[0]), abs(y0[2]))
-    sv = max(abs(y0[1]), abs(y0[3]))
-    return np.array([sx, sv, sx, sv])
 
 
 def test_linear_dva_periodic_amplitudes_equal_exact_frf(ref):
@@ -70,10 +51,10 @@ def test_linear_dva_floquet_multipliers_equal_exp_of_state_matrix_eigenvalues(re
     assert sol.stable and sol.instability == "none"
 
 
-def test_linear_guess_is_the_periodic_state_of_the_linear_dva(ref):
+def test_linear_guess_is_the_periodic_state_of_the_linear_dva(ref, dop853_flow):
     y0 = linear_guess(ref, "linear")
-    yT = _flow_reference(ref, "linear", y0).y[:, -1]
-    np.testing.assert_allclose(yT / _scales(y0), y0 / _scales(y0), atol=1e-7)
+    yT = dop853_flow.flow(ref, "linear", y0).y[:, -1]
+    np.testing.assert_allclose(yT / dop853_flow.scales(y0), y0 / dop853_flow.scales(y0), atol=1e-7)
 
 
 @pytest.mark.parametrize("force_scale", [1.0, 2.0])
@@ -97,11 +78,11 @@ def test_hardening_absorber_periodic_solution_agrees_with_long_time_integration(
     np.testing.assert_allclose(sol.amplitudes, long.amplitudes, rtol=2e-4)
 
 
-def test_ndva_periodic_orbit_closes_under_an_independent_integrator(ref):
+def test_ndva_periodic_orbit_closes_under_an_independent_integrator(ref, dop853_flow):
     sol = solve_periodic(ref, "nonlinear")
     n = 512
-    r = _flow_reference(ref, "nonlinear", sol.y0, n_eval=n)
-    sc = _scales(sol.y0)
+    r = dop853_flow.flow(ref, "nonlinear", sol.y0, n_eval=n)
+    sc = dop853_flow.scales(sol.y0)
     assert np.max(np.abs(r.y[:, -1] - sol.y0) / sc) < 1e-3
     A = harmonic_amplitudes(r.y[0, :-1], 1.0 / (ref.f_rot * n), ref.f)
     np.testing.assert_allclose(A, sol.amplitudes, rtol=5e-3)
@@ -111,17 +92,17 @@ def test_ndva_periodic_orbit_closes_under_an_independent_integrator(ref):
     assert Y[-1] == pytest.approx(Y[0], rel=1e-6, abs=1e-12)
 
 
-def test_monodromy_matches_finite_differences_of_an_independent_integrator(ref):
+def test_monodromy_matches_finite_differences_of_an_independent_integrator(ref, dop853_flow):
     sol = solve_periodic(ref, "nonlinear")
     _, Phi = monodromy(ref, "nonlinear", sol.y0, steps_per_period=2048)
-    sc = _scales(sol.y0)
+    sc = dop853_flow.scales(sol.y0)
     fd = np.empty((4, 4))
     for j in range(4):
         h = 1e-5 * sc[j]
         e = np.zeros(4)
         e[j] = h
-        plus = _flow_reference(ref, "nonlinear", sol.y0 + e).y[:, -1]
-        minus = _flow_reference(ref, "nonlinear", sol.y0 - e).y[:, -1]
+        plus = dop853_flow.flow(ref, "nonlinear", sol.y0 + e).y[:, -1]
+        minus = dop853_flow.flow(ref, "nonlinear", sol.y0 - e).y[:, -1]
         fd[:, j] = (plus - minus) / (2.0 * h)
     # Compare in scaled coordinates, where every entry is O(1).
     D = np.diag(sc)
