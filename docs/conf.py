@@ -48,11 +48,27 @@ def _copy_chapters(src: Path, dst: Path) -> None:
             shutil.copyfile(path, dst / name)
 
 
+def _link_data(link: Path, target: Path) -> None:
+    """Make ``link`` a symbolic link to the repository's ``data/`` folder.
+
+    The chapters link to data files as ``../data/...``, which is right from
+    ``notebooks/`` (JupyterLab, GitHub) and, through this link, from the copies in
+    ``docs/notebooks/`` too: Sphinx then copies each linked file into the site as a
+    download instead of reporting a missing reference.
+    """
+    if link.is_symlink() and link.resolve() == target.resolve():
+        return
+    if link.is_symlink():
+        link.unlink()
+    link.symlink_to(Path("..") / target.name, target_is_directory=True)
+
+
 _DOCS = Path(__file__).resolve().parent
 _copy_chapters(_DOCS.parent / "notebooks", _DOCS / "notebooks")
+_link_data(_DOCS / "data", _DOCS.parent / "data")
 
 root_doc = "index"
-exclude_patterns = ["**/.ipynb_checkpoints"]
+exclude_patterns = ["**/.ipynb_checkpoints", "data"]
 
 # Stored outputs only: the report shows what make figures computed and nbval checked.
 nb_execution_mode = "off"
