@@ -13,12 +13,13 @@ SWEEP ?= rotor_speed
 
 env: $(STAMP)
 
-$(STAMP): environment.txt pyproject.toml
+$(STAMP): environment.txt pyproject.toml etc/ipython_kernel_config.py
 	@command -v $(PYTHON) >/dev/null || { echo "need $(PYTHON) on PATH" >&2; exit 1; }
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --disable-pip-version-check -r environment.txt
 	$(PY) -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation --config-settings editable_mode=compat -e .
 	$(PY) -m ipykernel install --sys-prefix --name python3 >/dev/null
+	install -D -m 644 etc/ipython_kernel_config.py $(VENV)/etc/ipython/ipython_kernel_config.py
 	touch $(STAMP)
 
 # Everything the study computes: the readings (from scratch), then every notebook in
