@@ -293,7 +293,10 @@ def steady_batch(m1, c1, k1, P, has_abs, Fh, N, dt, n_settle, M, max_windows, rt
     k = np.arange(N)
     cos_t = np.cos(2.0 * np.pi * k / N)
     sin_t = np.sin(2.0 * np.pi * k / N)
-    amps = np.empty((n, nh))
+    # NaN, not empty: a row that stops before its first window (a chaotic start-up with
+    # stop_sensitive, a divergence) never writes its amplitudes, and garbage there once
+    # reached the Pareto archive as random overflowing attenuations.
+    amps = np.full((n, nh), np.nan)
     status = np.empty(n, dtype=np.int64)
     windows = np.empty(n, dtype=np.int64)
     stroke = np.empty(n)

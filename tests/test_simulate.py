@@ -20,10 +20,12 @@ from ndva_study import (
     steady_state_batch,
 )
 from ndva_study import _kernels as K
+from ndva_study.design.comparison import read_rejected_designs
 from ndva_study.model import absorber_for, equations_of_motion, k_eff
 from ndva_study.periodic import linear_guess
 from ndva_study.scenario import min_steps_per_period
 from ndva_study.simulate import candidate_params, record_batch, settle_periods
+from ndva_study.status import Status
 
 OK, NOT_CONVERGED, DIVERGED, NEGATIVE_STIFFNESS, UNDER_RESOLVED, NOT_PERIODIC = range(6)
 
@@ -255,6 +257,22 @@ def test_a_run_stopped_while_approaching_is_not_converged_but_valid(reference, c
     assert b.status[0] == NOT_CONVERGED and b.valid[0] and not b.converged[0]
     assert b.change[0] > 1.0
     assert np.all(np.isfinite(b.amplitudes))
+
+
+def test_a_row_stopped_before_its_first_window_has_no_amplitudes(reference):
+    # The old seed-2 GA optimum separates from its twin during the settling
+    # (data/rejected_designs.toml): with stop_sensitive it stops there, before any window
+    # has measured it, among ordinary rows of the same batch.
+    m2, a1, a3, a5 = read_rejected_designs()["ga_reference_seed2"]["X"]
+    chaotic = [m2, reference.zeta2, a1, a3, a5]
+    P = np.array([chaotic, _row(absorber_for(reference, "nonlinear"))[0], chaotic])
+    b = steady_state_batch(reference, P, stop_sensitive=True)
+    assert list(b.status) == [Status.SENSITIVE, Status.OK, Status.SENSITIVE]
+    assert list(b.windows[[0, 2]]) == [0, 0]
+    assert np.all(np.isnan(b.amplitudes[[0, 2]]))
+    # The ordinary row is unaffected: the same amplitudes as when computed alone.
+    alone = steady_state_batch(reference, P[1:2], stop_sensitive=True).amplitudes[0]
+    np.testing.assert_array_equal(b.amplitudes[1], alone)
 
 
 # -- the steady-state rule on sequences with known limits ----------------------------------
