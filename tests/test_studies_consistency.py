@@ -154,7 +154,7 @@ def test_a_tiny_search_returns_its_best_point_consistently(tiny):
 
 def test_a_tiny_search_result_document_is_a_readable_search_file(tiny, tmp_path):
     path = tmp_path / "found.json"
-    path.write_text(json.dumps(C.result_document(tiny, 1.5)), encoding="utf-8")
+    path.write_text(json.dumps(C.result_document(tiny)), encoding="utf-8")
     toml = tmp_path / "readings.toml"
     toml.write_text(f'[reference]\nstatement = "r"\n[found]\nstatement = "f"\n'
                     f"search = {json.dumps(str(path))}\n", encoding="utf-8")

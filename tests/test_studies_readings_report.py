@@ -41,7 +41,7 @@ def _result(name, verdict_of):
     acc = pd.DataFrame([{"harmonic": h, "f": 4.3 * h, "design": d, "x_um": 1.0, "a_g": 0.1 * h}
                         for d in ("primary alone", "DVA") for h in range(1, 12)])
     ga = {v: [{"seed": 0, "X": [1.0, 2.0, -3.0, 4.0], "fitness": f, "status": "ok",
-               "active_bounds": [], "status_counts": {}, "n_evals": 1, "wall_time": 0.1}]
+               "active_bounds": [], "status_counts": {}, "n_evals": 1}]
           for v, f in (("equal", 2e-5), ("free", 1e-5))}
     return A.ReadingResult(
         name, f"statement of {name}",

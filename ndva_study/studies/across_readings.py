@@ -248,7 +248,8 @@ class ReadingResult:
         :func:`figure_signature`.
     ga : dict
         Per variant, one record per seed: ``seed``, ``X``, ``fitness`` (m), ``status``,
-        ``active_bounds``, ``status_counts``, ``n_evals``, ``wall_time`` (s).
+        ``active_bounds``, ``status_counts``, ``n_evals`` (no wall time: a rerun
+        must give the same file).
     settings : dict
         ``seeds``, ``pop_size``, ``n_gen``.
     """
@@ -313,8 +314,7 @@ def _table(records: Sequence[Mapping[str, Any]], order: Sequence[str]) -> pd.Dat
 def _ga_record(r: GAResult) -> dict[str, Any]:
     return {"seed": r.seed, "X": [float(v) for v in r.best_X], "fitness": r.best_fitness,
             "status": r.best_status, "active_bounds": list(r.active_bounds),
-            "status_counts": dict(r.status_counts), "n_evals": r.n_evals,
-            "wall_time": r.wall_time}
+            "status_counts": dict(r.status_counts), "n_evals": r.n_evals}
 
 
 def _scenario_numbers(s: Scenario) -> dict[str, Any]:

@@ -309,7 +309,7 @@ def agreement(doc: Mapping[str, Any], rel: float = 0.1) -> dict[str, bool]:
     return out
 
 
-def result_document(result: ConsistencyResult, wall_time: float = math.nan) -> dict[str, Any]:
+def result_document(result: ConsistencyResult) -> dict[str, Any]:
     """The search's result as the JSON document ``data/results/paper_consistent.json``.
 
     Besides the result's fields it holds ``statement`` and ``changes`` (each with ``value``
@@ -320,8 +320,10 @@ def result_document(result: ConsistencyResult, wall_time: float = math.nan) -> d
     ----------
     result : ConsistencyResult
         From :func:`search`.
-    wall_time : float
-        Seconds the search took, recorded for the reader.
+
+    Notes
+    -----
+    No wall time: a rerun must give the same file.
     """
     reading = result.reading()
     return {
@@ -330,7 +332,6 @@ def result_document(result: ConsistencyResult, wall_time: float = math.nan) -> d
                     for k, c in reading.changes.items()},
         "best": result.best, "runs": result.runs, "unique": result.unique,
         "on_bounds": result.on_bounds, "settings": result.settings,
-        "wall_time": wall_time,
     }
 
 
@@ -361,11 +362,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     a = p.parse_args(argv)
     t0 = time.perf_counter()
     result = search(a.seeds, a.maxiter, a.popsize, workers=a.workers, progress=True)
-    doc = result_document(result, time.perf_counter() - t0)
+    wall = time.perf_counter() - t0
+    doc = result_document(result)
     write_json_atomic(a.out, doc)
     b = result.best
     print(f"best: residual {b['residual']:.2f} points, gap {100 * b['gap']:.2f} %, "
-          f"unique {result.unique}, on bounds {result.on_bounds or 'none'}; wrote {a.out}",
+          f"unique {result.unique}, on bounds {result.on_bounds or 'none'}, in {wall:.0f} s; "
+          f"wrote {a.out}",
           file=sys.stderr)
     return 0
 
