@@ -192,13 +192,22 @@ def _steady_one(m1, c1, k1, m2, zeta2, a1, a3, a5, has_abs, Fh, N, dt, n_settle,
     # stop at once, the caller reruns the row with a finer step.
     ke_lim = ((OMEGA_DT_LIMIT / dt) ** 2 - k1 / m1) / (1.0 / m1 + 1.0 / m2) if has_abs else math.inf
     last = (M - 1) * N
-    total = n_settle * N + max_windows * M * N
+    settle_steps = n_settle * N
+    window_steps = M * N
+    total = settle_steps + max_windows * window_steps
     w = -1
-    p_win = 0
+    # Step counters wrapped by hand: two integer divisions per step (p % N and the
+    # window's) cost as much as a fifth of the RK4 step itself.
+    k = N - 1
+    p_win = -1
     for p in range(total):
-        k = p % N
-        if p >= n_settle * N:
-            p_win = (p - n_settle * N) % (M * N)
+        k += 1
+        if k == N:
+            k = 0
+        if p >= settle_steps:
+            p_win += 1
+            if p_win == window_steps:
+                p_win = 0
             if p_win == 0:
                 w += 1
                 re[:] = 0.0
@@ -249,7 +258,7 @@ def _steady_one(m1, c1, k1, m2, zeta2, a1, a3, a5, has_abs, Fh, N, dt, n_settle,
             if sep > growth_limit or sep < _MERGED:
                 # Either verdict on the transient is final: chaotic, or merged for good.
                 twin = False
-        if w < 0 or p_win != M * N - 1:
+        if w < 0 or p_win != window_steps - 1:
             continue
         # -- the end of an analysis window ----------------------------------------------
         yb[0], yb[1], yb[2], yb[3] = x1, v1, x2, v2
