@@ -76,6 +76,10 @@ nb_execution_mode = "off"
 # needs a kernel anyway; its chapter hides that output).
 nb_ipywidgets_js: dict[str, dict[str, str]] = {}
 nb_merge_streams = True
+# The computed prose of the chapters is Markdown output (IPython.display.Markdown): parsed
+# as MyST, like the notebooks' own Markdown, its links to other chapters and to data files
+# resolve in the site instead of pointing at the .ipynb and ../data paths of the repository.
+nb_render_markdown_format = "myst"
 myst_enable_extensions = ["dollarmath", "amsmath"]
 myst_heading_anchors = 3
 myst_dmath_double_inline = True

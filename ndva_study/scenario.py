@@ -453,7 +453,6 @@ def min_steps_per_period(s: Scenario) -> int:
 # -- file reading ---------------------------------------------------------------
 
 _ALLOWED_RECORD_KEYS = {"value", "unit", "provenance", "source", "formula", "reason"}
-_OPTIONAL = tuple(k for k in _UNITS if k not in _REQUIRED)
 
 
 def load_scenario(path: str | Path) -> Scenario:

@@ -104,8 +104,6 @@ SHIPPED = {
 @pytest.mark.parametrize("name", sorted(SHIPPED))
 def test_shipped_spec_fits_its_notebook(name):
     notebook, key, num, first, last = SHIPPED[name]
-    if not (ROOT / "notebooks" / f"{notebook}.ipynb").is_file():
-        pytest.skip(f"notebooks/{notebook}.ipynb not written yet")
     spec = load_sweep(ROOT / "data" / "sweeps" / f"{name}.toml")
     assert spec.notebook.name == f"{notebook}.ipynb"
     values = spec.vary[key]

@@ -127,7 +127,7 @@ def test_figure_data_bars_use_each_absorbers_own_damping(reference):
 
 
 def test_figure_data_needs_the_normalising_absorber(reference):
-    with pytest.raises(KeyError):
+    with pytest.raises(KeyError, match=r"dva: 'DVA' is not among the absorbers.*Table 1 NDVA"):
         R.figure_data(reference, {"Table 1 NDVA": paper.table1_absorber(reference)})
-    with pytest.raises(KeyError):
+    with pytest.raises(KeyError, match="'nope'"):
         R.figure_data(reference, {"DVA": absorber_for(reference, "linear")}, dva="nope")

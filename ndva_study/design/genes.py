@@ -55,7 +55,6 @@ ACTIVE_BOUND_FRACTION = 0.01
 _A3_SIGNS = ("negative", "positive")
 
 
-_K_EFF_RATIO_LIMIT = 20.0 / 9.0  # (x5/x3)^4 below which k_eff > 0 for every stroke
 
 
 @dataclass(frozen=True)

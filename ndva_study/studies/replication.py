@@ -359,6 +359,9 @@ def figure_data(scenario: Scenario, absorbers: Mapping[str, Absorber],
     KeyError
         If ``dva`` is not among ``absorbers``.
     """
+    if dva not in absorbers:
+        raise KeyError(f"dva: {dva!r} is not among the absorbers; expected one of "
+                       f"{sorted(absorbers)}")
     histories = {k: simulate(scenario, ab, method="fast") for k, ab in absorbers.items()}
     spectra = {k: amplitude_spectrum(h.x1[:-1], scenario.dt) for k, h in histories.items()}
     designs = {k: [ab.m2, ab.a1, ab.a3, ab.a5] for k, ab in absorbers.items()}

@@ -108,7 +108,8 @@ def test_every_page_renders_with_its_images_equations_and_links(chrome, console_
 
 def test_every_notebook_is_a_chapter_and_the_record_pages_exist():
     _pages()
-    notebooks = sorted(p.stem for p in (ROOT / "notebooks").glob("[0-9][0-9]_*.ipynb"))
+    notebooks = sorted([*(p.stem for p in (ROOT / "notebooks").glob("[0-9][0-9]_*.ipynb")),
+                        "reading_chain"])
     chapters = sorted(p.stem for p in (REPORT / "notebooks").glob("*.html"))
     assert chapters == notebooks
     for page, text in (("verdicts.html", "not reproduced"), ("license.html", "MIT License"),
