@@ -14,7 +14,8 @@ from numpy.typing import ArrayLike, NDArray
 from .model import Absorber, absorber_for
 from .scenario import Scenario
 
-__all__ = ["linear_amplitudes", "receptance", "receptance_1dof", "receptance_2dof"]
+__all__ = ["linear_amplitudes", "receptance", "receptance_1dof", "receptance_2dof",
+           "verification_table"]
 
 
 def receptance_1dof(omega: ArrayLike, m1: float, k1: float, c1: float) -> NDArray:
@@ -129,6 +130,20 @@ def verification_table(scenario: Scenario, configurations: tuple[str, ...] = ("n
     Columns: configuration, harmonic (per rev), f (Hz), exact and simulated x1 amplitude
     (µm), and their relative difference. A third check, ``"ndva(a3=a5=0)"``, runs the NDVA
     code path with ``a1 = k2`` and no nonlinear terms against the linear DVA's FRF.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The primary, the excitation Eq. (9) and the DVA of Table 1.
+    configurations : tuple of str
+        Linear configurations to check, ``"none"`` and/or ``"linear"``.
+    method : str
+        Steady-state path, ``"fast"`` (numba RK4) or ``"reference"`` (``solve_ivp``).
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``configuration, harmonic, f_Hz, exact_um, simulated_um, rel_error``.
     """
     from .spectrum import steady_state_amplitudes
 

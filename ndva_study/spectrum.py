@@ -46,6 +46,7 @@ __all__ = [
     "attenuation_summary",
     "harmonic_amplitudes",
     "record_amplitudes",
+    "record_amplitudes_batch",
     "steady_state",
     "steady_state_amplitudes",
     "subharmonic_amplitudes",
@@ -187,7 +188,27 @@ def record_amplitudes_batch(scenario: Scenario, P: ArrayLike, *, t_end: float | 
                             chunk: int = 64) -> tuple[NDArray, NDArray]:
     """:func:`record_amplitudes` for absorber rows ``(m2, zeta2, a1, a3, a5)``, fast path.
 
-    Returns amplitudes (n, n_harmonics) and the status code of each row.
+    Parameters
+    ----------
+    scenario : Scenario
+        The primary and the excitation Eq. (9).
+    P : array_like, shape (n, 5)
+        Absorber rows ``(m2, zeta2, a1, a3, a5)`` in kg, -, N/m, N/m³, N/m⁵ (Eq. (7)–(8)).
+    t_end : float, optional
+        End of the record and of the simulation (s); default ``scenario.t_end``.
+    t_start : float
+        Start of the analysed part of the record (s); 0 keeps the start-up transient.
+    window : str
+        Any :func:`scipy.signal.get_window` name, as for :func:`amplitude_spectrum`.
+    chunk : int
+        Rows simulated per compiled call (memory: the time histories of a chunk).
+
+    Returns
+    -------
+    amplitudes : ndarray, shape (n, n_harmonics)
+        x1 amplitude (m) at each harmonic; NaN for a row that did not run to the end.
+    status : ndarray of int, shape (n,)
+        :class:`ndva_study.status.Status` code of each row.
     """
     P = np.atleast_2d(np.asarray(P, dtype=float))
     out = np.full((P.shape[0], scenario.f.size), np.nan)

@@ -37,7 +37,11 @@ def _modules():
 def _public_callables():
     seen = set()
     for mod in _modules():
-        for name in getattr(mod, "__all__", ()):
+        # The exported names, and any other public function the module defines: a helper
+        # a notebook calls is public whether or not it is exported.
+        defined = [n for n, o in vars(mod).items() if not n.startswith("_")
+                   and inspect.isfunction(o) and o.__module__ == mod.__name__]
+        for name in dict.fromkeys([*getattr(mod, "__all__", ()), *defined]):
             obj = getattr(mod, name)
             if getattr(obj, "__module__", None) != mod.__name__ or id(obj) in seen:
                 continue

@@ -59,7 +59,8 @@ def _gap_by_hand(s, bounds, step=0.02):
     t1 = [s.m2, A1, A3, A5]
     g0 = design_to_genes([t1], s)[0]
     span = bounds.xu - bounds.xl
-    G = [g0 + sign * step * span[j] * np.eye(4)[j] for j in range(4) for sign in (1.0, -1.0)]
+    # The spring genes only (r, log_x3, log_x5): the mass stays the paper's.
+    G = [g0 + sign * step * span[j] * np.eye(4)[j] for j in (1, 2, 3) for sign in (1.0, -1.0)]
     X = genes_to_design(np.array(G), s, bounds.a3_sign)
     # The neighbours move one gene each: the others keep their value.
     back = design_to_genes(X, s)

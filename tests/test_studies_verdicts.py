@@ -153,7 +153,7 @@ def test_spread_over_seeds_ignores_nan_and_formats():
 # -- one test per judge ----------------------------------------------------------------------
 
 
-def test_t1_mu_judges_the_free_mass_median_against_0_055(ref, claims):
+def test_t1_mu_is_an_input_with_the_free_mass_ratio_beside_it(ref, claims):
     c = claims["T1-mu"]
     m1 = ref.m1
 
@@ -161,13 +161,12 @@ def test_t1_mu_judges_the_free_mass_median_against_0_055(ref, claims):
         return _evidence(ref, {}, [_seed("free", k, m2=f * MU * m1) for k, f in
                                    enumerate(factors)])
 
-    assert _judge(ev(1.05, 1.08, 3.0), c).verdict == "reproduced"        # median +8 %
-    assert _judge(ev(1.05, 1.3, 3.0), c).verdict == "partly"             # +30 %
-    assert _judge(ev(0.2, 2.0, 3.0), c).verdict == "not reproduced"      # +100 %
-    assert _judge(ev(1.05, 1.08, 3.0), _with(c, close=0.05)).verdict == "partly"
+    for factors in ((1.0, 1.0, 1.0), (1.05, 1.08, 3.0), (0.2, 2.0, 3.0)):
+        assert _judge(ev(*factors), c).verdict == "not checkable"
     v = _judge(ev(1.0, 1.08, 1.2), c)
+    assert v.ours.startswith(f"{MU:g}")
     assert v.free_mass.startswith(f"{1.08 * MU:.3f} ({MU:.3f}..{1.2 * MU:.3f})")
-    assert _judge(_evidence(ref, {}), c).verdict == "not checkable"     # no free-mass seeds
+    assert _judge(_evidence(ref, {}), c).free_mass == ""                 # no free-mass seeds
 
 
 def test_table1_inputs_are_not_checkable(ref, claims):

@@ -35,7 +35,7 @@ from numpy.typing import NDArray
 from scipy.optimize import differential_evolution
 
 from ..design.ga import optimiser_scenario
-from ..design.genes import GABounds, design_to_genes, genes_to_design, load_bounds
+from ..design.genes import GENES, GABounds, design_to_genes, genes_to_design, load_bounds
 from ..design.objective import evaluate
 from ..paper import REPORTED, TABLE1, table1_absorber
 from ..readings import Change, Reading, scenario_document
@@ -45,6 +45,7 @@ from .replication import paper_measures
 __all__ = [
     "BLADES",
     "CONVENTIONS",
+    "SPRING_GENES",
     "UNKNOWNS",
     "ConsistencyResult",
     "agreement",
@@ -144,14 +145,20 @@ def paper_residual(scenario: Scenario) -> tuple[float, dict[str, float]]:
     return (res if math.isfinite(res) else 1e3), m
 
 
+#: The genes of the spring (``r, log_x3, log_x5``): the ones the paper's GA optimised.
+SPRING_GENES = tuple(j for j, g in enumerate(GENES) if g != "mu")
+
+
 def optimality_gap(scenario: Scenario, bounds: GABounds | None = None,
                    step: float = _STEP) -> float:
-    """How much a design one gene step from the Table 1 NDVA improves on it (-).
+    """How much a spring one gene step from the Table 1 NDVA's improves on it (-).
 
     ``max(0, (I_T1 - min I_neighbour) / I_T1)`` with ``I`` Eq. (12) at equal weights and
-    the neighbours the eight designs ``step`` of each gene's range away, up and down
-    (:mod:`ndva_study.design.genes`). Zero means the Table 1 NDVA is a local optimum at
-    that resolution; a Table 1 NDVA without a steady state gives 1.
+    the neighbours the six designs ``step`` of each spring gene's range away, up and down
+    (``r, log_x3, log_x5`` of :mod:`ndva_study.design.genes`). The mass stays the paper's,
+    as in its GA: Eq. (12) has no mass penalty, so a heavier neighbour would always win and
+    say nothing about the spring. Zero means the Table 1 NDVA is a local optimum at that
+    resolution; a Table 1 NDVA without a steady state gives 1.
 
     Parameters
     ----------
@@ -167,7 +174,7 @@ def optimality_gap(scenario: Scenario, bounds: GABounds | None = None,
     g0 = design_to_genes([t1], scenario)[0]
     span = bounds.xu - bounds.xl
     G = np.vstack([g0] + [g0 + sign * step * span[j] * np.eye(4)[j]
-                          for j in range(4) for sign in (1.0, -1.0)])
+                          for j in SPRING_GENES for sign in (1.0, -1.0)])
     X = np.vstack([t1, genes_to_design(G[1:], scenario, bounds.a3_sign)])
     # Neighbours are judged as the GA judges its candidates (run_ga).
     I = evaluate(X, optimiser_scenario(scenario), k_eff_margin=bounds.k_eff_margin).fitness

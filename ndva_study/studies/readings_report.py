@@ -22,6 +22,7 @@ import pandas as pd
 from ..design.comparison import DVA, TABLE1_NDVA
 from ..errors import DataError
 from ..io import read_json, write_text_atomic
+from ..paper import REPORTED
 from ..paths import READINGS_RESULTS, README
 from .across_readings import (
     EQUAL_GA,
@@ -121,8 +122,10 @@ def consistent_reading_text(result: ReadingResult, search_path: str | Path) -> s
         f"It matches the paper's three percentages within an RMS of **{b['residual']:.2f} "
         f"points** (measured the paper's way: {b['measures']['dva_bpf']:.1f}, "
         f"{b['measures']['ndva_bpf']:.1f} and {b['measures']['ndva_neighbour']:.1f} % "
-        f"against 67.1, 55.4 and 67), and no design one gene step from the Table 1 NDVA "
-        f"beats it on Eq. (12) by more than {100 * b['gap']:.1f} %. {unique}{edges}\n\n"
+        f"against {REPORTED['dva_bpf']:g}, {REPORTED['ndva_bpf']:g} and "
+        f"{REPORTED['ndva_neighbour']:g}), and no spring one gene step from the Table 1 "
+        f"NDVA's, at the paper's mass, beats it on Eq. (12) by more than "
+        f"{100 * b['gap']:.1f} %. {unique}{edges}\n\n"
         f"Its values: {n} blades at {sc['f_rot']:.3g} Hz (BPF {sc['BPF']:.3g} Hz), the "
         f"primary at f_n = {sc['f_n']:.3g} Hz ({sc['f_n'] / sc['f_rot']:.2f}/rev), "
         f"zeta2 = {sc['zeta2']:.4g}, {F0[n - 1]:.4g} N at the BPF and "
@@ -322,9 +325,11 @@ def key_numbers_markdown(results: Mapping[str, ReadingResult],
         f"{_at(ref, DVA, top):.1f} g. Of the {len(results)} readings, "
         f"{len(plausible)} keep every harmonic of the bare section at or below "
         f"{PLAUSIBLE_G:g} g: {', '.join(plausible) or 'none'}.",
-        f"- **The DVA's 67.1 % is out of reach of Table 1's DVA.** Its steady-state "
+        f"- **The DVA's {REPORTED['dva_bpf']:g} % is out of reach of Table 1's DVA.** Its "
+        f"steady-state "
         f"attenuation at the BPF is {dva_bpf_attenuation_exact(s):.1f} % for any forces; "
-        f"67.1 % needs ζ2 = {dva_damping_for_attenuation(s):.4f} instead of Table 1's "
+        f"{REPORTED['dva_bpf']:g} % needs ζ2 = {dva_damping_for_attenuation(s):.4f} instead "
+        f"of Table 1's "
         f"{s.zeta2:g}, or another reading of the damping convention.",
         f"- **The paper's own optimum loses on the paper's own objective.** In the reference "
         f"reading the Table 1 NDVA scores {I[TABLE1_NDVA]:.1f} µm on Eq. (12), the DVA "
@@ -334,11 +339,12 @@ def key_numbers_markdown(results: Mapping[str, ReadingResult],
         f"{_bounds_hit(ref.ga['free'])}.",
         f"- **A reading that reproduces the paper's numbers exists, but not uniquely.** The "
         f"consistency search finds one within {b['residual']:.2f} points RMS of the three "
-        f"percentages, with the Table 1 NDVA within {100 * b['gap']:.1f} % of a local "
-        f"optimum of Eq. (12): the absorber's damping read as "
+        f"percentages, where no spring one gene step from the Table 1 NDVA's does better "
+        f"on Eq. (12) by more than {100 * b['gap']:.1f} %: the absorber's damping read as "
         f"{pc_changes['damping_convention']['value'].replace('_', ' ')}, "
-        f"{pc.scenario['F0'][int(pc.scenario['n_blades']) - 1]:.0f} N at the BPF and weak "
-        f"forces elsewhere. Its {len(search['runs'])} seeds "
+        f"{pc.scenario['F0'][int(pc.scenario['n_blades']) - 1]:.3g} N at the BPF, "
+        f"{pc.scenario['F0'][2 * int(pc.scenario['n_blades']) - 1]:.3g} N at twice it and "
+        f"{pc.scenario['F0'][0]:.2g} N at 1/rev. Its {len(search['runs'])} seeds "
         + ("agree." if search["unique"] else
            "agree on " + (", ".join(k for k, v in agreement(search).items() if v) or "nothing")
            + " but not on " + ", ".join(k for k, v in agreement(search).items() if not v)

@@ -407,15 +407,17 @@ def _coefficient(ev: Evidence, variant: str, name: str) -> Spread:
 # -- one function per claim ------------------------------------------------------------------
 
 def _t1_mu(ev: Evidence, c: Claim) -> Verdict:
+    # An input, like T1-r and T1-zeta: the paper chose the mass and compares both absorbers
+    # at it. The free-mass GA's ratio is shown beside it, but it cannot judge the choice:
+    # Eq. (12) has no mass penalty, so that GA takes the heaviest absorber its box allows.
     s = ev.scenario
     mu = ev.over_seeds("free", lambda d: float(ev.designs.loc[d, "m2"]) / s.m1)
     paper = TABLE1["mu"]
-    v = (verdict_for(0.0, mu.median / paper - 1.0, c.thresholds["close"], c.thresholds["near"])
-         if ev.seeds("free") else "not checkable")
-    return Verdict(c.id, f"{paper:g} (equal-mass GA, by construction)", v,
-                   "Table 1 lists 0.055 for both absorbers and the paper compares them at the "
-                   "same mass, so the equal-mass GA keeps it; with the mass free, Eq. (12), which "
-                   "has no mass penalty, drives the GA to a heavier absorber.",
+    return Verdict(c.id, f"{paper:g} (equal-mass GA, by construction)", "not checkable",
+                   "An input: Table 1 lists 0.055 for both absorbers and the paper compares them "
+                   "at the same mass, so the equal-mass GA keeps it. With the mass free, Eq. (12), "
+                   "which has no mass penalty, drives the GA to a heavier absorber, up to the "
+                   "bound of its box: no evidence for or against the paper's choice.",
                    f"{mu.text('.3f')} (free-mass GA)" if ev.seeds("free") else "")
 
 
