@@ -1,5 +1,5 @@
-"""The NSGA-II trade-off (ndva_study.studies.pareto): determinism, dominance, re-evaluation, the
-linear family against the exact DVA, the gap on constructed points."""
+"""The NSGA-II trade-off (ndva_study.studies.pareto): determinism, dominance, the front on
+DOP853, the linear family against the exact DVA, the gap on constructed points."""
 
 from __future__ import annotations
 
@@ -12,7 +12,7 @@ import pytest
 from ndva_study import design as O
 from ndva_study.frf import linear_amplitudes
 from ndva_study.model import Absorber
-from ndva_study.spectrum import attenuation_ratio
+from ndva_study.spectrum import attenuation_ratio, steady_state
 from ndva_study.studies import pareto
 from ndva_study.studies.replication import dva_bpf_attenuation_exact
 
@@ -36,12 +36,19 @@ def test_nsga2_front_is_feasible_and_non_dominated(front):
             assert not dominates, (i, j)
 
 
-def test_front_objectives_re_evaluate_from_the_designs(front):
-    X = front.front[["m2", "a1", "a3", "a5"]].to_numpy()
-    ev = O.evaluate(X, front.scenario)
-    att = attenuation_ratio(ev.amplitudes, front.A0)
-    np.testing.assert_allclose(att[:, front.scenario.bpf_index], front.front["att_bpf"],
-                               rtol=1e-12)
+def test_the_ends_of_the_front_hold_on_dop853_against_the_exact_primary(front):
+    # Independent of the fast path on both sides: each end design's steady state on
+    # solve_ivp's DOP853 (rtol 1e-10), the primary alone from the exact FRF.
+    s = front.scenario
+    A0 = linear_amplitudes(s, None)
+    b = s.bpf_index
+    for _, row in front.front.iloc[[0, -1]].iterrows():
+        ab = Absorber(row.m2, s.zeta2, row.a1, row.a3, row.a5)
+        st = steady_state(s, ab, method="reference", solver="DOP853", rtol=1e-10, atol=1e-14)
+        assert st.status == "ok"
+        att = attenuation_ratio(st.amplitudes, A0)
+        assert att[b] == pytest.approx(row.att_bpf, abs=0.05)
+        assert np.mean(np.delete(att, b)) == pytest.approx(row.att_mean_other, abs=0.05)
 
 
 def test_linear_family_at_the_bpf_tuning_is_the_exact_dva(ref, front):
