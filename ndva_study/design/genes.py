@@ -55,8 +55,6 @@ ACTIVE_BOUND_FRACTION = 0.01
 _A3_SIGNS = ("negative", "positive")
 
 
-
-
 @dataclass(frozen=True)
 class GABounds:
     """Box of the GA genes ``(mu, r, log_x3, log_x5)`` and the sign of a3.
