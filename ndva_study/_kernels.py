@@ -4,8 +4,9 @@ Classic fourth-order Runge–Kutta with ``dt = T / N`` (T the fundamental period
 excitation Eq. (9) is then periodic in the step index, so it is tabulated once on the
 half-step grid and no cosine is evaluated inside the loop. The steady-state kernel takes
 the DFT of x1 at the harmonics over the last period of each analysis window instead of
-keeping the time history, so its memory does not grow with the simulated duration. The
-rule that turns windows into a verdict (:func:`window_change`, :func:`return_residual`,
+keeping the time history, so its memory does not grow with the simulated duration, and
+steps many runs side by side in lanes that the compiler vectorises (see
+:func:`_steady_pool`), each lane bit for bit the scalar step. The rule that turns windows into a verdict (:func:`window_change`, :func:`return_residual`,
 :func:`window_status`) is shared with the reference path of :mod:`ndva_study.spectrum`.
 Everything here is private; :mod:`ndva_study.simulate` is the public face and the
 reference path on ``solve_ivp`` is its independent check.
@@ -144,158 +145,306 @@ def window_status(w, change, change_prev, residual, residual_first, periodic_tol
     return -1
 
 
-@njit(cache=True)
-def _steady_one(m1, c1, k1, m2, zeta2, a1, a3, a5, has_abs, Fh, N, dt, n_settle, M,
-                max_windows, rtol, atol, periodic_tol, delta, growth_limit, stop_sensitive, harm,
-                cos_t, sin_t, xmax, amps):
-    """One absorber: settle, then windows of M periods until :func:`window_status` decides.
+# -- the steady-state kernel: a pool of lanes stepped together ------------------------------
+#
+# Every row is integrated from rest, and every decision of the steady-state rule falls on
+# a rotor-period boundary, so rows that start at a period boundary stay in phase: one step
+# index, one excitation sample, for all of them. A pool therefore keeps up to ``lanes`` runs
+# (rows, and the twins of the nonlinear ones) in structure-of-arrays state and steps them
+# all in one inner loop that LLVM vectorises across lanes (on x86-64 with AVX2, 4 doubles
+# per instruction).
+# A run that finishes frees its lane at the next period boundary, where the next row takes
+# it. Each lane's arithmetic is the scalar step's, operation for operation and without
+# contraction into fused multiply-adds, so a row's results are the same bit for bit
+# whatever lane, pool or thread it ran on.
 
-    Each window ends with one period over which the complex DFT of x1 at the harmonics,
-    the state at both ends and the range of every state variable are taken. A twin run,
-    started with the absorber displaced by ``delta`` (m), goes alongside a nonlinear
-    absorber until the two merge or their separation at a period boundary exceeds
-    ``growth_limit`` times ``delta``: the start-up transient is then chaotic, and a
-    response the windows find T-periodic is ``SENSITIVE`` instead of ``OK`` (one that is
-    not periodic keeps that verdict, a property of the attractor it reached). With
-    ``stop_sensitive`` the row stops at the separation with ``SENSITIVE``: for a caller
+_IDLE, _MAIN, _TWIN = 0, 1, 2
+
+# Lanes per pool. A period of the inner loop costs about the same from 12 to 24 lanes per
+# lane-step; fewer lose the vector width, more lose time to the lanes left idle at a pool's
+# tail (measured on the benchmark's 256 rows and a 50-row GA population).
+LANES = 16
+
+
+@njit(cache=True)
+def _start_period(l, q, S, n_settle, M, window, in_window, dft, re, im, ymax, stroke, ya):
+    """Lane l's bookkeeping before its period q: a new window, its last (DFT) period."""
+    if q < n_settle[l]:
+        return
+    in_window[l] = 1
+    r = (q - n_settle[l]) % M
+    if r == 0:
+        window[l] += 1
+        re[l, :] = 0.0
+        im[l, :] = 0.0
+        ymax[l, :] = 0.0
+        stroke[l] = 0.0
+    dft[l] = r == M - 1
+    if dft[l]:
+        ya[l, 0], ya[l, 1], ya[l, 2], ya[l, 3] = S[0, l], S[1, l], S[2, l], S[3, l]
+
+
+@njit(cache=True)
+def _finish(l, code, wd, row, window, stroke, residual, change, growth, status, windows,
+            stroke_out, wdt_out, residual_out, change_out, growth_out):
+    """Write lane l's verdict ``code`` and its measures into its row's outputs."""
+    i = row[l]
+    status[i], windows[i], stroke_out[i], wdt_out[i] = code, window[l] + 1, stroke[l], wd
+    residual_out[i], change_out[i], growth_out[i] = residual[l], change[l], growth[l]
+
+
+@njit(cache=True)
+def _retire(l, t, role, is_main, dft, S, Q):
+    """Free lane l, and its twin t when ``t >= 0``, with a state and a spring that stay bounded."""
+    for lane in (l, t):
+        if lane < 0:
+            continue
+        role[lane] = _IDLE
+        is_main[lane] = 0
+        dft[lane] = 0
+        S[0, lane] = S[1, lane] = S[2, lane] = S[3, lane] = 0.0
+        Q[0, lane] = 1.0
+        Q[1, lane] = Q[2, lane] = Q[3, lane] = Q[4, lane] = 0.0
+
+
+@njit(cache=True, error_model="numpy")
+def _steady_pool(m1, c1, k1, P, has_abs, Fh, N, dt, n_settle_rows, M, max_windows, rtol, atol,
+                 periodic_tol, delta, growth_limit, stop_sensitive, harm, cos_t, sin_t, xmax,
+                 lo, hi, lanes, amps, status, windows, stroke_out, wdt_out, residual_out,
+                 change_out, growth_out):
+    """Rows ``lo:hi`` of P through one pool of ``lanes`` lanes (at least 2).
+
+    Per row: settle for ``n_settle_rows[i]`` periods, then windows of M periods until
+    :func:`window_status` decides. Each window ends with one period over which the complex
+    DFT of x1 at the harmonics, the state at both ends and the range of every state variable
+    are taken. A twin run, started with the absorber displaced by ``delta`` (m), goes
+    alongside a nonlinear absorber until the two merge or their separation at a period
+    boundary exceeds ``growth_limit`` times ``delta``: the start-up transient is then
+    chaotic, and a response the windows find T-periodic is ``SENSITIVE`` instead of ``OK``
+    (one that is not periodic keeps that verdict, a property of the attractor it reached).
+    With ``stop_sensitive`` the row stops at the separation with ``SENSITIVE``: for a caller
     that rejects every response but ``OK`` the rest of the run cannot change its fate.
-    Returns (status, windows used, largest |x_rel| in the last window, largest omega*dt,
-    return residual of the last window, change of the last window, largest growth of the
-    twin's separation); ``amps`` receives the x1 amplitude at each harmonic of the last
-    window's last period.
+    Writes, per row i: the x1 amplitude at each harmonic of the last window's last period
+    (``amps[i]``), the status, the windows used, the largest |x_rel| in the last window, the
+    largest omega*dt, the return residual and the change of the last window, and the largest
+    growth of the twin's separation. ``error_model="numpy"`` drops the zero-divisor checks
+    that would keep the lane loop scalar (m1, m2 and delta are validated positive).
     """
     nh = harm.shape[0]
-    cz = 2.0 * zeta2 * math.sqrt(m2) if has_abs else 0.0
-    wmax2 = k1 / m1
-    x1 = v1 = x2 = v2 = 0.0
-    ke_max = a1
-    re = np.zeros(nh)
-    im = np.zeros(nh)
-    prev_re = np.full(nh, np.nan)
-    prev_im = np.full(nh, np.nan)
-    ya = np.zeros(4)
-    yb = np.zeros(4)
-    ymax = np.zeros(4)
+    S = np.zeros((4, lanes))                 # x1, x1', x2, x2' of every lane
+    Q = np.zeros((5, lanes))                 # m2, 2 zeta2 sqrt(m2), a1, a3, a5
+    Q[0, :] = 1.0
+    ke_step = np.zeros(lanes)
+    ke_max = np.zeros(lanes)
+    ke_lim = np.full(lanes, math.inf)
+    flag = np.zeros(lanes, dtype=np.int64)
+    stroke = np.zeros(lanes)
+    in_window = np.zeros(lanes, dtype=np.int64)
+    is_main = np.zeros(lanes, dtype=np.int64)
+    role = np.full(lanes, _IDLE, dtype=np.int64)
+    row = np.full(lanes, -1, dtype=np.int64)
+    partner = np.full(lanes, -1, dtype=np.int64)
+    period = np.zeros(lanes, dtype=np.int64)
+    n_settle = np.zeros(lanes, dtype=np.int64)
+    window = np.full(lanes, -1, dtype=np.int64)
+    dft = np.zeros(lanes, dtype=np.int64)
+    residual = np.full(lanes, math.inf)
+    change = np.full(lanes, math.inf)
+    change_prev = np.full(lanes, math.inf)
+    residual_first = np.full(lanes, math.inf)
+    growth = np.ones(lanes)
+    re = np.zeros((lanes, nh))
+    im = np.zeros((lanes, nh))
+    prev_re = np.full((lanes, nh), np.nan)
+    prev_im = np.full((lanes, nh), np.nan)
+    ya = np.zeros((lanes, 4))
+    yb = np.zeros((lanes, 4))
+    ymax = np.zeros((lanes, 4))
+    cs = np.zeros(nh)
+    sn = np.zeros(nh)
     two_n = 2 * N
-    stroke = 0.0
-    residual = math.inf
-    change = math.inf
-    change_prev = math.inf
-    residual_first = math.inf
-    # The twin: a linear system's separation obeys the unforced linear equations and can
-    # only decay, so only a nonlinear absorber needs one.
-    twin = has_abs and (a3 != 0.0 or a5 != 0.0)
-    t1 = u1 = u2 = 0.0
-    t2 = delta
-    growth = 1.0
-    # Past this tangent stiffness the fastest linearised mode is under-resolved by dt:
-    # stop at once, the caller reruns the row with a finer step.
-    ke_lim = ((OMEGA_DT_LIMIT / dt) ** 2 - k1 / m1) / (1.0 / m1 + 1.0 / m2) if has_abs else math.inf
-    last = (M - 1) * N
-    settle_steps = n_settle * N
-    window_steps = M * N
-    total = settle_steps + max_windows * window_steps
-    w = -1
-    # Step counters wrapped by hand: two integer divisions per step (p % N and the
-    # window's) cost as much as a fifth of the RK4 step itself.
-    k = N - 1
-    p_win = -1
-    for p in range(total):
-        k += 1
-        if k == N:
-            k = 0
-        if p >= settle_steps:
-            p_win += 1
-            if p_win == window_steps:
-                p_win = 0
-            if p_win == 0:
-                w += 1
-                re[:] = 0.0
-                im[:] = 0.0
-                ymax[:] = 0.0
-                stroke = 0.0
-            if p_win >= last:
-                # The window's last period: the DFT of x1 and the one-period return map.
-                if p_win == last:
-                    ya[0], ya[1], ya[2], ya[3] = x1, v1, x2, v2
+    w_linear = math.sqrt(k1 / m1) * dt
+    nxt = lo
+    n_active = 0
+    while True:
+        # -- a period boundary: the next rows take the free lanes -----------------------
+        for l in range(lanes):
+            if nxt >= hi:
+                break
+            if role[l] != _IDLE:
+                continue
+            i = nxt
+            m2, zeta2, a1, a3, a5 = P[i, 0], P[i, 1], P[i, 2], P[i, 3], P[i, 4]
+            # A linear system's separation obeys the unforced linear equations and can only
+            # decay, so only a nonlinear absorber needs a twin.
+            t = -1
+            if has_abs and (a3 != 0.0 or a5 != 0.0):
+                for u in range(l + 1, lanes):
+                    if role[u] == _IDLE:
+                        t = u
+                        break
+                if t < 0:
+                    break
+            nxt += 1
+            cz = 2.0 * zeta2 * math.sqrt(m2) if has_abs else 0.0
+            for lane in (l, t):
+                if lane >= 0:
+                    Q[0, lane], Q[1, lane], Q[2, lane], Q[3, lane], Q[4, lane] = m2, cz, a1, a3, a5
+                    S[0, lane] = S[1, lane] = S[2, lane] = S[3, lane] = 0.0
+                    row[lane] = i
+                    in_window[lane] = 0
+                    stroke[lane] = 0.0
+            role[l] = _MAIN
+            is_main[l] = 1
+            partner[l] = t
+            ke_max[l] = a1
+            # Past this tangent stiffness the fastest linearised mode is under-resolved by
+            # dt: stop at once, the caller reruns the row with a finer step.
+            ke_lim[l] = (((OMEGA_DT_LIMIT / dt) ** 2 - k1 / m1) / (1.0 / m1 + 1.0 / m2)
+                         if has_abs else math.inf)
+            period[l] = 0
+            n_settle[l] = n_settle_rows[i]
+            window[l] = -1
+            residual[l] = change[l] = change_prev[l] = residual_first[l] = math.inf
+            growth[l] = 1.0
+            prev_re[l, :] = np.nan
+            prev_im[l, :] = np.nan
+            _start_period(l, 0, S, n_settle, M, window, in_window, dft, re, im, ymax, stroke, ya)
+            n_active += 1
+            if t >= 0:
+                role[t] = _TWIN
+                partner[t] = l
+                S[2, t] = delta
+        if n_active == 0:
+            return
+        nl = 0
+        n_dft = 0
+        for l in range(lanes):
+            if role[l] != _IDLE:
+                nl = l + 1
+            n_dft += dft[l]
+        # -- one rotor period, every lane in step ---------------------------------------
+        for k in range(N):
+            if n_dft > 0:
+                # The DFT of x1 at the harmonics over a window's last period.
                 for h in range(nh):
                     idx = (harm[h] * k) % N
-                    re[h] += x1 * cos_t[idx]
-                    im[h] -= x1 * sin_t[idx]
-                ymax[0] = max(ymax[0], abs(x1))
-                ymax[1] = max(ymax[1], abs(v1))
-                ymax[2] = max(ymax[2], abs(x2))
-                ymax[3] = max(ymax[3], abs(v2))
-            xr = abs(x2 - x1)
-            if xr > stroke:
-                stroke = xr
-        j = 2 * k
-        Fa, Fm, Fb = Fh[j], Fh[j + 1], Fh[(j + 2) % two_n]
-        x1, v1, x2, v2, ke = _rk4_step(x1, v1, x2, v2, Fa, Fm, Fb, dt, m1, c1, k1, m2, cz,
-                                       a1, a3, a5, has_abs)
-        if twin:
-            t1, u1, t2, u2, _ = _rk4_step(t1, u1, t2, u2, Fa, Fm, Fb, dt, m1, c1, k1, m2, cz,
-                                          a1, a3, a5, has_abs)
-        if ke > ke_max:
-            ke_max = ke
-            if ke > ke_lim:
-                return (UNDER_RESOLVED, w + 1, stroke,
-                        math.sqrt(ke * (1.0 / m1 + 1.0 / m2) + k1 / m1) * dt, residual, change,
-                        growth)
-        if ke <= 0.0:
-            return NEGATIVE_STIFFNESS, w + 1, stroke, 0.0, residual, change, growth
-        if not (abs(x1) < xmax and abs(x2) < xmax):
-            return DIVERGED, w + 1, stroke, 0.0, residual, change, growth
-        if k != N - 1:
-            continue
-        # -- a period boundary ----------------------------------------------------------
-        if twin:
-            sep = max(abs(x1 - t1), abs(x2 - t2)) / delta
-            if sep > growth:
-                growth = sep
-            if sep > growth_limit and stop_sensitive:
-                return SENSITIVE, w + 1, stroke, math.sqrt(wmax2) * dt, residual, change, growth
-            if sep > growth_limit or sep < _MERGED:
-                # Either verdict on the transient is final: chaotic, or merged for good.
-                twin = False
-        if w < 0 or p_win != window_steps - 1:
-            continue
-        # -- the end of an analysis window ----------------------------------------------
-        yb[0], yb[1], yb[2], yb[3] = x1, v1, x2, v2
-        scale = 2.0 / N
-        for h in range(nh):
-            re[h] *= scale
-            im[h] *= scale
-            amps[h] = math.hypot(re[h], im[h])
-        residual = return_residual(ya, yb, ymax)
-        change_prev = change
-        change = window_change(re, im, prev_re, prev_im, rtol, atol)
-        if w == 0:
-            residual_first = residual
-        prev_re[:] = re
-        prev_im[:] = im
-        verdict = window_status(w, change, change_prev, residual, residual_first,
-                                periodic_tol, max_windows)
-        if verdict >= 0:
-            if has_abs:
-                wmax2 = ke_max * (1.0 / m1 + 1.0 / m2) + k1 / m1
-            wdt = math.sqrt(wmax2) * dt
-            if wdt > OMEGA_DT_LIMIT:
-                return UNDER_RESOLVED, w + 1, stroke, wdt, residual, change, growth
-            if verdict == OK and growth > growth_limit:
-                verdict = SENSITIVE
-            return verdict, w + 1, stroke, wdt, residual, change, growth
-    return NOT_CONVERGED, max_windows, stroke, math.sqrt(wmax2) * dt, residual, change, growth
+                    cs[h] = cos_t[idx]
+                    sn[h] = sin_t[idx]
+                for l in range(nl):
+                    if dft[l]:
+                        x1 = S[0, l]
+                        for h in range(nh):
+                            re[l, h] += x1 * cs[h]
+                            im[l, h] -= x1 * sn[h]
+                        for c in range(4):
+                            ymax[l, c] = max(ymax[l, c], abs(S[c, l]))
+            j = 2 * k
+            Fa, Fm, Fb = Fh[j], Fh[j + 1], Fh[(j + 2) % two_n]
+            bad = 0
+            for l in range(nl):
+                x1, v1, x2, v2 = S[0, l], S[1, l], S[2, l], S[3, l]
+                xr = abs(x2 - x1)
+                if in_window[l] != 0 and xr > stroke[l]:
+                    stroke[l] = xr
+                y1, u1, y2, u2, ke = _rk4_step(x1, v1, x2, v2, Fa, Fm, Fb, dt, m1, c1, k1,
+                                               Q[0, l], Q[1, l], Q[2, l], Q[3, l], Q[4, l],
+                                               has_abs)
+                S[0, l], S[1, l], S[2, l], S[3, l] = y1, u1, y2, u2
+                # In the scalar order: under-resolved (a new largest k_eff past the limit),
+                # k_eff <= 0, diverged; a twin's or idle lane's flag is masked out.
+                up = ke > ke_max[l]
+                f = (UNDER_RESOLVED if up and ke > ke_lim[l] else
+                     NEGATIVE_STIFFNESS if ke <= 0.0 else
+                     0 if abs(y1) < xmax and abs(y2) < xmax else DIVERGED)
+                if up:
+                    ke_max[l] = ke
+                ke_step[l] = ke
+                f *= is_main[l]
+                flag[l] = f
+                bad += f
+            if bad == 0:
+                continue
+            for l in range(nl):
+                code = flag[l]
+                if code == 0:
+                    continue
+                wd = 0.0
+                if code == UNDER_RESOLVED:
+                    wd = math.sqrt(ke_step[l] * (1.0 / m1 + 1.0 / Q[0, l]) + k1 / m1) * dt
+                _finish(l, code, wd, row, window, stroke, residual, change, growth, status,
+                        windows, stroke_out, wdt_out, residual_out, change_out, growth_out)
+                _retire(l, partner[l], role, is_main, dft, S, Q)
+                n_active -= 1
+        # -- the end of the period, for every row still running -------------------------
+        for l in range(nl):
+            if role[l] != _MAIN:
+                continue
+            code = -1
+            wd = w_linear
+            t = partner[l]
+            if t >= 0:
+                sep = max(abs(S[0, l] - S[0, t]), abs(S[2, l] - S[2, t])) / delta
+                if sep > growth[l]:
+                    growth[l] = sep
+                if sep > growth_limit and stop_sensitive:
+                    code = SENSITIVE
+                elif sep > growth_limit or sep < _MERGED:
+                    # Either verdict on the transient is final: chaotic, or merged for good.
+                    _retire(t, -1, role, is_main, dft, S, Q)
+                    partner[l] = -1
+            i = row[l]
+            q = period[l]
+            if code < 0 and dft[l]:
+                # The end of an analysis window.
+                yb[l, 0], yb[l, 1], yb[l, 2], yb[l, 3] = S[0, l], S[1, l], S[2, l], S[3, l]
+                scale = 2.0 / N
+                for h in range(nh):
+                    re[l, h] *= scale
+                    im[l, h] *= scale
+                    amps[i, h] = math.hypot(re[l, h], im[l, h])
+                residual[l] = return_residual(ya[l], yb[l], ymax[l])
+                change_prev[l] = change[l]
+                change[l] = window_change(re[l], im[l], prev_re[l], prev_im[l], rtol, atol)
+                if window[l] == 0:
+                    residual_first[l] = residual[l]
+                prev_re[l, :] = re[l]
+                prev_im[l, :] = im[l]
+                verdict = window_status(window[l], change[l], change_prev[l], residual[l],
+                                        residual_first[l], periodic_tol, max_windows)
+                if verdict >= 0:
+                    if has_abs:
+                        wd = math.sqrt(ke_max[l] * (1.0 / m1 + 1.0 / Q[0, l]) + k1 / m1) * dt
+                    if wd > OMEGA_DT_LIMIT:
+                        code = UNDER_RESOLVED
+                    elif verdict == OK and growth[l] > growth_limit:
+                        code = SENSITIVE
+                    else:
+                        code = verdict
+                elif q + 1 >= n_settle[l] + max_windows * M:
+                    code = NOT_CONVERGED
+            if code >= 0:
+                _finish(l, code, wd, row, window, stroke, residual, change, growth, status,
+                        windows, stroke_out, wdt_out, residual_out, change_out, growth_out)
+                _retire(l, partner[l], role, is_main, dft, S, Q)
+                n_active -= 1
+                continue
+            period[l] = q + 1
+            _start_period(l, q + 1, S, n_settle, M, window, in_window, dft, re, im, ymax,
+                          stroke, ya)
 
 
 @njit(cache=True, parallel=True)
 def steady_batch(m1, c1, k1, P, has_abs, Fh, N, dt, n_settle, M, max_windows, rtol, atol,
-                 periodic_tol, delta, growth_limit, stop_sensitive, harm, xmax):
+                 periodic_tol, delta, growth_limit, stop_sensitive, harm, xmax, n_pools):
     """Steady-state x1 amplitudes for a batch of absorbers.
 
     ``P`` has rows ``(m2, zeta2, a1, a3, a5)``; ``n_settle`` the settling periods per row.
-    Returns amplitudes (n, n_harm), status (n,), windows (n,), stroke (n,), omega*dt (n,),
-    return residual (n,), last window change (n,), twin growth (n,).
+    The rows are split into ``n_pools`` contiguous blocks (one per thread, say), each run
+    by a pool of up to :data:`LANES` lanes (:func:`_steady_pool`); the results do not
+    depend on the split. Returns amplitudes (n, n_harm), status (n,), windows (n,),
+    stroke (n,), omega*dt (n,), return residual (n,), last window change (n,), twin
+    growth (n,).
     """
     n = P.shape[0]
     nh = harm.shape[0]
@@ -313,19 +462,16 @@ def steady_batch(m1, c1, k1, P, has_abs, Fh, N, dt, n_settle, M, max_windows, rt
     residual = np.empty(n)
     change = np.empty(n)
     growth = np.empty(n)
-    for i in prange(n):
-        s, w, st, wd, r, c, g = _steady_one(m1, c1, k1, P[i, 0], P[i, 1], P[i, 2], P[i, 3],
-                                            P[i, 4], has_abs, Fh, N, dt, n_settle[i], M,
-                                            max_windows, rtol, atol, periodic_tol, delta,
-                                            growth_limit, stop_sensitive, harm, cos_t, sin_t,
-                                            xmax, amps[i])
-        status[i] = s
-        windows[i] = w
-        stroke[i] = st
-        wdt[i] = wd
-        residual[i] = r
-        change[i] = c
-        growth[i] = g
+    n_pools = max(1, min(n_pools, n))
+    for g in prange(n_pools):
+        lo = g * n // n_pools
+        hi = (g + 1) * n // n_pools
+        # A row and its twin need two lanes; a small pool needs no more than its rows do.
+        lanes = max(2, min(LANES, 2 * (hi - lo)))
+        _steady_pool(m1, c1, k1, P, has_abs, Fh, N, dt, n_settle, M, max_windows, rtol, atol,
+                     periodic_tol, delta, growth_limit, stop_sensitive, harm, cos_t, sin_t,
+                     xmax, lo, hi, lanes, amps, status, windows, stroke, wdt, residual, change,
+                     growth)
     return amps, status, windows, stroke, wdt, residual, change, growth
 
 

@@ -14,6 +14,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.integrate import solve_ivp
@@ -385,6 +386,7 @@ def steady_state_batch(scenario: Scenario, P: ArrayLike, *, has_absorber: bool =
                 scenario.window_periods, scenario.max_windows, scenario.steady_rtol,
                 scenario.steady_atol, scenario.periodic_tol, scenario.start_perturbation,
                 scenario.sensitivity_limit, bool(stop_sensitive), harm, xmax,
+                numba.get_num_threads(),
             )
             amps[rows], status[rows], windows[rows], stroke[rows] = a, s, w, st
             residual[rows], change[rows], growth[rows] = r, c, g

@@ -5,6 +5,7 @@ from __future__ import annotations
 import dataclasses
 import math
 
+import numba
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
@@ -24,7 +25,12 @@ from ndva_study.design.comparison import read_rejected_designs
 from ndva_study.model import absorber_for, equations_of_motion, k_eff
 from ndva_study.periodic import linear_guess
 from ndva_study.scenario import min_steps_per_period
-from ndva_study.simulate import candidate_params, record_batch, settle_periods
+from ndva_study.simulate import (
+    candidate_params,
+    random_candidates,
+    record_batch,
+    settle_periods,
+)
 from ndva_study.status import Status
 
 OK, NOT_CONVERGED, DIVERGED, NEGATIVE_STIFFNESS, UNDER_RESOLVED, NOT_PERIODIC = range(6)
@@ -273,6 +279,30 @@ def test_a_row_stopped_before_its_first_window_has_no_amplitudes(reference):
     # The ordinary row is unaffected: the same amplitudes as when computed alone.
     alone = steady_state_batch(reference, P[1:2], stop_sensitive=True).amplitudes[0]
     np.testing.assert_array_equal(b.amplitudes[1], alone)
+
+
+def test_a_row_gives_the_same_result_alone_and_among_many(reference):
+    # The kernel steps up to K.LANES runs side by side and gives a finished row's lane to
+    # the next one: more rows than lanes, nonlinear ones with twins, some stopping early,
+    # make every lane serve several rows. Nothing may leak from one to the next, and the
+    # split over threads must not matter: each row as if computed by itself.
+    P = random_candidates(reference, 3 * K.LANES, 11)
+    crowd = steady_state_batch(reference, P)
+    assert len(set(crowd.status.tolist())) > 1        # rows that stop at different times
+    numba.set_num_threads(1)
+    try:
+        one_thread = steady_state_batch(reference, P)
+    finally:
+        numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+    for field in dataclasses.fields(crowd):
+        np.testing.assert_array_equal(getattr(one_thread, field.name),
+                                      getattr(crowd, field.name), err_msg=field.name)
+    for i in range(0, P.shape[0], 7):
+        alone = steady_state_batch(reference, P[i:i + 1])
+        for field in dataclasses.fields(crowd):
+            np.testing.assert_array_equal(getattr(alone, field.name)[0],
+                                          getattr(crowd, field.name)[i],
+                                          err_msg=f"row {i}: {field.name}")
 
 
 # -- the steady-state rule on sequences with known limits ----------------------------------
