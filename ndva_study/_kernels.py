@@ -4,12 +4,13 @@ Classic fourth-order Runge–Kutta with ``dt = T / N`` (T the fundamental period
 excitation Eq. (9) is then periodic in the step index, so it is tabulated once on the
 half-step grid and no cosine is evaluated inside the loop. The steady-state kernel takes
 the DFT of x1 at the harmonics over the last period of each analysis window instead of
-keeping the time history, so its memory does not grow with the simulated duration, and
+keeping the time history, so its memory does not grow with the simulated duration, and it
 steps many runs side by side in lanes that the compiler vectorises (see
-:func:`_steady_pool`), each lane bit for bit the scalar step. The rule that turns windows into a verdict (:func:`window_change`, :func:`return_residual`,
-:func:`window_status`) is shared with the reference path of :mod:`ndva_study.spectrum`.
-Everything here is private; :mod:`ndva_study.simulate` is the public face and the
-reference path on ``solve_ivp`` is its independent check.
+:func:`_steady_pool`), each lane bit for bit the scalar step. The rule that turns windows
+into a verdict (:func:`window_change`, :func:`return_residual`, :func:`window_status`) is
+shared with the reference path of :mod:`ndva_study.spectrum`. Everything here is private;
+:mod:`ndva_study.simulate` is the public face and the reference path on ``solve_ivp`` is
+its independent check.
 """
 
 from __future__ import annotations
