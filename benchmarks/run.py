@@ -54,7 +54,7 @@ from ndva_study import paths
 from ndva_study.io import package_versions, read_json, write_json_atomic
 
 ROOT = paths.ROOT
-DEFAULT_OUTPUT = ROOT / "build" / "bench.json"
+DEFAULT_OUTPUT = paths.BUILD / "bench.json"
 
 
 def discover() -> dict[str, str]:

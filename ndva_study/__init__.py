@@ -4,8 +4,9 @@ for helicopter fuselages, in the paper's notation.
 The layout, from the bottom up:
 
 * vocabulary — :mod:`~ndva_study.paths` (where files are), :mod:`~ndva_study.errors`,
-  :mod:`~ndva_study.status` (one outcome enumeration), :mod:`~ndva_study.io` (atomic
-  files), :mod:`~ndva_study.paper` (Table 1 and the reported numbers);
+  :mod:`~ndva_study.status` (one outcome enumeration), :mod:`~ndva_study.checks`
+  (argument checks), :mod:`~ndva_study.io` (atomic files), :mod:`~ndva_study.paper`
+  (Table 1 and the reported numbers);
 * the model — :mod:`~ndva_study.scenario` (every number, with provenance),
   :mod:`~ndva_study.model` (Eq. (1)–(11)), :mod:`~ndva_study.frf` (exact linear truth),
   :mod:`~ndva_study.simulate` (fast and reference integrators),

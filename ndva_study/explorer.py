@@ -43,7 +43,6 @@ from .spectrum import attenuation_ratio
 from .status import Status
 
 __all__ = [
-    "ABSORBER_CHOICES",
     "DVA",
     "RESULTS_DIR",
     "SCENARIOS_DIR",
@@ -69,8 +68,6 @@ RESULTS_DIR = RESULTS
 DVA = "DVA"
 TABLE1_NDVA = "Table 1 NDVA"
 TYPED_IN = "typed in (m2, a1, a3, a5)"
-#: The absorbers that need no file; the saved GA designs come between them.
-ABSORBER_CHOICES = (DVA, TABLE1_NDVA, TYPED_IN)
 _FIGURE_PIXELS = 700   # width of the explorer's figure in the page
 
 

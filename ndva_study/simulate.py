@@ -20,6 +20,7 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.integrate import solve_ivp
 
 from . import _kernels as K
+from .checks import check_count
 from .errors import ScenarioError, SimulationError
 from .model import Absorber, absorber_for, equations_of_motion, excitation
 from .scenario import Scenario, k_eff_minimum
@@ -357,8 +358,7 @@ def steady_state_batch(scenario: Scenario, P: ArrayLike, *, has_absorber: bool =
         For malformed rows (wrong shape, non-finite, ``m2 <= 0`` or ``zeta2 < 0``) or a
         ``chunk`` that is not a positive whole number.
     """
-    if isinstance(chunk, bool) or not isinstance(chunk, (int, np.integer)) or chunk < 1:
-        raise ValueError(f"chunk: expected a positive whole number of rows, got {chunk!r}")
+    check_count(chunk, "chunk")
     P = _check_rows(P, has_absorber)
     n = P.shape[0]
     nh = scenario.f.size

@@ -27,6 +27,7 @@ from pymoo.operators.crossover.sbx import SBX
 from pymoo.operators.mutation.pm import PM
 from pymoo.optimize import minimize
 
+from ..checks import check_count
 from ..io import package_versions, read_json, write_json_atomic
 from ..paths import repo_relative
 from ..scenario import Scenario
@@ -385,11 +386,9 @@ def run_ga(scenario: Scenario, seed: int, pop_size: int = 50, n_gen: int = 50, *
     RuntimeError
         If the best design does not re-evaluate to the value the GA saw.
     """
-    for key, v in (("pop_size", pop_size), ("n_gen", n_gen)):
-        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1:
-            raise ValueError(f"{key}: expected a positive whole number, got {v!r}")
-    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise ValueError(f"seed: expected a non-negative whole number, got {seed!r}")
+    check_count(pop_size, "pop_size")
+    check_count(n_gen, "n_gen")
+    check_count(seed, "seed", minimum=0)
     bounds = load_bounds() if bounds is None else bounds
     w = validate_weights(weights, scenario)
     scenario = optimiser_scenario(scenario, max_windows, sensitivity_margin)

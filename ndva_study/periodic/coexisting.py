@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..checks import check_count
 from ..model import Absorber
 from ..scenario import Scenario
 from .shooting import (
@@ -98,8 +99,7 @@ def find_coexisting(scenario: Scenario, absorber: str | Absorber | None = "nonli
         ``steps_per_period``.
     """
     ab = _absorber(scenario, absorber)
-    if isinstance(n_starts, bool) or not isinstance(n_starts, int | np.integer) or n_starts < 1:
-        raise ValueError(f"n_starts: expected a positive whole number, got {n_starts!r}")
+    check_count(n_starts, "n_starts")
     if not (math.isfinite(spread) and spread > 0):
         raise ValueError(f"spread: expected a positive number, got {spread!r}")
     rng = np.random.default_rng(seed)

@@ -29,6 +29,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .._kernels import OMEGA_DT_LIMIT
+from ..checks import check_count
 from ..frf import receptance_2dof
 from ..model import Absorber, absorber_for
 from ..scenario import Scenario, min_steps_per_period
@@ -458,8 +459,7 @@ def solve_periodic(scenario: Scenario, absorber: str | Absorber | None = "nonlin
     N = _steps(scenario, steps_per_period)
     if not (isinstance(tol, float | int) and math.isfinite(tol) and tol > 0):
         raise ValueError(f"tol: expected a positive number, got {tol!r}")
-    if isinstance(max_iter, bool) or not isinstance(max_iter, int | np.integer) or max_iter < 1:
-        raise ValueError(f"max_iter: expected a positive whole number, got {max_iter!r}")
+    check_count(max_iter, "max_iter")
     if guess not in ("rest", "linear"):
         raise ValueError(f"guess: expected 'rest' or 'linear', got {guess!r}")
     sys = _system(scenario, ab, N)

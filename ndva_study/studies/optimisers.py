@@ -26,13 +26,13 @@ from pymoo.optimize import minimize
 from scipy.optimize import differential_evolution
 from tqdm import tqdm
 
+from ..checks import check_count
 from ..design.ga import GA_MAX_WINDOWS, operator_settings, optimiser_scenario, variation
 from ..design.genes import GENES, GABounds, genes_to_design, load_bounds
 from ..design.objective import Evaluation, evaluate, validate_weights
 from ..scenario import Scenario
 from ..simulate import divergence_limit
 from ..status import Status
-from ._checks import check_count
 
 __all__ = [
     "OPTIMISERS",

@@ -20,6 +20,7 @@ from pymoo.algorithms.moo.nsga2 import NSGA2
 from pymoo.core.problem import Problem
 from pymoo.optimize import minimize
 
+from ..checks import check_count, positive_grid
 from ..design.ga import GA_MAX_WINDOWS, operator_settings, optimiser_scenario, variation
 from ..design.genes import GENES, GABounds, design_to_genes, genes_to_design, load_bounds
 from ..design.objective import evaluate
@@ -28,7 +29,6 @@ from ..scenario import Scenario
 from ..simulate import steady_state_batch
 from ..spectrum import attenuation_ratio
 from ..status import Status
-from ._checks import check_count, positive_grid
 
 __all__ = [
     "DEFAULT_TUNING_RATIOS",

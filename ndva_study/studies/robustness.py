@@ -23,6 +23,7 @@ import pandas as pd
 from numpy.typing import ArrayLike, NDArray
 from tqdm import tqdm
 
+from ..checks import positive_grid
 from ..design.objective import validate_weights
 from ..frf import linear_amplitudes
 from ..model import Absorber, absorber_for, absorber_rows, as_absorbers
@@ -31,7 +32,6 @@ from ..scenario import Scenario
 from ..simulate import steady_state_batch
 from ..spectrum import attenuation_ratio
 from ..status import Status
-from ._checks import positive_grid
 
 __all__ = [
     "DEFAULT_FACTORS",

@@ -54,7 +54,6 @@ __all__ = [
     "gather_evidence",
     "judge",
     "load_claims",
-    "replication_table",
     "verdict_for",
     "verdict_table",
 ]
@@ -655,28 +654,3 @@ def verdict_table(evidence: Evidence, claims: Mapping[str, Claim] | None = None
                      "spread": v.spread})
     return pd.DataFrame(rows)
 
-
-def replication_table(scenario: Scenario, ga_equal: Sequence[GAResult],
-                      ga_free: Sequence[GAResult] = (),
-                      claims: Mapping[str, Claim] | None = None) -> pd.DataFrame:
-    """One row per statement of the paper with our verdict, for one reading.
-
-    :func:`gather_evidence`, then :func:`verdict_table`.
-
-    Parameters
-    ----------
-    scenario : Scenario
-        The reading's scenario.
-    ga_equal : sequence of GAResult
-        The GA at the paper's absorber mass, one per seed.
-    ga_free : sequence of GAResult
-        The GA with the mass free, one per seed.
-    claims : mapping of str to Claim, optional
-        Default :func:`load_claims`.
-
-    Returns
-    -------
-    pandas.DataFrame
-        Columns ``id, claim, paper, ours, verdict, reason, free_mass, spread``.
-    """
-    return verdict_table(gather_evidence(scenario, ga_equal, ga_free), claims)

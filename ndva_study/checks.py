@@ -1,4 +1,8 @@
-"""Argument checks the studies share: grids of positive values and whole counts."""
+"""Argument checks shared across the package: whole counts and grids of positive values.
+
+Each raises a :class:`ValueError` that names the argument, the value given and what was
+expected.
+"""
 
 from __future__ import annotations
 
@@ -57,5 +61,7 @@ def check_count(value: Any, name: str, minimum: int = 1) -> int:
         Naming ``name`` for anything else.
     """
     if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < minimum:
-        raise ValueError(f"{name}: expected a whole number >= {minimum}, got {value!r}")
+        what = {0: "a non-negative whole number", 1: "a positive whole number"}.get(
+            minimum, f"a whole number >= {minimum}")
+        raise ValueError(f"{name}: expected {what}, got {value!r}")
     return int(value)
