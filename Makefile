@@ -52,6 +52,7 @@ lint: $(STAMP)
 
 bench: $(STAMP)
 	$(PY) -m benchmarks.run
+	$(PY) -m benchmarks.readme --record build/bench.json
 
 sweep: $(STAMP)
 	$(PY) -m ndva_study.pipeline.sweep data/sweeps/$(SWEEP).toml $(SWEEP_ARGS)

@@ -45,6 +45,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from ndva_study import Absorber, harmonic_amplitudes, load_scenario, paths, reference_scenario_path
+from ndva_study._kernels import LANES
 from ndva_study.model import equations_of_motion
 from ndva_study.simulate import random_candidates, steady_state_batch
 
@@ -187,6 +188,7 @@ def run(quick: bool = False) -> dict:
         "n_straightforward": int(shared.size),
         "straightforward_rows": shared.tolist(),
         "n_fast": n_fast,
+        "lanes": LANES,
         "straightforward_s_per_candidate": t_loop,
         "straightforward_s_each": loop_times,
         "straightforward_nfev_mean": float(np.mean(loop_nfev)),
