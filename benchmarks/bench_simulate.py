@@ -189,6 +189,8 @@ def run(quick: bool = False) -> dict:
         "straightforward_rows": shared.tolist(),
         "n_fast": n_fast,
         "lanes": LANES,
+        "straightforward_rtol": RTOL,
+        "straightforward_atol": ATOL,
         "straightforward_s_per_candidate": t_loop,
         "straightforward_s_each": loop_times,
         "straightforward_nfev_mean": float(np.mean(loop_nfev)),

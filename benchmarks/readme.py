@@ -68,7 +68,8 @@ def bench_markdown(doc: dict[str, Any]) -> str:
     target = s["targets"]["speedup_min"]
     rows = [
         ("Steady state of one candidate NDVA. Straightforward: a loop of `solve_ivp` RK45 "
-         "(rtol 1e-6, atol 1e-9) over the duration the fast path simulated for it "
+         f"(rtol {s['straightforward_rtol']:g}, atol {s['straightforward_atol']:g}) over the "
+         "duration the fast path simulated for it "
          f"(settling and windows, about {s['straightforward_periods_mean']:.0f} rotor "
          "periods), then the FFT",
          f"{s['straightforward_s_per_candidate']:.2f} s per candidate, "

@@ -146,13 +146,15 @@ def main(argv: list[str] | None = None) -> int:
             results = dict(read_json(args.output).get("benchmarks", {}))
         except (OSError, ValueError):
             results = {}
+    # The machine's state before the benchmarks load it (the load average above all).
+    measured_on = machine()
     failed = []
     for name in names:
         results[name] = run_one(name, found[name], args.quick)
         if "error" in results[name]:
             failed.append(name)
 
-    doc = {"quick": args.quick, "machine": machine(), "versions": package_versions(),
+    doc = {"quick": args.quick, "machine": measured_on, "versions": package_versions(),
            "benchmarks": results}
     write_json_atomic(args.output, doc)
     print(f"wrote {args.output}")

@@ -229,8 +229,13 @@ def _steady_pool(m1, c1, k1, P, has_abs, Fh, N, dt, n_settle_rows, M, max_window
     (``amps[i]``), the status, the windows used, the largest |x_rel| in the last window, the
     largest omega*dt, the return residual and the change of the last window, and the largest
     growth of the twin's separation. ``error_model="numpy"`` drops the zero-divisor checks
-    that would keep the lane loop scalar (m1, m2 and delta are validated positive).
+    that would keep the lane loop scalar (m1, m2 and delta are validated positive). Every
+    row ends at the latest with its window ``max_windows - 1``, where :func:`window_status`
+    always decides.
     """
+    if lanes < 2:
+        # A nonlinear row needs a lane for its twin: with one lane it would never start.
+        raise ValueError("lanes: expected at least 2")
     nh = harm.shape[0]
     S = np.zeros((4, lanes))                 # x1, x1', x2, x2' of every lane
     Q = np.zeros((5, lanes))                 # m2, 2 zeta2 sqrt(m2), a1, a3, a5
@@ -422,8 +427,6 @@ def _steady_pool(m1, c1, k1, P, has_abs, Fh, N, dt, n_settle_rows, M, max_window
                         code = SENSITIVE
                     else:
                         code = verdict
-                elif q + 1 >= n_settle[l] + max_windows * M:
-                    code = NOT_CONVERGED
             if code >= 0:
                 _finish(l, code, wd, row, window, stroke, residual, change, growth, status,
                         windows, stroke_out, wdt_out, residual_out, change_out, growth_out)

@@ -362,7 +362,6 @@ def steady_state_batch(scenario: Scenario, P: ArrayLike, *, has_absorber: bool =
     P = _check_rows(P, has_absorber)
     n = P.shape[0]
     nh = scenario.f.size
-    harm = np.ascontiguousarray(scenario.harmonics)
     settle = settle_periods(scenario, P, has_absorber)
     amps = np.full((n, nh), np.nan)
     status = np.full(n, K.DIVERGED, dtype=np.int64)
@@ -372,22 +371,14 @@ def steady_state_batch(scenario: Scenario, P: ArrayLike, *, has_absorber: bool =
     change = np.full(n, np.nan)
     growth = np.full(n, np.nan)
     spp = np.zeros(n, dtype=np.int64)
-    xmax = divergence_limit(scenario)
     todo = np.arange(n)
     N = scenario.steps_per_period
     for attempt in range(_REFINEMENTS + 1):
-        Fh = _force_table(scenario, N)
-        dt = 1.0 / (scenario.f_rot * N)
         for start in range(0, todo.size, chunk):
             rows = todo[start:start + chunk]
-            a, s, w, st, _, r, c, g = K.steady_batch(
-                scenario.m1, scenario.c1, scenario.k1, np.ascontiguousarray(P[rows]),
-                has_absorber, Fh, N, dt, np.ascontiguousarray(settle[rows]),
-                scenario.window_periods, scenario.max_windows, scenario.steady_rtol,
-                scenario.steady_atol, scenario.periodic_tol, scenario.start_perturbation,
-                scenario.sensitivity_limit, bool(stop_sensitive), harm, xmax,
-                numba.get_num_threads(),
-            )
+            a, s, w, st, _, r, c, g = _steady_kernel(scenario, P[rows], settle[rows],
+                                                     has_absorber, N, stop_sensitive,
+                                                     numba.get_num_threads())
             amps[rows], status[rows], windows[rows], stroke[rows] = a, s, w, st
             residual[rows], change[rows], growth[rows] = r, c, g
             spp[rows] = N
@@ -398,6 +389,22 @@ def steady_state_batch(scenario: Scenario, P: ArrayLike, *, has_absorber: bool =
     amps[~np.isin(status, MEASURED)] = np.nan
     return BatchSteadyState(amps, status, windows, settle, stroke, spp, residual, change,
                             growth)
+
+
+def _steady_kernel(scenario: Scenario, P: NDArray, settle: NDArray, has_absorber: bool,
+                   N: int, stop_sensitive: bool, n_pools: int) -> tuple[NDArray, ...]:
+    """One call of the compiled kernel :func:`ndva_study._kernels.steady_batch`.
+
+    Rows P (checked) with their settling periods, at N steps per rotor period, split into
+    ``n_pools`` pools; returns the kernel's arrays as they are, before any rerun.
+    """
+    return K.steady_batch(
+        scenario.m1, scenario.c1, scenario.k1, np.ascontiguousarray(P), has_absorber,
+        _force_table(scenario, N), N, 1.0 / (scenario.f_rot * N),
+        np.ascontiguousarray(settle), scenario.window_periods, scenario.max_windows,
+        scenario.steady_rtol, scenario.steady_atol, scenario.periodic_tol,
+        scenario.start_perturbation, scenario.sensitivity_limit, bool(stop_sensitive),
+        np.ascontiguousarray(scenario.harmonics), divergence_limit(scenario), n_pools)
 
 
 def record_batch(scenario: Scenario, P: ArrayLike, t_end: float | None = None, *,

@@ -22,20 +22,22 @@ def test_the_readme_shows_the_committed_record():
         "python -m benchmarks.readme --record build/bench.json after make bench")
 
 
-def test_the_committed_record_is_a_full_run_that_meets_its_targets(record):
+def test_the_committed_record_is_a_full_run_whose_verdicts_match_its_numbers(record):
     B.check_record(record)
     s = record["benchmarks"]["simulate"]
     assert s["meets_speed_target"] == (s["speedup"] >= s["targets"]["speedup_min"])
     assert s["meets_accuracy_target"] == (s["max_rel_diff"] < s["targets"]["max_rel_diff"])
 
 
-def test_every_headline_number_comes_from_the_record(record):
+def test_the_headline_numbers_come_from_the_record(record):
     doc = copy.deepcopy(record)
     s = doc["benchmarks"]["simulate"]
     s["speedup"], s["meets_speed_target"] = 1234.4, True
     s["max_rel_diff"], s["meets_accuracy_target"] = 2.5e-3, False
+    s["straightforward_rtol"] = 1e-8
     doc["benchmarks"]["ga"]["ga_wall_s"] = 9.87
     text = B.bench_markdown(doc)
+    assert "(rtol 1e-08, atol" in text
     assert "**1\u2009234× faster**" in text
     assert "2.5e-03 (the target, < 1e-03, is **missed**)" in text
     assert "**9.9 s** wall" in text

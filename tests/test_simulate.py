@@ -5,7 +5,6 @@ from __future__ import annotations
 import dataclasses
 import math
 
-import numba
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
@@ -26,6 +25,7 @@ from ndva_study.model import absorber_for, equations_of_motion, k_eff
 from ndva_study.periodic import linear_guess
 from ndva_study.scenario import min_steps_per_period
 from ndva_study.simulate import (
+    _steady_kernel,
     candidate_params,
     random_candidates,
     record_batch,
@@ -281,28 +281,39 @@ def test_a_row_stopped_before_its_first_window_has_no_amplitudes(reference):
     np.testing.assert_array_equal(b.amplitudes[1], alone)
 
 
-def test_a_row_gives_the_same_result_alone_and_among_many(reference):
+@pytest.mark.parametrize("stop_sensitive", [False, True])
+def test_a_row_gives_the_same_result_alone_and_among_many(reference, stop_sensitive):
     # The kernel steps up to K.LANES runs side by side and gives a finished row's lane to
-    # the next one: more rows than lanes, nonlinear ones with twins, some stopping early,
-    # make every lane serve several rows. Nothing may leak from one to the next, and the
-    # split over threads must not matter: each row as if computed by itself.
+    # the next one. More rows than lanes, nonlinear ones with twins, rows that stop during
+    # their settling (a chaotic start-up, k_eff <= 0) or mid-window (under-resolved), make
+    # every lane serve several rows: nothing may leak from one row to the next, and the
+    # split into pools must not matter. The kernel's own arrays are compared, before the
+    # public path reruns or masks anything, for every row alone and in the crowd.
+    m2, a1, a3, a5 = read_rejected_designs()["ga_reference_seed2"]["X"]
+    chaotic = [m2, reference.zeta2, a1, a3, a5]
+    t1 = absorber_for(reference, "nonlinear")
+    softening = [t1.m2, t1.zeta2, t1.a1, 50.0 * t1.a3, 0.0]   # Table 1's a3 < 0, 50 times
     P = random_candidates(reference, 3 * K.LANES, 11)
-    crowd = steady_state_batch(reference, P)
-    assert len(set(crowd.status.tolist())) > 1        # rows that stop at different times
-    numba.set_num_threads(1)
-    try:
-        one_thread = steady_state_batch(reference, P)
-    finally:
-        numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
-    for field in dataclasses.fields(crowd):
-        np.testing.assert_array_equal(getattr(one_thread, field.name),
-                                      getattr(crowd, field.name), err_msg=field.name)
-    for i in range(0, P.shape[0], 7):
-        alone = steady_state_batch(reference, P[i:i + 1])
-        for field in dataclasses.fields(crowd):
-            np.testing.assert_array_equal(getattr(alone, field.name)[0],
-                                          getattr(crowd, field.name)[i],
-                                          err_msg=f"row {i}: {field.name}")
+    P = np.vstack([P[:5], chaotic, P[5:12], softening, P[12:30], chaotic, P[30:], softening])
+    settle = settle_periods(reference, P)
+    N = reference.steps_per_period
+
+    def kernel(rows, n_pools):
+        return _steady_kernel(reference, P[rows], settle[rows], True, N, stop_sensitive,
+                              n_pools)
+
+    names = ("amplitudes", "status", "windows", "stroke", "omega_dt", "residual", "change",
+             "growth")
+    crowd = kernel(slice(None), 1)
+    status, windows = crowd[1], crowd[2]
+    assert {Status.OK, Status.UNDER_RESOLVED, Status.NEGATIVE_STIFFNESS} <= set(status)
+    assert np.any((windows == 0) & (status != Status.UNDER_RESOLVED))   # stopped settling
+    for n_pools in (2, 3, 7):
+        for name, a, b in zip(names, kernel(slice(None), n_pools), crowd, strict=True):
+            np.testing.assert_array_equal(a, b, err_msg=f"{n_pools} pools: {name}")
+    for i in range(P.shape[0]):
+        for name, a, b in zip(names, kernel(slice(i, i + 1), 1), crowd, strict=True):
+            np.testing.assert_array_equal(a[0], b[i], err_msg=f"row {i} alone: {name}")
 
 
 # -- the steady-state rule on sequences with known limits ----------------------------------
