@@ -12,16 +12,20 @@ import json
 import math
 import os
 import platform
+import re
 import tempfile
 import tomllib
+from collections.abc import Callable
 from importlib import metadata
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from .errors import DataError
+
 __all__ = ["dump_toml", "package_versions", "read_json", "read_toml", "to_jsonable",
-           "write_json_atomic", "write_text_atomic"]
+           "update_marked_block", "write_json_atomic", "write_text_atomic"]
 
 _PACKAGES = ("ndva_study", "numpy", "scipy", "numba", "pymoo", "pandas", "matplotlib")
 
@@ -106,6 +110,49 @@ def write_text_atomic(path: str | Path, text: str) -> Path:
         Path(tmp).unlink(missing_ok=True)
         raise
     return path
+
+
+def update_marked_block(path: str | Path, start: str, end: str,
+                        content: str | Callable[[], str], check: bool = False) -> bool:
+    """Rewrite (or, with ``check``, compare) the text between two marker lines of a file.
+
+    The README's generated tables live between such markers; everything outside them is
+    left as it is.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file, which holds ``start`` and, after it, ``end``.
+    start, end : str
+        The markers, kept in place.
+    content : str or callable
+        What goes between them (without the markers' newlines), or a function that makes
+        it, called only once the markers are found.
+    check : bool
+        Write nothing; only say whether the file is up to date.
+
+    Returns
+    -------
+    bool
+        Whether the file was (with ``check``: is) up to date.
+
+    Raises
+    ------
+    DataError
+        If the file lacks the markers.
+    """
+    path = Path(path)
+    text = path.read_text(encoding="utf-8")
+    pattern = re.compile(re.escape(start) + r".*?" + re.escape(end), re.DOTALL)
+    if not pattern.search(text):
+        raise DataError(f"{path}: no generated block; expected {start!r} ... {end!r}")
+    body = content() if callable(content) else content
+    new = pattern.sub(lambda _: f"{start}\n{body}\n{end}", text)
+    if new == text:
+        return True
+    if not check:
+        write_text_atomic(path, new)
+    return False
 
 
 def _readable(path: str | Path) -> None:

@@ -67,5 +67,5 @@ def test_update_rewrites_only_its_block_and_needs_its_markers(record, tmp_path):
     assert B.bench_markdown(record) in text
     assert B.update_readme(readme, path, check=True)
     readme.write_text("# x\n", encoding="utf-8")
-    with pytest.raises(DataError, match="no benchmark block"):
+    with pytest.raises(DataError, match="no generated block"):
         B.update_readme(readme, path)

@@ -8,7 +8,14 @@ import math
 import numpy as np
 import pytest
 
-from ndva_study.io import package_versions, read_json, to_jsonable, write_json_atomic
+from ndva_study.errors import DataError
+from ndva_study.io import (
+    package_versions,
+    read_json,
+    to_jsonable,
+    update_marked_block,
+    write_json_atomic,
+)
 
 
 def test_round_trip_with_numpy_values_and_non_finite_as_null(tmp_path):
@@ -35,3 +42,27 @@ def test_package_versions_names_the_stack():
     v = package_versions()
     assert {"python", "numpy", "scipy", "numba", "pymoo", "ndva_study"} <= set(v)
     assert v["numpy"] == np.__version__
+
+
+def test_a_marked_block_is_rewritten_and_nothing_around_it(tmp_path):
+    path = tmp_path / "README.md"
+    path.write_text("top\n<!-- a -->\nold\n<!-- b -->\nbottom <!-- a --> inline\n",
+                    encoding="utf-8")
+    assert not update_marked_block(path, "<!-- a -->", "<!-- b -->", "new", check=True)
+    assert "old" in path.read_text(encoding="utf-8")          # check writes nothing
+    assert not update_marked_block(path, "<!-- a -->", "<!-- b -->", lambda: "new\nrows")
+    assert path.read_text(encoding="utf-8") == (
+        "top\n<!-- a -->\nnew\nrows\n<!-- b -->\nbottom <!-- a --> inline\n")
+    assert update_marked_block(path, "<!-- a -->", "<!-- b -->", "new\nrows", check=True)
+
+
+def test_a_file_without_both_markers_is_a_data_error_and_content_is_not_made(tmp_path):
+    path = tmp_path / "README.md"
+    path.write_text("top\n<!-- a -->\nno end\n", encoding="utf-8")
+
+    def never() -> str:
+        raise AssertionError("content made although the markers are missing")
+
+    with pytest.raises(DataError, match=r"no generated block; expected '<!-- a -->'"):
+        update_marked_block(path, "<!-- a -->", "<!-- b -->", never)
+    assert path.read_text(encoding="utf-8") == "top\n<!-- a -->\nno end\n"

@@ -100,10 +100,10 @@ def test_robustness_text_lists_every_claim_exactly_once(three):
 def test_update_readme_without_markers_is_a_data_error(tmp_path):
     readme = tmp_path / "README.md"
     readme.write_text(f"# x\n\n{R.FINDINGS_START}\nno end marker\n", encoding="utf-8")
-    with pytest.raises(DataError, match="no findings block"):
+    with pytest.raises(DataError, match="no generated block"):
         R.update_readme(readme, tmp_path, check=True)
     readme.write_text("# x\n", encoding="utf-8")
-    with pytest.raises(DataError, match="no findings block"):
+    with pytest.raises(DataError, match="no generated block"):
         R.update_readme(readme, tmp_path)
     assert readme.read_text(encoding="utf-8") == "# x\n"
 

@@ -10,7 +10,6 @@ it), and a test holds the committed README to it.
 from __future__ import annotations
 
 import argparse
-import re
 import sys
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -20,8 +19,7 @@ import numpy as np
 import pandas as pd
 
 from ..design.comparison import DVA, TABLE1_NDVA
-from ..errors import DataError
-from ..io import read_json, write_text_atomic
+from ..io import read_json, update_marked_block
 from ..paper import REPORTED
 from ..paths import READINGS_RESULTS, README
 from .across_readings import (
@@ -413,21 +411,11 @@ def update_readme(readme: str | Path = README, results_dir: str | Path = READING
     """
     from ..readings import load_readings
 
-    path = Path(readme)
-    text = path.read_text(encoding="utf-8")
-    pattern = re.compile(re.escape(FINDINGS_START) + r".*?" + re.escape(FINDINGS_END),
-                         re.DOTALL)
-    if not pattern.search(text):
-        raise DataError(f"{path}: no findings block; expected {FINDINGS_START!r} ... "
-                        f"{FINDINGS_END!r}")
-    search = read_json(Path(results_dir).parent / "paper_consistent.json")
-    table = findings_markdown(read_reading_results(results_dir, load_readings()), search)
-    new = pattern.sub(lambda _: f"{FINDINGS_START}\n{table}\n{FINDINGS_END}", text)
-    if new == text:
-        return True
-    if not check:
-        write_text_atomic(path, new)
-    return False
+    def table() -> str:
+        search = read_json(Path(results_dir).parent / "paper_consistent.json")
+        return findings_markdown(read_reading_results(results_dir, load_readings()), search)
+
+    return update_marked_block(readme, FINDINGS_START, FINDINGS_END, table, check)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
