@@ -439,11 +439,14 @@ def _steady_pool(m1, c1, k1, P, has_abs, Fh, N, dt, n_settle_rows, M, max_window
 
 
 @njit(cache=True, parallel=True)
-def steady_batch(m1, c1, k1, P, has_abs, Fh, N, dt, n_settle, M, max_windows, rtol, atol,
+def steady_batch(m1, c1, k1, P, has_abs, Fh, cos_t, sin_t, N, dt, n_settle, M, max_windows,
+                 rtol, atol,
                  periodic_tol, delta, growth_limit, stop_sensitive, harm, xmax, n_pools):
     """Steady-state x1 amplitudes for a batch of absorbers.
 
-    ``P`` has rows ``(m2, zeta2, a1, a3, a5)``; ``n_settle`` the settling periods per row.
+    ``P`` has rows ``(m2, zeta2, a1, a3, a5)``; ``n_settle`` the settling periods per row;
+    ``cos_t``, ``sin_t`` the DFT's ``cos(2π k / N)``, ``sin(2π k / N)`` (computed outside,
+    correctly rounded: a libm cosine here would follow the CPU).
     The rows are split into ``n_pools`` contiguous blocks (one per thread, say), each run
     by a pool of up to :data:`LANES` lanes (:func:`_steady_pool`); the results do not
     depend on the split. Returns amplitudes (n, n_harm), status (n,), windows (n,),
@@ -452,9 +455,6 @@ def steady_batch(m1, c1, k1, P, has_abs, Fh, N, dt, n_settle, M, max_windows, rt
     """
     n = P.shape[0]
     nh = harm.shape[0]
-    k = np.arange(N)
-    cos_t = np.cos(2.0 * np.pi * k / N)
-    sin_t = np.sin(2.0 * np.pi * k / N)
     # NaN, not empty: a row that stops before its first window (a chaotic start-up with
     # stop_sensitive, a divergence) never writes its amplitudes, and garbage there once
     # reached the Pareto archive as random overflowing attenuations.

@@ -23,8 +23,6 @@ from numpy.typing import ArrayLike, NDArray
 from pymoo.algorithms.soo.nonconvex.ga import GA
 from pymoo.core.callback import Callback
 from pymoo.core.problem import Problem
-from pymoo.operators.crossover.sbx import SBX
-from pymoo.operators.mutation.pm import PM
 from pymoo.optimize import minimize
 
 from ..checks import check_count
@@ -35,6 +33,7 @@ from ..simulate import divergence_limit
 from ..status import Status
 from .genes import GENES, GABounds, genes_to_design, load_bounds
 from .objective import DESIGN_UNITS, DESIGN_VARIABLES, evaluate, validate_weights
+from .operators import PortablePM, PortableSBX
 
 __all__ = [
     "CROSSOVER_ETA",
@@ -128,8 +127,9 @@ def variation(crossover_prob: float = CROSSOVER_PROB, crossover_eta: float = CRO
     dict
         ``{"crossover": SBX(...), "mutation": PM(...), "eliminate_duplicates": True}``.
     """
-    return {"crossover": SBX(prob=crossover_prob, eta=crossover_eta),
-            "mutation": PM(eta=mutation_eta), "eliminate_duplicates": True}
+    # pymoo's SBX and PM, with powers that are the same bits on every CPU.
+    return {"crossover": PortableSBX(prob=crossover_prob, eta=crossover_eta),
+            "mutation": PortablePM(eta=mutation_eta), "eliminate_duplicates": True}
 
 
 def operator_settings(crossover_prob: float = CROSSOVER_PROB,

@@ -31,6 +31,7 @@ from numpy.typing import ArrayLike, NDArray
 from ..errors import BoundsError
 from ..io import read_toml
 from ..paths import BOUNDS, repo_relative
+from ..portable import exp10, log10, power
 from ..scenario import Scenario
 from .objective import as_design
 
@@ -189,12 +190,13 @@ class GABounds:
         """
         m1, w, F = scenario.m1, 2 * math.pi * scenario.BPF, scenario.F0[scenario.bpf_index]
         m2 = (self.mu[0] * m1, self.mu[1] * m1)
-        a1 = (m2[0] * (self.r[0] * w) ** 2, m2[1] * (self.r[1] * w) ** 2)
-        # |a3| = a1^3 / (F^2 10^(2 g)),  a5 = a1^5 / (F^4 10^(4 g))
-        a3 = (float(a1[0] ** 3 / (F ** 2 * 10 ** (2 * self.log_x3[1]))),
-              float(a1[1] ** 3 / (F ** 2 * 10 ** (2 * self.log_x3[0]))))
-        a5 = (float(a1[0] ** 5 / (F ** 4 * 10 ** (4 * self.log_x5[1]))),
-              float(a1[1] ** 5 / (F ** 4 * 10 ** (4 * self.log_x5[0]))))
+        a1 = (m2[0] * (self.r[0] * w) * (self.r[0] * w),
+              m2[1] * (self.r[1] * w) * (self.r[1] * w))
+        # |a3| = a1^3 / (F^2 10^(2 g)),  a5 = a1^5 / (F^4 10^(4 g)); portable powers
+        a3 = (float(power(a1[0], 3) / (power(F, 2) * exp10(2 * self.log_x3[1]))),
+              float(power(a1[1], 3) / (power(F, 2) * exp10(2 * self.log_x3[0]))))
+        a5 = (float(power(a1[0], 5) / (power(F, 4) * exp10(4 * self.log_x5[1]))),
+              float(power(a1[1], 5) / (power(F, 4) * exp10(4 * self.log_x5[0]))))
         return {"m2": m2, "a1": a1, "|a3|": a3, "a5": a5}
 
 
@@ -282,10 +284,13 @@ def genes_to_design(genes: ArrayLike, scenario: Scenario,
     a1 = m2 * (g[:, 1] * w) ** 2
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         x_ref = F / a1
-        x3 = 10.0 ** g[:, 2] * x_ref
-        x5 = 10.0 ** g[:, 3] * x_ref
+        # Correctly rounded powers and plain products: libm's pow (and NumPy's SIMD
+        # power) round differently on different CPUs, and the GA amplifies a last bit.
+        x3 = exp10(g[:, 2]) * x_ref
+        x5 = exp10(g[:, 3]) * x_ref
         sign = -1.0 if a3_sign == "negative" else 1.0
-        return np.column_stack([m2, a1, sign * a1 / x3 ** 2, a1 / x5 ** 4])
+        x5_2 = x5 * x5
+        return np.column_stack([m2, a1, sign * a1 / (x3 * x3), a1 / (x5_2 * x5_2)])
 
 
 def design_to_genes(X: ArrayLike, scenario: Scenario) -> NDArray:
@@ -319,8 +324,8 @@ def design_to_genes(X: ArrayLike, scenario: Scenario) -> NDArray:
         return np.column_stack([
             m2 / m1,
             np.sqrt(a1 / m2) / w,
-            np.log10(np.sqrt(a1 / np.abs(a3)) / x_ref),
-            np.log10((a1 / a5) ** 0.25 / x_ref),
+            log10(np.sqrt(a1 / np.abs(a3)) / x_ref),
+            log10(np.sqrt(np.sqrt(a1 / a5)) / x_ref),
         ])
 
 

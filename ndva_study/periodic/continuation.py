@@ -20,6 +20,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .._kernels import OMEGA_DT_LIMIT
 from ..model import Absorber
+from ..portable import solve
 from ..scenario import Scenario
 from .shooting import (
     PeriodicSolution,
@@ -336,8 +337,9 @@ def arclength_branch(scenario: Scenario, absorber: str | Absorber | None = "nonl
 
     def tangent(jac, t_prev):
         A = np.vstack([jac, t_prev])
-        t = np.linalg.solve(A, np.r_[np.zeros(4), 1.0])
-        return t / np.linalg.norm(t)
+        # portable.solve and a plain sum, not LAPACK and BLAS, whose bits follow the CPU.
+        t = solve(A, np.r_[np.zeros(4), 1.0])
+        return t / math.sqrt(float(np.sum(t * t)))
 
     u = np.r_[first.y0 / D, 0.0]
     ev = residual(u)
@@ -400,11 +402,11 @@ def _corrector(residual, u_pred: NDArray, t: NDArray, tol: float, max_iter: int 
         if ev is None:
             return None, it, None
         G, jac = ev.residual, ev.jacobian
-        F = np.r_[G, t @ (u - u_pred)]
+        F = np.r_[G, np.sum(t * (u - u_pred))]
         if np.max(np.abs(G)) <= tol and it > 1:
             return u, it - 1, ev
         try:
-            du = np.linalg.solve(np.vstack([jac, t]), -F)
+            du = solve(np.vstack([jac, t]), -F)
         except np.linalg.LinAlgError:
             return None, it, None
         u = u + du

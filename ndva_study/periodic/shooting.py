@@ -32,6 +32,7 @@ from .._kernels import OMEGA_DT_LIMIT
 from ..checks import check_count
 from ..frf import receptance_2dof
 from ..model import Absorber, absorber_for
+from ..portable import cos_sin_2pi, solve
 from ..scenario import Scenario, min_steps_per_period
 from ..simulate import _force_table, divergence_limit, settle_periods
 from . import _kernels as PK
@@ -169,10 +170,10 @@ def _absorber(scenario: Scenario, absorber: str | Absorber | None) -> Absorber:
 
 def _system(scenario: Scenario, ab: Absorber, N: int) -> _System:
     period = 1.0 / scenario.f_rot
-    phase = 2.0 * np.pi * np.arange(N) / N
+    circle = cos_sin_2pi(N)
     return _System(scenario.m1, scenario.c1, scenario.k1, ab, _force_table(scenario, N), N,
                    period / N, np.ascontiguousarray(scenario.harmonics),
-                   divergence_limit(scenario), period, np.cos(phase), np.sin(phase))
+                   divergence_limit(scenario), period, circle.cos, circle.sin)
 
 
 def _steps(scenario: Scenario, steps_per_period: int | None) -> int:
@@ -298,7 +299,7 @@ def _newton(sys: _System, y: NDArray, tol: float, max_iter: int):
         yT, Phi = shot.yT, shot.monodromy
         A = Phi - np.eye(4)
         try:
-            step = np.linalg.solve(A, y - yT)
+            step = solve(A, y - yT)  # not LAPACK: its last bits follow the CPU
         except np.linalg.LinAlgError:
             step = np.linalg.lstsq(A, y - yT, rcond=None)[0]
         alpha = 1.0

@@ -38,6 +38,7 @@ from ..design.ga import optimiser_scenario
 from ..design.genes import GENES, GABounds, design_to_genes, genes_to_design, load_bounds
 from ..design.objective import evaluate
 from ..paper import REPORTED, TABLE1, table1_absorber
+from ..portable import exp10
 from ..readings import Change, Reading, scenario_document
 from ..scenario import Scenario, scenario_from_dict
 from .replication import paper_measures
@@ -96,7 +97,7 @@ def reading_of(x: Sequence[float]) -> Reading:
     logF, r2, logro, t_end, r, ib, ic = (float(v) for v in x)
     n = BLADES[int(round(ib))]
     h = np.arange(1, 12)
-    F_bpf, r_other = 10.0 ** logF, 10.0 ** logro
+    F_bpf, r_other = float(exp10(logF)), float(exp10(logro))  # libm's pow follows the CPU
     F0 = np.full(h.size, r_other * F_bpf)
     F0[h == n] = F_bpf
     F0[h == 2 * n] = r2 * F_bpf
