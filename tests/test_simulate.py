@@ -281,6 +281,38 @@ def test_a_row_stopped_before_its_first_window_has_no_amplitudes(reference):
     np.testing.assert_array_equal(b.amplitudes[1], alone)
 
 
+def test_a_twin_that_closes_in_before_it_separates_is_still_sensitive(reference):
+    # A GA-range NDVA (mass ratio 0.09) whose start-up first contracts a perturbation of
+    # the absorber to about 1 % of its size within two rotor periods, then amplifies it
+    # chaotically. A twin that came that close has not merged with the run from rest: a
+    # merge rule loose enough to drop it (at a tenth of the start perturbation) would call
+    # this design "ok".
+    ab = Absorber(31.47397286935779, reference.zeta2, 180255.01983425766,
+                  -333839821.80049753, 8.80353203091181e16)
+    # Independent: DOP853 from rest and from the absorber displaced by the start
+    # perturbation, their separation at the rotor-period boundaries where the twin is read.
+    T = 1.0 / reference.f_rot
+    t = np.arange(13) * T
+    rhs = equations_of_motion(reference, ab)
+
+    def run(y0):
+        return solve_ivp(rhs, (0.0, t[-1]), y0, method="DOP853", rtol=1e-10, atol=1e-14,
+                         t_eval=t).y
+
+    d = reference.start_perturbation
+    sep = np.max(np.abs(run(np.zeros(4)) - run(np.array([0.0, 0.0, d, 0.0])))[[0, 2]],
+                 axis=0) / d
+    first_apart = int(np.argmax(sep > 1.0))     # the first boundary past the start
+    assert first_apart > 1
+    assert 3e-3 < sep[1:first_apart].min() < 3e-2             # closes in, never merges
+    assert sep.max() > 1e3 * reference.sensitivity_limit      # then chaotic
+    for stop_sensitive in (False, True):
+        b = steady_state_batch(reference, _row(ab), stop_sensitive=stop_sensitive)
+        assert b.status[0] == Status.SENSITIVE, f"stop_sensitive={stop_sensitive}"
+        assert b.growth[0] > reference.sensitivity_limit
+        assert not b.converged[0]
+
+
 @pytest.mark.parametrize("stop_sensitive", [False, True])
 def test_a_row_gives_the_same_result_alone_and_among_many(reference, stop_sensitive):
     # The kernel steps up to K.LANES runs side by side and gives a finished row's lane to
