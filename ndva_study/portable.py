@@ -134,7 +134,13 @@ def power(x: ArrayLike, p: ArrayLike) -> NDArray:
 
 
 class CircleTable(NamedTuple):
-    """``cos(2π k / n)`` and ``sin(2π k / n)`` for ``k = 0 … n-1``, correctly rounded."""
+    """``cos(2π k / n)`` and ``sin(2π k / n)`` for ``k = 0 … n-1``, correctly rounded.
+
+    Parameters
+    ----------
+    cos, sin : numpy.ndarray, shape (n,)
+        The cosines and the sines (-), read-only.
+    """
 
     cos: NDArray
     sin: NDArray

@@ -42,7 +42,48 @@ def main() -> None:
         X = [[r.m2, r.k2, 0.0, 0.0], [r.m2, r.a1, r.a3, r.a5]]  # the DVA, the Table 1 NDVA
         eq12.append(fitness(X, r))
     out["readings_eq12"] = _digest(*eq12)
+    out.update(_building_blocks(s))
     json.dump(out, sys.stdout, indent=1, sort_keys=True)
+
+
+def _building_blocks(s) -> dict[str, str]:
+    """Each portable fix on a workload large enough that a CPU-dependent last bit shows.
+
+    A short GA meets a CPU-dependent power or cosine only by chance; these run the same
+    code paths over thousands of values.
+    """
+    import dataclasses
+    import importlib
+
+    from pymoo.core.problem import Problem
+
+    from ndva_study.design.ga import variation
+    from ndva_study.design.genes import design_to_genes, genes_to_design
+    from ndva_study.simulate import random_candidates, steady_state_batch
+
+    simulate = importlib.import_module("ndva_study.simulate")
+    rng = np.random.default_rng(7)
+    n = 20000
+    genes = np.column_stack([rng.uniform(0.02, 0.1, n), rng.uniform(0.7, 1.3, n),
+                             rng.uniform(-1.5, 1.5, n), rng.uniform(-1.5, 1.5, n)])
+    X = genes_to_design(genes, s)
+    out = {"genes": _digest(X, design_to_genes(X, s))}
+
+    class Box(Problem):
+        def __init__(self):
+            super().__init__(n_var=4, n_obj=1, xl=genes.min(0), xu=genes.max(0))
+
+    ops, box = variation(), Box()
+    parents = genes[: 2 * 4000].reshape(2, 4000, 4)
+    kids = ops["crossover"]._do(box, parents, random_state=np.random.default_rng(1))
+    mutants = ops["mutation"]._do(box, genes[:8000], random_state=np.random.default_rng(2))
+    out["operators"] = _digest(kids, mutants)
+    P = random_candidates(s, 4000, seed=5)
+    out["settling"] = _digest(simulate._slowest_decay(s, P, True))
+    fine = dataclasses.replace(s, steps_per_period=4096)
+    b = steady_state_batch(fine, random_candidates(fine, 6, seed=1))
+    out["fine_grid"] = _digest(b.amplitudes, b.status)
+    return out
 
 
 if __name__ == "__main__":

@@ -173,5 +173,6 @@ def test_results_are_the_same_bits_under_emulated_cpu_feature_levels(tmp_path):
         out, err = p.communicate(timeout=600)
         assert p.returncode == 0, f"{name}: {err[-2000:]}"
         digests[name] = json.loads(out)
-    assert set(digests["host"]) == {"ga", "rotor_speed", "readings_eq12"}
+    assert set(digests["host"]) == {"ga", "rotor_speed", "readings_eq12", "genes", "operators",
+                                    "settling", "fine_grid"}
     assert digests["baseline"] == digests["host"]
