@@ -94,6 +94,52 @@ def test_rerun_retries_only_the_failed_point(local_run):
     assert {p.name: p.stat().st_mtime_ns for p in out.glob("point_00[02].*")} == before
 
 
+def _two_point_sweep(square_spec, folder: Path, xs: str = "1.0, 2.0") -> tuple[Path, Path]:
+    """A 2-point sweep of squares, run once; returns its specification and output folder."""
+    spec = square_spec(folder, f"x = [{xs}]")
+    out = folder / "out"
+    df = run_sweep(spec, out_dir=out, n_workers=2, progress=False)
+    assert df.attrs["n_run"] == 2 and list(df["status"]) == ["ok", "ok"]
+    return spec, out
+
+
+def test_a_point_whose_json_was_cut_short_is_rerun(square_spec, tmp_path):
+    spec, out = _two_point_sweep(square_spec, tmp_path)
+    # What a full disk or a copy that stopped half-way leaves: half a JSON object, next
+    # to an intact notebook.
+    whole = (out / "point_000.json").read_text(encoding="utf-8")
+    (out / "point_000.json").write_text(whole[: len(whole) // 2], encoding="utf-8")
+    kept = (out / "point_001.ipynb").stat().st_mtime_ns
+    df = run_sweep(spec, out_dir=out, n_workers=1, progress=False)
+    assert (df.attrs["n_run"], df.attrs["n_reused"]) == (1, 1)
+    assert list(df["status"]) == ["ok", "ok"]
+    assert list(df["square_dva"]) == [1.0, 4.0]   # x², not the NaN of a torn file
+    assert json.loads((out / "point_000.json").read_text())["square_ndva"] == 1.0
+    assert (out / "point_001.ipynb").stat().st_mtime_ns == kept
+
+
+def test_a_point_whose_parameters_an_edited_spec_changed_is_rerun(square_spec, tmp_path):
+    spec, out = _two_point_sweep(square_spec, tmp_path)
+    kept = (out / "point_000.ipynb").stat().st_mtime_ns
+    square_spec(tmp_path, "x = [1.0, 5.0]")          # the second point edited, in place
+    df = run_sweep(spec, out_dir=out, n_workers=1, progress=False)
+    assert (df.attrs["n_run"], df.attrs["n_reused"]) == (1, 1)
+    assert list(df["x"]) == [1.0, 5.0]
+    assert list(df["square_dva"]) == [1.0, 25.0]
+    assert list(df["square_ndva"]) == [1.0, 125.0]
+    assert (out / "point_000.ipynb").stat().st_mtime_ns == kept
+
+
+def test_a_point_json_holding_another_points_results_is_rerun(square_spec, tmp_path):
+    # Whole, parseable, next to an intact notebook of the right parameters, but written by
+    # the other point (a file copied over, an edit undone after a partial rerun).
+    spec, out = _two_point_sweep(square_spec, tmp_path)
+    (out / "point_001.json").write_bytes((out / "point_000.json").read_bytes())
+    df = run_sweep(spec, out_dir=out, n_workers=1, progress=False)
+    assert (df.attrs["n_run"], df.attrs["n_reused"]) == (1, 1)
+    assert list(df["square_dva"]) == [1.0, 4.0]
+
+
 def test_dask_local_cluster_gives_the_same_summary(local_run, tmp_path, monkeypatch):
     from dask.distributed import LocalCluster
 

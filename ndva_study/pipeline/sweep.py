@@ -6,9 +6,12 @@ parallel on the local cores (processes) or, given a scheduler address (``--sched
 ``results_path``; the notebook writes its scalar results there as a flat JSON dict
 (:func:`ndva_study.io.write_json_atomic`). Outputs, under ``build/sweeps/NAME/``:
 
-* ``point_007.ipynb`` — the executed notebook, ``point_007.json`` — its scalar results;
-  a point counts as done only when both exist (each is written to a temporary file and
-  renamed), so a rerun resumes where an interrupted one stopped;
+* ``point_007.ipynb`` — the executed notebook, ``point_007.json`` — its scalar results,
+  to which the sweep adds the parameters the point ran with (:data:`PARAMETERS_KEY`);
+  a point counts as done only when both files parse and both record the point's current
+  parameters (each is written to a temporary file and renamed), so a rerun resumes where
+  an interrupted one stopped and reruns a point whose file was damaged or whose
+  parameters an edited specification changed;
 * ``point_007.failed.ipynb`` — the executed notebook of a point that raised (rerun next time);
 * ``summary.csv`` — one row per point: ``point``, the varied parameters, ``status``
   (``ok`` / ``failed``), ``error``, ``duration_s`` and the scalar results;
@@ -43,11 +46,12 @@ import pandas as pd
 from matplotlib.figure import Figure
 
 from ..errors import SweepError
-from ..io import read_json, write_text_atomic
+from ..io import read_json, to_jsonable, write_json_atomic, write_text_atomic
 from ..plots.sweeps import sweep_summary_plot
 from .sweep_spec import KERNEL_NAME, RESULTS_PARAMETER, SUMMARY_COLUMNS, SweepSpec, load_sweep
 
 __all__ = [
+    "PARAMETERS_KEY",
     "SCHEDULER_ENV",
     "main",
     "run_point",
@@ -55,6 +59,10 @@ __all__ = [
 ]
 
 SCHEDULER_ENV = "DASK_SCHEDULER_ADDRESS"
+
+#: The key of a point's JSON under which :func:`run_point` records the parameters the point
+#: ran with (all but ``results_path``); a notebook may not write it itself.
+PARAMETERS_KEY = "sweep_parameters"
 
 
 _EXIT_FAILED, _EXIT_SPEC, _EXIT_INTERRUPTED = 1, 2, 130
@@ -64,23 +72,54 @@ def _normalised(obj: Any) -> str:
     return json.dumps(obj, sort_keys=True, default=str)
 
 
-def _is_complete(out_dir: Path, label: str, parameters: Mapping[str, Any]) -> bool:
-    """Both outputs exist and the executed notebook ran with these parameters.
+def _recorded(parameters: Mapping[str, Any]) -> dict[str, Any]:
+    """The parameters a point's files record: all but ``results_path``, as JSON holds them.
 
-    A point whose parameters changed since (an edited specification) is not complete.
+    ``results_path`` names the output folder, so a folder moved whole keeps its points.
+    """
+    return to_jsonable({k: v for k, v in parameters.items() if k != RESULTS_PARAMETER})
+
+
+def _is_complete(out_dir: Path, label: str, parameters: Mapping[str, Any]) -> bool:
+    """Both outputs are whole and record these parameters.
+
+    The executed notebook must parse and have run with ``parameters``, and the point's
+    JSON must parse as an object that records them under :data:`PARAMETERS_KEY`. A file
+    cut short, results left by another point or a point whose parameters changed since
+    (an edited specification) is not complete.
     """
     nb_path, json_path = out_dir / f"{label}.ipynb", out_dir / f"{label}.json"
     if not (nb_path.is_file() and json_path.is_file()):
         return False
     try:
         meta = read_json(nb_path).get("metadata", {}).get("papermill", {})
-    except (OSError, ValueError):
+        results = read_json(json_path)
+    except (OSError, ValueError, AttributeError):
         return False
-    # results_path names this folder; a folder moved whole keeps its points.
-    ran = dict(meta.get("parameters") or {})
-    ran.pop(RESULTS_PARAMETER, None)
-    due = {k: v for k, v in parameters.items() if k != RESULTS_PARAMETER}
-    return _normalised(ran) == _normalised(due)
+    if not isinstance(results, dict):
+        return False
+    due = _normalised(_recorded(parameters))
+    ran = _normalised(_recorded(dict(meta.get("parameters") or {})))
+    return ran == due and _normalised(results.get(PARAMETERS_KEY)) == due
+
+
+def _record_parameters(results: Path, parameters: Mapping[str, Any]) -> str:
+    """Add the point's parameters to the JSON its notebook wrote; return an error or ``""``."""
+    try:
+        data = read_json(results)
+    except (OSError, ValueError) as exc:
+        return _one_line(f"{RESULTS_PARAMETER} = {str(results)!r}: not a readable JSON file "
+                         f"({exc}); expected the notebook's scalar results as a JSON object")
+    if not isinstance(data, dict):
+        return (f"{RESULTS_PARAMETER} = {str(results)!r}: holds a JSON "
+                f"{type(data).__name__}; expected an object of scalar results")
+    if PARAMETERS_KEY in data:
+        return (f"{RESULTS_PARAMETER} = {str(results)!r}: the notebook wrote the key "
+                f"{PARAMETERS_KEY!r}; expected it left to the sweep, which records the "
+                "point's parameters there")
+    data[PARAMETERS_KEY] = _recorded(parameters)
+    write_json_atomic(results, data)
+    return ""
 
 
 def _one_line(text: str, limit: int = 300) -> str:
@@ -103,9 +142,11 @@ def run_point(notebook: str, out_dir: str, label: str, parameters: dict[str, Any
     """Execute one point of a sweep; runs in a worker process or on a Dask worker.
 
     The notebook is executed with papermill into a temporary file in ``out_dir`` and
-    renamed to ``LABEL.ipynb`` once it has run through and written
-    ``parameters["results_path"]``; a notebook that raises is kept as
-    ``LABEL.failed.ipynb``. An interruption removes the temporary file and the results.
+    renamed to ``LABEL.ipynb`` once it has run through and written a JSON object to
+    ``parameters["results_path"]``, to which the point's parameters are then added under
+    :data:`PARAMETERS_KEY`; a notebook that raises, or whose results are not such an
+    object, is kept as ``LABEL.failed.ipynb``. An interruption removes the temporary file
+    and the results.
 
     Parameters
     ----------
@@ -167,6 +208,8 @@ def run_point(notebook: str, out_dir: str, label: str, parameters: dict[str, Any
             error = _one_line(f"{type(exc).__name__}: {exc}")
         if not error and not results.is_file():
             error = f"the notebook did not write {RESULTS_PARAMETER} ({results})"
+        if not error:
+            error = _record_parameters(results, parameters)
         if error:
             results.unlink(missing_ok=True)
             if tmp.is_file() and tmp.stat().st_size > 0:
