@@ -1,20 +1,27 @@
-"""``python -m ndva_study.design`` writes one result per seed and a summary."""
+"""``python -m ndva_study.design`` writes one result per seed and a summary, and refuses bad
+arguments in one line before anything runs."""
 
 from __future__ import annotations
 
 import json
+import re
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from ndva_study import design as O
 from ndva_study.design.cli import main as cli_main
+from ndva_study.design.comparison import GA_NDVA
+
+SCENARIO = Path(__file__).resolve().parent.parent / "data" / "scenarios" / "reference.toml"
 
 
 def test_cli_writes_one_file_per_seed_and_a_summary(ref, tmp_path, capsys):
-    scen = Path(__file__).resolve().parent.parent / "data" / "scenarios" / "reference.toml"
-    rc = cli_main(["--scenario", str(scen), "--seeds", "0", "1", "--pop-size", "4",
-                 "--n-gen", "2", "--out", str(tmp_path), "--quiet"])
+    rc = cli_main(["--scenario", str(SCENARIO), "--seeds", "0", "1", "--pop-size", "4",
+                   "--n-gen", "2", "--out", str(tmp_path), "--quiet"])
     assert rc == 0
     names = sorted(p.name for p in tmp_path.iterdir())
     assert names == ["ga_reference_seed0.json", "ga_reference_seed1.json",
@@ -29,3 +36,55 @@ def test_cli_writes_one_file_per_seed_and_a_summary(ref, tmp_path, capsys):
     for v in ("m2", "a1", "a3", "a5"):
         sp = s["spread"][v]
         assert sp["min"] <= sp["median"] <= sp["max"]
+
+
+def test_the_summary_and_the_comparison_take_the_seed_of_the_lowest_eq12(tmp_path):
+    seeds = [0, 1, 2, 3]
+    rc = cli_main(["--scenario", str(SCENARIO), "--seeds", *map(str, seeds), "--pop-size",
+                   "6", "--n-gen", "2", "--out", str(tmp_path), "--quiet"])
+    assert rc == 0
+    # The truth: each seed's own result file.
+    runs = {k: O.read_ga_result(tmp_path / f"ga_reference_seed{k}.json") for k in seeds}
+    feasible = {k: r.best_fitness for k, r in runs.items() if r.best_feasible}
+    assert len(set(feasible.values())) >= 2, "no choice between seeds: nothing tested"
+    best = min(feasible, key=feasible.get)
+    s = json.loads((tmp_path / "ga_reference_summary.json").read_text())
+    assert s["best_seed"] == best
+    assert s["best"] == runs[best].best
+    comparison = s["comparison"]["summary"]
+    i = comparison["design"].index(GA_NDVA)
+    assert [comparison[v][i] for v in ("m2", "a1", "a3", "a5")] == list(runs[best].best_X)
+
+
+_BAD = [
+    (["--pop-size", "0"], "--pop-size: expected a positive whole number, got 0"),
+    (["--n-gen", "-1"], "--n-gen: expected a positive whole number, got -1"),
+    (["--seeds", "0", "-2"], "--seeds: expected a non-negative whole number, got -2"),
+    (["--max-windows", "2"], "--max-windows: expected a whole number >= 3, got 2"),
+    (["--weights", "nan", *["1"] * 10], r"--weights: expected finite values, got \[nan, 1.0"),
+    (["--weights", "1", "1"], r"--weights: expected 11 values .* got shape \(2,\)"),
+    (["--weights", *["0"] * 11], "--weights: expected at least one positive value"),
+    (["--scenario", "no/such.toml"], "--scenario: no/such.toml: cannot read scenario file"),
+    (["--bounds", "no/such.toml"], "--bounds: no/such.toml: cannot read bounds file"),
+]
+
+
+@pytest.mark.parametrize(("args", "words"), _BAD, ids=[b[0][0] + "=" + b[0][1] for b in _BAD])
+def test_a_bad_argument_is_refused_in_one_line_with_status_2(tmp_path, capsys, args, words):
+    out = tmp_path / "out"
+    rc = cli_main(["--scenario", str(SCENARIO), "--pop-size", "2", "--n-gen", "1",
+                   "--out", str(out), "--quiet", *args])
+    err = capsys.readouterr().err
+    assert rc == 2
+    assert err.count("\n") == 1 and err.startswith("error: "), err
+    assert re.search(words, err), err
+    assert not out.exists()   # refused before any GA ran
+
+
+def test_the_module_exits_with_status_2_and_no_traceback(tmp_path):
+    proc = subprocess.run([sys.executable, "-m", "ndva_study.design", "--pop-size", "0",
+                           "--out", str(tmp_path / "out")],
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 2
+    assert proc.stderr == "error: --pop-size: expected a positive whole number, got 0\n"
+    assert proc.stdout == ""

@@ -13,16 +13,20 @@ from typing import Any
 
 import pandas as pd
 
+from ..checks import check_count
+from ..errors import BoundsError, ScenarioError
 from ..io import write_json_atomic, write_text_atomic
-from ..scenario import load_scenario
+from ..scenario import Scenario, load_scenario
 from .comparison import evaluate_table1
 from .ga import run_ga, summarise_results, write_ga_result
-from .genes import load_bounds
-from .objective import MEASUREMENTS, POLICIES
+from .genes import GABounds, load_bounds
+from .objective import MEASUREMENTS, POLICIES, validate_weights
 
 __all__ = [
     "main",
 ]
+
+_EXIT_ARGUMENTS = 2
 
 
 def _rows_csv(rows: Sequence[Mapping[str, Any]]) -> str:
@@ -34,13 +38,49 @@ def _rows_csv(rows: Sequence[Mapping[str, Any]]) -> str:
     return buf.getvalue()
 
 
+class _Refused(Exception):
+    """An argument the CLI refuses before anything runs; the message names it."""
+
+
+def _checked(a: argparse.Namespace) -> tuple[Scenario, GABounds]:
+    """The scenario and bounds of the arguments, every argument checked.
+
+    Everything a run needs is checked before the first GA starts, so that a bad argument
+    costs nothing and reads as one line naming the option, the value and what was expected
+    (:class:`_Refused`).
+    """
+    try:
+        check_count(a.pop_size, "--pop-size")
+        check_count(a.n_gen, "--n-gen")
+        for seed in a.seeds:
+            check_count(seed, "--seeds", minimum=0)
+        check_count(a.max_windows, "--max-windows", minimum=3)
+    except ValueError as exc:
+        raise _Refused(str(exc)) from None
+    try:
+        scenario = load_scenario(a.scenario)
+    except ScenarioError as exc:
+        raise _Refused(f"--scenario: {exc}") from None
+    try:
+        bounds = load_bounds(a.bounds)
+    except BoundsError as exc:
+        raise _Refused(f"--bounds: {exc}") from None
+    if a.weights is not None:
+        try:
+            validate_weights(a.weights, scenario)
+        except ValueError as exc:
+            raise _Refused(f"--weights: {str(exc).removeprefix('weights: ')}") from None
+    return scenario, bounds
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """``python -m ndva_study.design``: one GA per seed, result files and a summary.
 
     For each seed :func:`~ndva_study.design.ga.run_ga` runs and its result is written to
-    ``<out>/ga_<scenario><tag>_seed<seed>.json``; then the spread over seeds and the best
-    design's Table 1 comparison go to ``..._summary.json``, ``..._summary.csv`` and
-    ``..._table1.csv``. Progress and the comparison are printed to stderr.
+    ``<out>/ga_<scenario><tag>_seed<seed>.json``; then the spread over seeds and the
+    Table 1 comparison of the best seed's design (the lowest feasible Eq. (12)) go to
+    ``..._summary.json``, ``..._summary.csv`` and ``..._table1.csv``. Progress and the
+    comparison are printed to stderr.
 
     Parameters
     ----------
@@ -53,14 +93,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     Returns
     -------
     int
-        Exit status 0.
+        Exit status: 0, or 2 when an argument is refused before anything runs (a count
+        that is not a whole number in range, weights that are not one finite non-negative
+        number per harmonic, a scenario or bounds file that cannot be read or is
+        invalid); the reason is printed to stderr as one line.
 
     Raises
     ------
     SystemExit
-        On bad arguments (status 2) or ``--help`` (status 0), from :mod:`argparse`.
-    ScenarioError, BoundsError
-        If the scenario or the bounds file cannot be read.
+        On malformed arguments (status 2) or ``--help`` (status 0), from :mod:`argparse`.
     """
     p = argparse.ArgumentParser(prog="python -m ndva_study.design",
                                 description="GA design of the NDVA (paper Sec. 3, Eq. (12)).")
@@ -80,8 +121,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--quiet", action="store_true", help="no per-generation progress")
     a = p.parse_args(argv)
 
-    scenario = load_scenario(a.scenario)
-    bounds = load_bounds(a.bounds)
+    try:
+        scenario, bounds = _checked(a)
+    except _Refused as exc:
+        print(f"error: {' '.join(str(exc).split())}", file=sys.stderr)
+        return _EXIT_ARGUMENTS
     out = Path(a.out)
     stem = f"ga_{scenario.name}{a.tag}"
     results = []
