@@ -25,7 +25,7 @@ The layout, from the bottom up:
 from __future__ import annotations
 
 from .design import GAResult, evaluate_table1, fitness, read_ga_result, run_ga
-from .errors import ScenarioError, SimulationError, SteadyStateWarning
+from .errors import ScenarioError, ScenarioWarning, SimulationError, SteadyStateWarning
 from .frf import linear_amplitudes, receptance
 from .model import CONFIGURATIONS, Absorber, absorber_for
 from .periodic import PeriodicSolution, natural_continuation, solve_periodic
@@ -52,6 +52,7 @@ __all__ = [
     "PeriodicSolution",
     "Scenario",
     "ScenarioError",
+    "ScenarioWarning",
     "SimulationError",
     "Status",
     "SteadyState",

@@ -9,6 +9,7 @@ __all__ = [
     "BoundsError",
     "DataError",
     "ScenarioError",
+    "ScenarioWarning",
     "SimulationError",
     "SteadyStateWarning",
     "SweepError",
@@ -17,6 +18,15 @@ __all__ = [
 
 class ScenarioError(ValueError):
     """A scenario value is missing, malformed or outside physics.
+
+    The message names the key, the value given and what was expected.
+    """
+
+
+class ScenarioWarning(UserWarning):
+    """A scenario file loads, but one of its values costs the study accuracy: a record
+    (``t_end``) that is not a whole number of rotor periods, whose FFT leaks every harmonic
+    into its neighbouring bins.
 
     The message names the key, the value given and what was expected.
     """
@@ -45,4 +55,5 @@ class SimulationError(RuntimeError):
 
 class SteadyStateWarning(UserWarning):
     """The response is not a T-periodic steady state: not periodic, sensitive to its
-    start, or not converged."""
+    start, not converged, or its settling was cut at the cap before the transient could
+    decay."""

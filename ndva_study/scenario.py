@@ -18,6 +18,7 @@ from __future__ import annotations
 import dataclasses
 import functools
 import math
+import warnings
 from dataclasses import dataclass, field
 from fractions import Fraction
 from pathlib import Path
@@ -26,7 +27,7 @@ from typing import Any
 import numpy as np
 
 from ._kernels import OMEGA_DT_LIMIT
-from .errors import ScenarioError
+from .errors import ScenarioError, ScenarioWarning
 from .io import read_toml
 from .paths import REFERENCE_SCENARIO
 
@@ -71,11 +72,17 @@ class Scenario:
         NDVA spring coefficients (N/m, N/m³, N/m⁵), Eq. (5).
     f, F0 : numpy.ndarray
         Frequencies (Hz) and amplitudes (N) of the excitation harmonics, Eq. (9). Every
-        ``f[i]`` must be a whole multiple of one fundamental (the rotor frequency).
+        ``f[i]`` must be a whole multiple of one fundamental (the rotor frequency), each
+        harmonic at most once (forces at one frequency would add, and Eq. (12) would
+        count it twice); ``F0 >= 0`` with at least one positive amplitude.
     n_blades : int
-        Number of main-rotor blades; the blade-passing frequency is ``n_blades * f_rot``.
+        Number of main-rotor blades; the blade-passing frequency ``n_blades * f_rot`` must
+        be one of ``f``.
     t_end : float
-        Simulated duration (s) of a record started from rest (the paper's measurement).
+        Simulated duration (s) of a record started from rest (the paper's measurement): at
+        least one rotor period, since the FFT bins of a shorter record are more than
+        ``f_rot`` apart; :func:`load_scenario` warns when it is not a whole number of
+        rotor periods.
     steps_per_period : int
         Fixed time steps per fundamental period for the fast integrator and the sampling
         of every record (``dt = 1 / (f_rot * steps_per_period)``).
@@ -90,18 +97,25 @@ class Scenario:
         Per-harmonic convergence tolerances (-, m): two successive windows agree when the
         complex x1 coefficient of every harmonic changes by at most
         ``steady_rtol |X_i| + steady_atol``, and the geometric tail estimated from three
-        windows is within the same bound.
+        windows is within the same bound. ``0 < steady_rtol < 1``: at 1 a harmonic that
+        changes by its own size would count as converged.
     periodic_tol : float
         A converged response is T-periodic when its state returns after one rotor period
         within this fraction of its range (positions and velocities scaled separately);
         otherwise it is "not periodic" (subharmonic, quasi-periodic or chaotic).
+        ``0 < periodic_tol < 1``: at 1 a state that misses its return by its whole range
+        would count as T-periodic.
     start_perturbation : float
         Displacement of the absorber (m) at the start of the twin run that goes alongside
-        every nonlinear absorber's run from rest.
+        every nonlinear absorber's run from rest; from 1e-15 m (ten thousand times the
+        round-off of a millimetre stroke) to 1e-6 m (a thousandth of the smallest strokes,
+        0.1 mm), so that it probes the transient without changing it.
     sensitivity_limit : float
         A run whose twin's separation grows beyond this factor of ``start_perturbation``
         has a chaotic start-up transient: the state it reaches is "sensitive" to its start
-        and not a reproducible steady state.
+        and not a reproducible steady state. Finite and above 1: the separation starts at
+        1 times ``start_perturbation``, so at 1 or less any twin that does not contract at
+        once would mark its run sensitive.
     name : str
         A label for tables and plots.
     statement : str
@@ -212,14 +226,8 @@ class Scenario:
 
     @property
     def bpf_index(self) -> int:
-        """Index into ``f`` of the blade-passing frequency."""
-        idx = np.flatnonzero(self.harmonics == self.n_blades)
-        if idx.size == 0:
-            raise ScenarioError(
-                f"n_blades: no excitation harmonic at the BPF ({self.n_blades} x f_rot = "
-                f"{self.BPF:g} Hz); expected one of f = {self.f.tolist()}"
-            )
-        return int(idx[0])
+        """Index into ``f`` of the blade-passing frequency (validation ensures there is one)."""
+        return int(np.flatnonzero(self.harmonics == self.n_blades)[0])
 
     @property
     def dt(self) -> float:
@@ -409,6 +417,13 @@ def _validate(s: Scenario) -> None:
         raise ScenarioError(f"f: expected positive frequencies (Hz), got {s.f.tolist()}")
     if np.any(s.F0 < 0):
         raise ScenarioError(f"F0: expected non-negative amplitudes (N), got {s.F0.tolist()}")
+    if not np.any(s.F0 > 0):
+        raise ScenarioError(
+            f"F0: expected at least one positive amplitude (N), got {s.F0.tolist()}: without "
+            f"a force the response is zero and every attenuation ratio 0/0"
+        )
+    _validate_tolerances(s)
+    _validate_harmonics(s)
     check_spring(s.a1, s.a3, s.a5)
     if s.max_windows < 3:
         raise ScenarioError(
@@ -422,6 +437,78 @@ def _validate(s: Scenario) -> None:
             f"the highest harmonic or a linear mode of the primary with the DVA; expected at "
             f"least {need}"
         )
+
+
+#: Admissible start_perturbation (m): well above round-off (about 1e-19 m at millimetre
+#: strokes), well below the smallest strokes (0.1 mm).
+_START_PERTURBATION = (1e-15, 1e-6)
+
+
+def _validate_tolerances(s: Scenario) -> None:
+    """The steady-state tolerances within their meaningful ranges (see :class:`Scenario`)."""
+    if not s.steady_rtol < 1.0:
+        raise ScenarioError(
+            f"steady_rtol: expected a relative tolerance below 1 (-), got {s.steady_rtol!r}: "
+            f"at 1 or more a harmonic that changes by its own size between windows counts as "
+            f"converged"
+        )
+    if not s.periodic_tol < 1.0:
+        raise ScenarioError(
+            f"periodic_tol: expected a fraction of the state's range below 1 (-), got "
+            f"{s.periodic_tol!r}: at 1 or more a state that misses its return after one rotor "
+            f"period by its whole range counts as T-periodic"
+        )
+    if not s.sensitivity_limit > 1.0:
+        raise ScenarioError(
+            f"sensitivity_limit: expected a finite growth factor above 1 (-), got "
+            f"{s.sensitivity_limit!r}: the twin run starts 1 times start_perturbation away, "
+            f"so at 1 or less any twin that does not contract at once marks its run sensitive"
+        )
+    lo, hi = _START_PERTURBATION
+    if not lo <= s.start_perturbation <= hi:
+        raise ScenarioError(
+            f"start_perturbation: expected a displacement from {lo:g} m (well above the "
+            f"round-off of a millimetre stroke) to {hi:g} m (well below the smallest strokes, "
+            f"0.1 mm), got {s.start_perturbation!r}"
+        )
+
+
+def _validate_harmonics(s: Scenario) -> None:
+    """Each harmonic once, the BPF among them, and a record of at least one rotor period."""
+    f_rot = s.f_rot  # ScenarioError unless every f_i is a whole multiple of one frequency
+    order, count = np.unique(s.harmonics, return_counts=True)
+    if np.any(count > 1):
+        h = int(order[np.argmax(count > 1)])
+        raise ScenarioError(
+            f"f: harmonic {h} (f_rot = {f_rot:g} Hz) appears {int(count[order == h][0])} "
+            f"times in {s.f.tolist()}; expected each harmonic once (their forces would add, "
+            f"and Eq. (12) would count it twice)"
+        )
+    if s.n_blades not in order:
+        raise ScenarioError(
+            f"n_blades: {s.n_blades!r} puts the BPF at {s.n_blades} x f_rot = {s.BPF:g} Hz, "
+            f"which is not in f = {s.f.tolist()}; expected a blade count among the harmonic "
+            f"orders {order.tolist()}"
+        )
+    n = _record_periods(s)
+    if n < 1.0:
+        dc = np.rint(s.harmonics * n) == 0
+        where = ("; every harmonic reads the DC bin" if dc.all() else
+                 f"; harmonics {s.harmonics[dc].tolist()} read the DC bin" if dc.any() else "")
+        raise ScenarioError(
+            f"t_end: expected a record of at least one rotor period (1/f_rot = "
+            f"{1.0 / f_rot:.6g} s), got {s.t_end!r} s ({n:.3g} periods): the FFT bins of a "
+            f"shorter record are more than f_rot apart and cannot resolve the harmonics{where}"
+        )
+
+
+def _record_periods(s: Scenario) -> float:
+    """Rotor periods in the record of ``t_end`` as it is sampled (-).
+
+    The record has ``round(t_end / dt)`` samples (:func:`ndva_study.simulate.record_batch`);
+    its FFT puts every harmonic on a bin exactly when this is a whole number.
+    """
+    return round(s.t_end / s.dt) / s.steps_per_period
 
 
 def min_steps_per_period(s: Scenario) -> int:
@@ -472,9 +559,30 @@ def load_scenario(path: str | Path) -> Scenario:
     ScenarioError
         On a missing file, invalid TOML, a missing or unknown key, a record without its
         provenance, or any value that :class:`Scenario` rejects.
+
+    Warns
+    -----
+    ScenarioWarning
+        When the record ``t_end``, as sampled, is not a whole number of rotor periods: its
+        FFT bins (the paper's measurement, :func:`ndva_study.spectrum.record_amplitudes`)
+        then miss the harmonics, and each leaks into its neighbouring bins. Scenarios
+        built in code (:func:`scenario_from_dict`, :meth:`Scenario.with_rotor_speed`) are
+        not warned about: a search or a sweep may vary the record's periods on purpose.
     """
     doc = read_toml(path, ScenarioError, "scenario file")
-    return scenario_from_dict(doc, origin=str(path))
+    s = scenario_from_dict(doc, origin=str(path))
+    n = _record_periods(s)
+    if n != round(n):
+        k = max(1, math.floor(n))
+        warnings.warn(
+            f"t_end: {s.t_end!r} s in {path} is {n:.6g} rotor periods (f_rot = {s.f_rot:.6g} "
+            f"Hz), not a whole number: the FFT bins of the record (the paper's measurement) "
+            f"miss the harmonics, and each one's amplitude leaks into its neighbouring bins; "
+            f"expected a whole number of periods, e.g. {k / s.f_rot:.6g} s ({k} periods) or "
+            f"{(k + 1) / s.f_rot:.6g} s ({k + 1} periods)",
+            ScenarioWarning, stacklevel=2,
+        )
+    return s
 
 
 def scenario_from_dict(doc: dict[str, Any], origin: str = "<dict>") -> Scenario:

@@ -38,6 +38,8 @@ __all__ = [
     "steady_state_batch",
 ]
 
+# Most rotor periods a run settles before its windows: a rotor fast against the slowest
+# decay, or an undamped mode, asks for more (see _settling_capped).
 _MAX_SETTLE_PERIODS = 4000
 _REFINEMENTS = 2
 
@@ -209,12 +211,40 @@ def _slowest_decay(scenario: Scenario, P: NDArray, has_abs: bool) -> NDArray:
     return np.min(-np.linalg.eigvals(A).real, axis=1)
 
 
+def _settle_demand(scenario: Scenario, P: NDArray, has_abs: bool) -> NDArray:
+    """Periods of settling that ``settle_time_constants`` asks for, before any cap (float;
+    ``inf`` for an undamped mode)."""
+    # Undamped modes have decay rates of +-roundoff: a negative one must not read as fast.
+    sigma = np.maximum(_slowest_decay(scenario, P, has_abs), 0.0)
+    with np.errstate(divide="ignore"):
+        return scenario.settle_time_constants / sigma * scenario.f_rot
+
+
+def _settle_capped(scenario: Scenario, P: NDArray, has_abs: bool) -> NDArray:
+    """Rows whose settling :func:`settle_periods` cut at its cap (bool)."""
+    return ~(_settle_demand(scenario, P, has_abs) <= _MAX_SETTLE_PERIODS)
+
+
+def _settling_capped(status: NDArray, capped: NDArray) -> NDArray:
+    """``status`` with ``SETTLING_CAPPED`` where a capped settling ended without a steady state.
+
+    "Not converged" and "not periodic" read the windows as if the settling had let the
+    transient decay; after a capped settling it may not have, and a slowly decaying
+    transient looks like either (a rotor period short against the decay time even lets
+    the harmonics agree while the state misses its return).
+    """
+    hit = capped & np.isin(status, (K.NOT_CONVERGED, K.NOT_PERIODIC))
+    return np.where(hit, int(Status.SETTLING_CAPPED), status)
+
+
 def settle_periods(scenario: Scenario, P: NDArray, has_abs: bool = True) -> NDArray:
     """Whole fundamental periods of transient to discard for each absorber row of P.
 
     ``settle_time_constants / sigma_min``, with ``sigma_min`` the slowest modal decay rate
     of the system linearised at the softest tangent stiffness of its spring (Eq. (8)), so
-    that a softening NDVA gets the longer settling it needs.
+    that a softening NDVA gets the longer settling it needs. The settling is capped at 4000
+    periods; a steady state whose settling the cap cut short and whose windows find no
+    steady state is "settling capped" (see :func:`steady_state_batch`).
 
     Parameters
     ----------
@@ -232,10 +262,7 @@ def settle_periods(scenario: Scenario, P: NDArray, has_abs: bool = True) -> NDAr
         Periods to discard, between 1 and 4000 (the cap also stands in for an undamped
         mode).
     """
-    # Undamped modes have decay rates of +-roundoff: a negative one must not read as fast.
-    sigma = np.maximum(_slowest_decay(scenario, P, has_abs), 0.0)
-    with np.errstate(divide="ignore"):
-        periods = scenario.settle_time_constants / sigma * scenario.f_rot
+    periods = _settle_demand(scenario, P, has_abs)
     periods = np.where(np.isfinite(periods), periods, _MAX_SETTLE_PERIODS)
     return np.clip(np.ceil(periods), 1, _MAX_SETTLE_PERIODS).astype(np.int64)
 
@@ -258,7 +285,8 @@ class BatchSteadyState:
     status : ndarray of int, shape (n,)
         :class:`~ndva_study.status.Status` codes: 0 ok (a T-periodic steady state), 1 not converged,
         2 diverged, 3 k_eff <= 0, 4 under-resolved, 5 not periodic, 6 sensitive (a chaotic
-        start-up transient: no reproducible steady state).
+        start-up transient: no reproducible steady state), 8 settling capped (the settling
+        reached its cap of 4000 periods and the windows found no steady state).
     windows : ndarray of int
         Analysis windows integrated after the transient.
     settle_periods : ndarray of int
@@ -296,12 +324,12 @@ class BatchSteadyState:
 
     @property
     def valid(self) -> NDArray:
-        """Rows whose amplitudes are a measurement: ok, not converged, not periodic or
-        sensitive.
+        """Rows whose amplitudes are a measurement: ok, not converged, not periodic,
+        sensitive or settling capped.
 
         Only status ok is a reproducible steady state; the others are the last period's
-        amplitudes of a response that is still changing, not T-periodic, or reached
-        through a chaotic transient.
+        amplitudes of a response that is still changing, not T-periodic, reached through a
+        chaotic transient, or not yet past its transient.
         """
         return np.isin(self.status, MEASURED)
 
@@ -329,6 +357,12 @@ def steady_state_batch(scenario: Scenario, P: ArrayLike, *, has_absorber: bool =
     "sensitive" (a chaotic start-up transient: which state a machine started from rest
     reaches is not predictable); one still approaching at ``max_windows`` is status 1
     "not converged".
+
+    Both of those verdicts take the transient to have decayed during the settling. The
+    settling is capped at 4000 rotor periods (:func:`settle_periods`): a row whose slowest
+    decay asks for more (an undamped mode, or a rotor period short against the decay time)
+    and whose windows then find it not converged or not periodic is status 8 "settling
+    capped" instead: its transient may still be there, and no steady state is established.
 
     A row whose fastest linearised mode is under-resolved by the time step, or whose run
     diverged (for a passive spring with k_eff > 0 that can only be the explicit
@@ -363,6 +397,7 @@ def steady_state_batch(scenario: Scenario, P: ArrayLike, *, has_absorber: bool =
     n = P.shape[0]
     nh = scenario.f.size
     settle = settle_periods(scenario, P, has_absorber)
+    capped = _settle_capped(scenario, P, has_absorber)
     amps = np.full((n, nh), np.nan)
     status = np.full(n, K.DIVERGED, dtype=np.int64)
     windows = np.zeros(n, dtype=np.int64)
@@ -386,6 +421,7 @@ def steady_state_batch(scenario: Scenario, P: ArrayLike, *, has_absorber: bool =
         if todo.size == 0 or attempt == _REFINEMENTS:
             break
         N *= 2
+    status = _settling_capped(status, capped)
     amps[~np.isin(status, MEASURED)] = np.nan
     return BatchSteadyState(amps, status, windows, settle, stroke, spp, residual, change,
                             growth)

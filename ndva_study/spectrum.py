@@ -26,15 +26,19 @@ from .errors import SimulationError, SteadyStateWarning
 from .model import Absorber, absorber_for
 from .scenario import Scenario
 from .simulate import (
+    _MAX_SETTLE_PERIODS,
     _failure,
     _params_of,
+    _settle_capped,
+    _settle_demand,
+    _settling_capped,
     _solve_reference,
     record_batch,
     settle_periods,
     simulate,
     steady_state_batch,
 )
-from .status import Status
+from .status import MEASURED, Status
 
 __all__ = [
     "G0",
@@ -235,7 +239,7 @@ class SteadyState:
         Whether the response is a T-periodic steady state (status "ok"; see
         :func:`ndva_study.simulate.steady_state_batch` for what that guarantees).
     status : str
-        "ok", "not converged", "not periodic", "under-resolved", ...
+        "ok", "not converged", "not periodic", "sensitive", "settling capped", ...
     t_settle : float
         Transient discarded (s).
     windows : int
@@ -292,8 +296,10 @@ def steady_state(scenario: Scenario, absorber: str | Absorber | None, *, method:
     SteadyStateWarning
         When the response is "not periodic" (its state does not return after one rotor
         period: subharmonic, quasi-periodic or chaotic), "sensitive" (T-periodic in this
-        run, but reached through a chaotic start-up transient) or "not converged" within
-        ``scenario.max_windows``.
+        run, but reached through a chaotic start-up transient), "not converged" within
+        ``scenario.max_windows``, or "settling capped" (the settling stopped at its cap of
+        4000 rotor periods before the time constants it asked for, and the windows found
+        no steady state: the warning names the cap, not a subharmonic).
 
     Raises
     ------
@@ -310,11 +316,11 @@ def steady_state(scenario: Scenario, absorber: str | Absorber | None, *, method:
                           float(b.stroke[0]) if has else float("nan"),
                           float(b.return_residual[0]), float(b.change[0]),
                           float(b.growth[0]))
-        if code not in (K.OK, K.NOT_CONVERGED, K.NOT_PERIODIC, K.SENSITIVE):
+        if code not in MEASURED:
             raise SimulationError(_failure(scenario, ab, Status(code).label))
     elif method == "reference":
         res = _steady_reference(scenario, ab, int(settle_periods(scenario, P, has)[0]),
-                                solver, rtol, atol)
+                                bool(_settle_capped(scenario, P, has)[0]), solver, rtol, atol)
     else:
         raise ValueError(f"method: expected 'fast' or 'reference', got {method!r}")
     if res.status == "sensitive":
@@ -324,6 +330,23 @@ def steady_state(scenario: Scenario, absorber: str | Absorber | None, *, method:
             f"{res.growth:.3g} times from it (sensitivity_limit "
             f"{scenario.sensitivity_limit:g}): a chaotic start-up transient, whose end state "
             f"is not reproducible; the amplitudes are this run's last period's",
+            SteadyStateWarning, stacklevel=2,
+        )
+    elif res.status == Status.SETTLING_CAPPED.label:
+        demand = float(_settle_demand(scenario, P, has)[0])
+        asked = (f"{demand:.0f} rotor periods ({demand / scenario.f_rot:.3g} s) for "
+                 f"settle_time_constants = {scenario.settle_time_constants:g} time constants "
+                 f"of the slowest decay" if np.isfinite(demand) else
+                 "endless settling (a mode that does not decay)")
+        warnings.warn(
+            f"steady state of scenario {scenario.name!r} settling capped: the transient asks "
+            f"for {asked}, but the settling stops at its cap of {_MAX_SETTLE_PERIODS} rotor "
+            f"periods ({res.t_settle:.3g} s); the {res.windows} windows of "
+            f"{scenario.window_periods} periods that followed found no steady state (last "
+            f"change of the harmonics {res.change:.3g} times their tolerance, return residual "
+            f"{res.return_residual:.3g} against periodic_tol {scenario.periodic_tol:g}), as "
+            f"a transient that has not decayed would, whatever response it leads to: no "
+            f"steady state is established, and the amplitudes are the last period's",
             SteadyStateWarning, stacklevel=2,
         )
     elif res.status == "not periodic":
@@ -345,9 +368,10 @@ def steady_state(scenario: Scenario, absorber: str | Absorber | None, *, method:
     return res
 
 
-def _steady_reference(scenario: Scenario, ab: Absorber | None, n_settle: int, solver: str,
-                      rtol: float, atol: float) -> SteadyState:
-    """The procedure of the fast path on ``solve_ivp``, window by window, with its twin."""
+def _steady_reference(scenario: Scenario, ab: Absorber | None, n_settle: int, capped: bool,
+                      solver: str, rtol: float, atol: float) -> SteadyState:
+    """The procedure of the fast path on ``solve_ivp``, window by window, with its twin;
+    ``capped`` says that ``n_settle`` is the cap of :func:`settle_periods`."""
     s = scenario
     T = 1.0 / s.f_rot
     N, M = s.steps_per_period, s.window_periods
@@ -403,6 +427,7 @@ def _steady_reference(scenario: Scenario, ab: Absorber | None, n_settle: int, so
         if verdict >= 0:
             if verdict == K.OK and growth > s.sensitivity_limit:
                 verdict = K.SENSITIVE
+            verdict = _settling_capped(np.array([verdict]), np.array([capped]))[0]
             return SteadyState(np.abs(X), verdict == K.OK, Status(int(verdict)).label,
                                n_settle * T,
                                w + 1, stroke, float(residual), float(change), growth)

@@ -1,7 +1,8 @@
 """The outcome of one simulated response, as one enumeration.
 
-The compiled kernels return these codes, the result files record their labels and
-slugs, and the GA counts its rejections by them. Only :attr:`Status.OK` is a steady
+The compiled kernels return these codes (the batched steady state adds
+``SETTLING_CAPPED``, the GA's objective ``INVALID``), the result files record their labels
+and slugs, and the GA counts its rejections by them. Only :attr:`Status.OK` is a steady
 state: T-periodic, converged and reproducible (see
 :func:`ndva_study.simulate.steady_state_batch` for what each guarantees).
 """
@@ -23,7 +24,11 @@ class Status(IntEnum):
     ``NOT_PERIODIC`` converged or persistent motion that does not repeat after one rotor
     period (subharmonic, quasi-periodic, chaotic); ``SENSITIVE`` T-periodic in this run
     but reached through a chaotic start-up transient; ``INVALID`` a design that is not a
-    physical absorber (a GA candidate with NaN or a non-positive mass, not simulated).
+    physical absorber (a GA candidate with NaN or a non-positive mass, not simulated);
+    ``SETTLING_CAPPED`` a run whose settling reached its cap
+    (:func:`ndva_study.simulate.settle_periods`) before the time constants it asked for and
+    whose windows then found no steady state: the transient may still be there, so whether
+    the response would converge, or be T-periodic, is unknown.
     """
 
     OK = 0
@@ -34,6 +39,7 @@ class Status(IntEnum):
     NOT_PERIODIC = 5
     SENSITIVE = 6
     INVALID = 7
+    SETTLING_CAPPED = 8
 
     @property
     def label(self) -> str:
@@ -55,10 +61,12 @@ _LABELS = {
     Status.NOT_PERIODIC: "not periodic",
     Status.SENSITIVE: "sensitive",
     Status.INVALID: "invalid parameters",
+    Status.SETTLING_CAPPED: "settling capped",
 }
 _SLUGS = {s: ("k_eff_nonpositive" if s is Status.NEGATIVE_STIFFNESS
               else _LABELS[s].replace(" ", "_").replace("-", "_")) for s in Status}
 
 #: Outcomes whose amplitudes are a measurement of the response (the last period's), if
 #: only status ``OK`` is a steady state.
-MEASURED = (Status.OK, Status.NOT_CONVERGED, Status.NOT_PERIODIC, Status.SENSITIVE)
+MEASURED = (Status.OK, Status.NOT_CONVERGED, Status.NOT_PERIODIC, Status.SENSITIVE,
+            Status.SETTLING_CAPPED)

@@ -127,6 +127,18 @@ def test_not_converged_is_rejected_by_default_and_kept_on_request(ref):
         O.evaluate(X, s, not_converged="maybe")
 
 
+def test_a_capped_settling_is_rejected_by_default_and_kept_with_not_converged(ref):
+    # Undamped: no settling is long enough, it stops at its cap, and the windows find no
+    # steady state. Like a run still approaching, it is kept only on request.
+    s = dataclasses.replace(ref, zeta1=0.0, zeta2=0.0, max_windows=3)
+    X = [[s.m2, s.k2, 0.0, 0.0]]
+    rej = O.evaluate(X, s)
+    keep = O.evaluate(X, s, not_converged="keep")
+    assert rej.status[0] == Status.SETTLING_CAPPED and not rej.valid[0]
+    assert np.isinf(rej.fitness[0])
+    assert keep.valid[0] and keep.fitness[0] == pytest.approx(keep.amplitudes[0].mean())
+
+
 def test_a_response_that_is_not_periodic_is_rejected_unless_kept_for_display(ref):
     # The period-doubled GA optimum of data/rejected_designs.toml.
     X = [O.read_rejected_designs()["ga_reference_seed0"]["X"]]

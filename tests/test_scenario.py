@@ -6,11 +6,12 @@ import copy
 import dataclasses
 import math
 import tomllib
+import warnings
 
 import numpy as np
 import pytest
 
-from ndva_study import ScenarioError, load_scenario, reference_scenario_path
+from ndva_study import ScenarioError, ScenarioWarning, load_scenario, reference_scenario_path
 from ndva_study.scenario import k_eff_minimum, provenance_table
 
 
@@ -282,11 +283,16 @@ def test_k_eff_minimum_matches_a_dense_search():
     assert k_eff_minimum(1e5, -1e9, 0.0) == -math.inf
 
 
-def test_no_harmonic_at_the_bpf_is_reported(reference):
-    s = dataclasses.replace(reference, n_blades=13)
-    with pytest.raises(ScenarioError, match="n_blades") as info:
-        _ = s.bpf_index
-    assert "13" in str(info.value)
+def test_no_harmonic_at_the_bpf_is_refused_at_construction(reference):
+    # Not later, when the BPF is first looked up.
+    with pytest.raises(ScenarioError, match=r"^n_blades: 13 .*55\.9 Hz.*not in f") as info:
+        dataclasses.replace(reference, n_blades=13)
+    assert "harmonic orders [1, 2, 3" in str(info.value)
+
+
+def test_no_harmonic_at_the_bpf_is_refused_in_a_file(reference_doc, write_scenario):
+    msg = load_error(write_scenario, edited(reference_doc, "n_blades", value=12))
+    assert msg.startswith("n_blades: 12 ") and "51.6 Hz" in msg and "not in f" in msg
 
 
 def test_scenario_is_immutable(reference):
@@ -337,3 +343,108 @@ def test_scale_factors_must_be_positive_numbers(reference, factor):
         reference.with_force_scale(factor)
     with pytest.raises(ScenarioError, match="factor"):
         reference.with_rotor_speed(factor)
+
+
+# -- nonsense that used to load: records, harmonics, forces, tolerances ------------------
+
+
+def test_a_record_shorter_than_one_rotor_period_is_refused(reference, reference_doc,
+                                                           write_scenario):
+    # At 0.01 s the FFT bins are 100 Hz apart: every harmonic would read the DC bin.
+    with pytest.raises(ScenarioError) as info:
+        dataclasses.replace(reference, t_end=0.01)
+    msg = str(info.value)
+    assert msg.startswith("t_end:") and "0.01 s" in msg and "at least one rotor period" in msg
+    assert "0.232558 s" in msg and "every harmonic reads the DC bin" in msg
+    msg = load_error(write_scenario, edited(reference_doc, "t_end", value=0.2))
+    assert msg.startswith("t_end:") and "0.2 s" in msg and "0.859 periods" in msg
+    # One period exactly is the shortest record accepted.
+    assert dataclasses.replace(reference, t_end=1.0 / reference.f_rot).t_end > 0
+
+
+def test_a_record_of_a_fractional_number_of_periods_warns_about_leakage(reference_doc,
+                                                                        write_scenario):
+    path = write_scenario(edited(reference_doc, "t_end", value=10.1))
+    with pytest.warns(ScenarioWarning) as record:
+        s = load_scenario(path)
+    msg = str(record[0].message)
+    assert msg.startswith("t_end: 10.1 s") and path.name in msg and "leaks" in msg
+    assert "43.4297 rotor periods" in msg and "10 s (43 periods)" in msg  # as sampled
+    assert s.t_end == 10.1
+    # A whole number of periods loads in silence.
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", ScenarioWarning)
+        load_scenario(write_scenario(reference_doc))
+
+
+def test_every_shipped_scenario_loads():
+    # Some shipped readings have records of a fractional number of periods: they load, with
+    # the leakage warning (see the report of issue 16).
+    paths = sorted(reference_scenario_path().parent.glob("*.toml"))
+    assert len(paths) > 1
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ScenarioWarning)
+        for path in paths:
+            load_scenario(path)
+
+
+def test_a_duplicate_harmonic_is_refused(reference, reference_doc, write_scenario):
+    f = [*reference.f.tolist(), 17.2]
+    F0 = [*reference.F0.tolist(), 10.0]
+    with pytest.raises(ScenarioError) as info:
+        dataclasses.replace(reference, f=f, F0=F0)
+    msg = str(info.value)
+    assert msg.startswith("f: harmonic 4 ") and "2 times" in msg and "17.2" in msg
+    assert "expected each harmonic once" in msg
+    doc = edited(edited(reference_doc, "f", value=f), "F0", value=F0)
+    assert load_error(write_scenario, doc).startswith("f: harmonic 4 ")
+
+
+def test_forces_that_are_all_zero_are_refused(reference, reference_doc, write_scenario):
+    with pytest.raises(ScenarioError, match=r"^F0: expected at least one positive amplitude"):
+        dataclasses.replace(reference, F0=np.zeros_like(reference.F0))
+    msg = load_error(write_scenario, edited(reference_doc, "F0", value=[0.0] * 11))
+    assert msg.startswith("F0:") and "[0.0, 0.0" in msg and "positive" in msg
+    # One force is enough.
+    F0 = np.where(reference.harmonics == reference.n_blades, 1000.0, 0.0)
+    assert dataclasses.replace(reference, F0=F0).F0.sum() == 1000.0
+
+
+def test_a_negative_force_is_refused(reference, reference_doc, write_scenario):
+    F0 = reference.F0.copy()
+    F0[3] = -1000.0
+    with pytest.raises(ScenarioError, match=r"^F0: expected non-negative amplitudes.*-1000\.0"):
+        dataclasses.replace(reference, F0=F0)
+    msg = load_error(write_scenario, edited(reference_doc, "F0", value=F0.tolist()))
+    assert msg.startswith("F0:") and "-1000.0" in msg
+
+
+@pytest.mark.parametrize("key, value, words", [
+    ("steady_rtol", 1.0, ("below 1", "converged")),
+    ("steady_rtol", 5.0, ("below 1",)),
+    ("periodic_tol", 1.0, ("below 1", "T-periodic")),
+    ("periodic_tol", 2.0, ("below 1",)),
+    ("sensitivity_limit", 1.0, ("above 1", "sensitive")),
+    ("sensitivity_limit", 0.5, ("above 1",)),
+    ("sensitivity_limit", math.inf, ("finite",)),
+    ("start_perturbation", 1e-5, ("1e-15 m", "1e-06 m")),
+    ("start_perturbation", 1e-3, ("1e-06 m",)),
+    ("start_perturbation", 1e-17, ("1e-15 m",)),
+])
+def test_tolerances_beyond_any_meaning_are_refused(reference, reference_doc, write_scenario,
+                                                   key, value, words):
+    with pytest.raises(ScenarioError) as info:
+        dataclasses.replace(reference, **{key: value})
+    for msg in (str(info.value),
+                load_error(write_scenario, edited(reference_doc, key, value=value))):
+        assert msg.startswith(f"{key}:") and repr(value) in msg
+        for w in words:
+            assert w in msg, msg
+
+
+@pytest.mark.parametrize("key, value", [
+    ("steady_rtol", 0.5), ("periodic_tol", 0.5), ("sensitivity_limit", 1.001),
+    ("start_perturbation", 1e-6), ("start_perturbation", 1e-15),
+])
+def test_tolerances_at_the_edges_of_their_ranges_are_accepted(reference, key, value):
+    assert getattr(dataclasses.replace(reference, **{key: value}), key) == value

@@ -234,19 +234,37 @@ def test_the_settled_transient_is_what_the_settling_promises(reference):
     assert np.max(left) >= 0.2 * bound          # and not needlessly longer
 
 
-@pytest.mark.parametrize(("configuration", "expected"), [
-    ("none", ("not converged",)),          # resonance on 8/rev: the response grows forever
-    ("linear", ("not periodic",)),         # free modes between the harmonics never decay
-    ("nonlinear", ("not converged", "not periodic")),
+@pytest.mark.parametrize("configuration", [
+    "none",         # resonance on 8/rev: the response grows forever
+    "linear",       # free modes between the harmonics never decay
+    "nonlinear",
 ])
-def test_an_undamped_system_is_not_a_steady_state_and_says_so(reference, configuration,
-                                                              expected):
+def test_an_undamped_system_is_not_a_steady_state_and_says_so(reference, configuration):
+    # No decay: the settling stops at its cap, and the windows, which would call the
+    # response not converged or not periodic, have no settled response to judge.
     s = dataclasses.replace(reference, zeta1=0.0, zeta2=0.0)
-    with pytest.warns(SteadyStateWarning, match="not (converged|periodic)"):
+    with pytest.warns(SteadyStateWarning, match="settling capped.*a mode that does not decay"):
         res = steady_state(s, configuration)
-    assert res.status in expected and not res.converged
+    assert res.status == "settling capped" and not res.converged
     assert res.windows == s.max_windows
     assert res.t_settle > 100.0  # no decay: the longest settling, not the shortest
+
+
+def test_a_run_whose_settling_reached_the_cap_is_settling_capped(reference):
+    # A rotor 1000 times faster: 8 time constants of the primary's decay are 31831 rotor
+    # periods, and the settling stops at 4000, one time constant. The decay barely moves
+    # the harmonics from one 8-period window to the next, so the windows alone would call
+    # the bare primary "not periodic", a subharmonic it does not have.
+    s = reference.with_rotor_speed(1000.0)
+    P = _row(Absorber(1.0, 0.0, 1.0))
+    b = steady_state_batch(s, P, has_absorber=False)
+    assert b.settle_periods[0] == 4000
+    assert b.status[0] == Status.SETTLING_CAPPED and b.valid[0] and not b.converged[0]
+    assert np.all(np.isfinite(b.amplitudes))
+    # Asked for just below the cap, the same settling is the windows' to judge.
+    below = dataclasses.replace(s, settle_time_constants=1.0)
+    assert settle_periods(below, P, False)[0] < 4000
+    assert steady_state_batch(below, P, has_absorber=False).status[0] == NOT_PERIODIC
 
 
 def test_too_few_windows_is_refused(reference):

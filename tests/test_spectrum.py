@@ -182,6 +182,21 @@ def test_steady_state_reports_non_convergence(reference):
     assert np.all(np.isfinite(res.amplitudes))
 
 
+@pytest.mark.parametrize("method", ["fast", "reference"])
+def test_a_capped_settling_is_named_in_the_warning_not_blamed_on_subharmonics(reference,
+                                                                              method):
+    # A rotor 1000 times faster: the settling the primary's decay asks for (31831 periods)
+    # is cut at the cap, and the bare primary is no steady state yet.
+    s = reference.with_rotor_speed(1000.0)
+    with pytest.warns(SteadyStateWarning, match="settling capped") as record:
+        res = steady_state(s, "none", method=method)
+    msg = str(record[0].message)
+    assert "31831 rotor periods" in msg and "its cap of 4000 rotor periods" in msg
+    assert "subharmonic" not in msg
+    assert res.status == "settling capped" and not res.converged
+    assert res.t_settle == pytest.approx(4000 / s.f_rot)
+
+
 def test_record_window_outside_the_record_is_named(reference):
     from ndva_study import record_amplitudes
 

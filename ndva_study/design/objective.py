@@ -6,7 +6,8 @@ fast batched steady-state path (or the paper's whole-record FFT); :func:`evaluat
 returns what the measurement found. A candidate without a valid Eq. (12) value — non-finite
 or non-physical parameters, a non-positive tangent stiffness, a diverged or under-resolved
 run, a response that is not T-periodic ("not periodic") or whose start-up transient is
-chaotic ("sensitive"), and by default one that is still approaching ("not converged") —
+chaotic ("sensitive"), and by default one that is still approaching ("not converged") or
+whose settling stopped at its cap before the transient could decay ("settling capped") —
 gets ``inf``.
 """
 
@@ -191,7 +192,8 @@ class Evaluation:
         x1 amplitude (m) at each ``f_i``; NaN where no measurement exists.
     status : ndarray of int, shape (n,)
         :class:`~ndva_study.status.Status` codes (0 ok, 1 not converged, 2 diverged, 3 k_eff <= 0,
-        4 under-resolved, 5 not periodic, 6 sensitive, 7 invalid parameters).
+        4 under-resolved, 5 not periodic, 6 sensitive, 7 invalid parameters, 8 settling
+        capped).
     valid : ndarray of bool, shape (n,)
         Whether ``fitness`` is a measurement.
     stroke : ndarray, shape (n,)
@@ -230,8 +232,9 @@ def evaluate(X: ArrayLike, scenario: Scenario, weights: ArrayLike | None = None,
         with the steady state run as well for its status, so that a candidate without a
         T-periodic steady state is rejected whichever the measurement.
     not_converged : {"reject", "keep"}
-        A steady state still approaching after ``scenario.max_windows`` windows:
-        "reject" (default) counts it as invalid; "keep" uses the last period's amplitudes.
+        A steady state still approaching after ``scenario.max_windows`` windows, or one
+        whose settling stopped at its cap ("settling capped"): "reject" (default) counts it
+        as invalid; "keep" uses the last period's amplitudes.
     not_periodic : {"reject", "keep"}
         A response that is not T-periodic (subharmonic, quasi-periodic or chaotic): its
         harmonic amplitudes miss the vibration between the harmonics that Eq. (12) never
@@ -282,7 +285,7 @@ def evaluate(X: ArrayLike, scenario: Scenario, weights: ArrayLike | None = None,
             status[rows] = np.where(s == Status.OK, b.status, s)
     ok = status == Status.OK
     if not_converged == "keep":
-        ok |= status == Status.NOT_CONVERGED
+        ok |= (status == Status.NOT_CONVERGED) | (status == Status.SETTLING_CAPPED)
     if not_periodic == "keep":
         ok |= status == Status.NOT_PERIODIC
     ok &= np.all(np.isfinite(amps), axis=1)
