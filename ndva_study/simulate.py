@@ -22,7 +22,8 @@ from scipy.integrate import solve_ivp
 from . import _kernels as K
 from .checks import check_count
 from .errors import ScenarioError, SimulationError
-from .model import Absorber, absorber_for, equations_of_motion, excitation
+from .model import Absorber, absorber_for, equations_of_motion
+from .portable import cos_sin_2pi, harmonic_sum, slowest_decay
 from .scenario import Scenario, k_eff_minimum
 from .status import MEASURED, Status
 
@@ -196,19 +197,9 @@ def _slowest_decay(scenario: Scenario, P: NDArray, has_abs: bool) -> NDArray:
     # (status 3), and must not turn the decay rate into NaN on the way.
     ks = np.array([max(k_eff_minimum(a1, a3, a5), 1e-12 * abs(a1)) for _, _, a1, a3, a5 in P])
     c2 = 2.0 * z2 * np.sqrt(m2 * ks)
-    n = P.shape[0]
-    A = np.zeros((n, 4, 4))
-    A[:, 0, 1] = 1.0
-    A[:, 2, 3] = 1.0
-    A[:, 1, 0] = -(k1 + ks) / m1
-    A[:, 1, 1] = -(c1 + c2) / m1
-    A[:, 1, 2] = ks / m1
-    A[:, 1, 3] = c2 / m1
-    A[:, 3, 0] = ks / m2
-    A[:, 3, 1] = c2 / m2
-    A[:, 3, 2] = -ks / m2
-    A[:, 3, 3] = -c2 / m2
-    return np.min(-np.linalg.eigvals(A).real, axis=1)
+    # Not LAPACK's eigenvalues: the settling periods are a ceiling of this rate, and a
+    # last-bit difference between CPUs must not move them (portable.slowest_decay).
+    return slowest_decay(m1, c1, k1, m2, c2, ks)
 
 
 def _settle_demand(scenario: Scenario, P: NDArray, has_abs: bool) -> NDArray:
@@ -269,8 +260,8 @@ def settle_periods(scenario: Scenario, P: NDArray, has_abs: bool = True) -> NDAr
 
 def _force_table(scenario: Scenario, N: int) -> NDArray:
     """Eq. (9) on the half-step grid of one fundamental period: F(j dt / 2), j < 2N."""
-    T = 1.0 / scenario.f_rot
-    return excitation(np.arange(2 * N) * (T / (2 * N)), scenario.f, scenario.F0)
+    # Exact phases and a fixed order of summation: the same bits on every CPU (portable).
+    return harmonic_sum(scenario.F0, scenario.harmonics, 2 * N)
 
 
 @dataclass(frozen=True)
@@ -436,7 +427,7 @@ def _steady_kernel(scenario: Scenario, P: NDArray, settle: NDArray, has_absorber
     """
     return K.steady_batch(
         scenario.m1, scenario.c1, scenario.k1, np.ascontiguousarray(P), has_absorber,
-        _force_table(scenario, N), N, 1.0 / (scenario.f_rot * N),
+        _force_table(scenario, N), *cos_sin_2pi(N), N, 1.0 / (scenario.f_rot * N),
         np.ascontiguousarray(settle), scenario.window_periods, scenario.max_windows,
         scenario.steady_rtol, scenario.steady_atol, scenario.periodic_tol,
         scenario.start_perturbation, scenario.sensitivity_limit, bool(stop_sensitive),
