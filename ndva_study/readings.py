@@ -291,6 +291,15 @@ def scenario_document(reading: Reading, reference: Mapping[str, Any] | None = No
                             f"primary's receptance): {ch['F0_2bpf'].reason}")
     if "t_end" in ch:
         doc["t_end"] = _record(num("t_end"), "s", "assumed", ch["t_end"].reason)
+    elif "f_rot" in ch:
+        # The reference's record is a whole number of its rotor periods; at another rotor
+        # speed the same seconds would not be, and the record's FFT would leak.
+        t_ref = float(doc["t_end"]["value"])
+        periods = max(1, round(t_ref * f_rot))
+        doc["t_end"] = _record(periods / f_rot, "s", "derived",
+                               f"round({t_ref:g} s x f_rot) / f_rot = {periods} rotor periods "
+                               f"of {f_rot:.6g} Hz: the whole number of periods nearest the "
+                               f"reference's record length")
     return {"scenario": {"name": name, "statement": reading.statement}, **doc}
 
 

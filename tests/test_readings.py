@@ -157,8 +157,12 @@ def _expected(changes):
     n = ch.get("n_blades", _ref_value("n_blades"))
     r = ch.get("frequency_ratio", RATIO)
     w = 2 * math.pi * n * f_rot
-    out = {"f": [h * f_rot for h in range(1, 12)], "n_blades": n, "t_end": ch.get(
-        "t_end", _ref_value("t_end")), "zeta1": ch.get("zeta1", _ref_value("zeta1"))}
+    # At another rotor speed the record keeps a whole number of periods, the nearest to
+    # the reference's seconds.
+    t_end = (ch["t_end"] if "t_end" in ch else round(_ref_value("t_end") * f_rot) / f_rot
+             if "f_rot" in ch else _ref_value("t_end"))
+    out = {"f": [h * f_rot for h in range(1, 12)], "n_blades": n, "t_end": t_end,
+           "zeta1": ch.get("zeta1", _ref_value("zeta1"))}
     if "f_rot" in ch or "n_blades" in ch:
         out["m2"] = A1 / w**2                 # sqrt(a1 / m2) on the BPF
         out["m1"] = out["m2"] / MU
@@ -177,8 +181,8 @@ def _expected(changes):
 
 def _touched(changes):
     """The scenario keys a reading's changes reach."""
-    reach = {"f_rot": {"f", "m2", "m1", "k2", "k1"}, "n_blades": {"n_blades", "m2", "m1", "k2",
-                                                                  "k1"},
+    reach = {"f_rot": {"f", "m2", "m1", "k2", "k1", "t_end"},
+             "n_blades": {"n_blades", "m2", "m1", "k2", "k1"},
              "frequency_ratio": {"k1"}, "zeta1": {"zeta1"}, "F0": {"F0"}, "F0_2bpf": {"F0"},
              "t_end": {"t_end"}, "damping_convention": set()}
     out = set().union(*(reach[k] for k in changes)) if changes else set()
@@ -323,3 +327,14 @@ def test_the_readings_sweep_runs_every_reading_in_file_order():
 
     spec = load_sweep(SWEEPS / "readings.toml")
     assert list(spec.vary["reading"]) == list(readings.load_readings())
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_a_record_the_reading_does_not_set_is_a_whole_number_of_rotor_periods(name):
+    reading = readings.load_readings()[name]
+    if "t_end" in reading.changes:
+        pytest.skip("the reading sets its own record length")
+    s = scenario_from_dict(copy.deepcopy(readings.scenario_document(reading)), origin=name)
+    periods = s.t_end * s.f_rot
+    assert periods == pytest.approx(round(periods), abs=1e-9)
+    assert abs(s.t_end - 10.0) < 0.5 / s.f_rot  # the nearest to the reference's 10 s
