@@ -3,7 +3,10 @@
 Every file the study writes for later use (GA results, sweep summaries, a notebook's
 scalar results) goes through :func:`write_json_atomic` or :func:`write_text_atomic`: the
 content is written to a temporary file in the same folder, flushed, then renamed over the
-target, so an interrupted run never leaves a half-written result.
+target, so an interrupted run never leaves a half-written result. The temporary files come
+from :func:`temporary_file`, which gives them the mode of any new file (``0666`` less the
+umask), not :func:`tempfile.mkstemp`'s ``0600``: on a shared filesystem the other users
+can read the results.
 """
 
 from __future__ import annotations
@@ -13,7 +16,7 @@ import math
 import os
 import platform
 import re
-import tempfile
+import secrets
 import tomllib
 from collections.abc import Callable
 from importlib import metadata
@@ -24,8 +27,8 @@ import numpy as np
 
 from .errors import DataError
 
-__all__ = ["dump_toml", "package_versions", "read_json", "read_toml", "to_jsonable",
-           "update_marked_block", "write_json_atomic", "write_text_atomic"]
+__all__ = ["dump_toml", "package_versions", "read_json", "read_toml", "temporary_file",
+           "to_jsonable", "update_marked_block", "write_json_atomic", "write_text_atomic"]
 
 _PACKAGES = ("ndva_study", "numpy", "scipy", "numba", "pymoo", "pandas", "matplotlib")
 
@@ -81,8 +84,52 @@ def to_jsonable(obj: Any) -> Any:
     return obj
 
 
+def temporary_file(folder: str | Path, prefix: str = "", suffix: str = "") -> tuple[int, str]:
+    """Create a new file with a name of its own in ``folder``, as :func:`tempfile.mkstemp`.
+
+    Unlike :func:`tempfile.mkstemp`, which makes the file ``0600`` (readable by its owner
+    only), the file is created with the mode of any new file, ``0666`` less the umask
+    (``0644`` under the usual umask ``022``), so that a result renamed from it stays
+    readable by the other users of a shared filesystem. The umask applies as the kernel
+    creates the file: nothing reads or changes the process's umask, which threads share.
+
+    Parameters
+    ----------
+    folder : str or pathlib.Path
+        An existing folder, where the file is created.
+    prefix, suffix : str
+        The start and the end of the file's name; a random part goes between them.
+
+    Returns
+    -------
+    fd : int
+        A descriptor of the file, open for reading and writing; the caller closes it.
+    name : str
+        The file's path.
+
+    Raises
+    ------
+    FileExistsError
+        If 100 random names in a row were taken (never in practice).
+    OSError
+        If the folder does not exist or is not writable.
+    """
+    flags = os.O_RDWR | os.O_CREAT | os.O_EXCL | getattr(os, "O_CLOEXEC", 0)
+    for _ in range(100):
+        name = os.path.join(folder, f"{prefix}{secrets.token_hex(8)}{suffix}")
+        try:
+            return os.open(name, flags, 0o666), name
+        except FileExistsError:
+            continue
+    raise FileExistsError(f"folder = {str(folder)!r}: 100 temporary names in a row were "
+                          "taken; expected a free one")
+
+
 def write_text_atomic(path: str | Path, text: str) -> Path:
     """Write ``text`` to ``path`` through a temporary file and a rename.
+
+    The file gets the mode of any new file, ``0666`` less the umask (see
+    :func:`temporary_file`).
 
     Parameters
     ----------
@@ -98,13 +145,12 @@ def write_text_atomic(path: str | Path, text: str) -> Path:
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    fd, tmp = temporary_file(path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
         with os.fdopen(fd, "w", encoding="utf-8") as fh:
             fh.write(text)
             fh.flush()
             os.fsync(fh.fileno())
-        _readable(tmp)
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
@@ -153,14 +199,6 @@ def update_marked_block(path: str | Path, start: str, end: str,
     if not check:
         write_text_atomic(path, new)
     return False
-
-
-def _readable(path: str | Path) -> None:
-    """Give a temporary file the permissions of an ordinary new file (mkstemp makes it
-    0600), so results stay readable by the other users of a shared filesystem."""
-    umask = os.umask(0)
-    os.umask(umask)
-    os.chmod(path, 0o666 & ~umask)
 
 
 def write_json_atomic(path: str | Path, obj: Any) -> Path:

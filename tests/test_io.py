@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import json
 import math
+import os
+import stat
 
 import numpy as np
 import pytest
@@ -12,9 +14,11 @@ from ndva_study.errors import DataError
 from ndva_study.io import (
     package_versions,
     read_json,
+    temporary_file,
     to_jsonable,
     update_marked_block,
     write_json_atomic,
+    write_text_atomic,
 )
 
 
@@ -66,3 +70,34 @@ def test_a_file_without_both_markers_is_a_data_error_and_content_is_not_made(tmp
     with pytest.raises(DataError, match=r"no generated block; expected '<!-- a -->'"):
         update_marked_block(path, "<!-- a -->", "<!-- b -->", never)
     assert path.read_text(encoding="utf-8") == "top\n<!-- a -->\nno end\n"
+
+
+@pytest.fixture
+def umask_027():
+    """The process's umask set to 027 (group read, others nothing) for one test."""
+    old = os.umask(0o027)
+    yield 0o027
+    os.umask(old)
+
+
+def _mode(path) -> int:
+    return stat.S_IMODE(os.stat(path).st_mode)
+
+
+def test_written_files_get_the_mode_of_any_new_file_not_mkstemps_0600(tmp_path, umask_027):
+    # The truth: what a plain open() creates under this umask (0640); mkstemp gives 0600.
+    plain = tmp_path / "plain.txt"
+    plain.write_text("x", encoding="utf-8")
+    assert _mode(plain) == 0o640
+    readme = tmp_path / "README.md"
+    readme.write_text("<!-- a -->\nold\n<!-- b -->\n", encoding="utf-8")
+    os.chmod(readme, 0o600)
+    written = [write_text_atomic(tmp_path / "t.txt", "text"),
+               write_json_atomic(tmp_path / "sub" / "r.json", {"a": 1})]
+    assert not update_marked_block(readme, "<!-- a -->", "<!-- b -->", "new")
+    fd, name = temporary_file(tmp_path, prefix=".x.", suffix=".tmp")
+    os.close(fd)
+    for path in [*written, readme, name]:
+        assert _mode(path) == _mode(plain), path
+    assert os.path.basename(name).startswith(".x.") and name.endswith(".tmp")
+    assert os.umask(0o027) == 0o027   # nothing changed the umask on the way

@@ -11,6 +11,7 @@ import json
 import math
 import os
 import signal
+import stat
 import subprocess
 import sys
 import time
@@ -138,6 +139,27 @@ def test_a_point_json_holding_another_points_results_is_rerun(square_spec, tmp_p
     df = run_sweep(spec, out_dir=out, n_workers=1, progress=False)
     assert (df.attrs["n_run"], df.attrs["n_reused"]) == (1, 1)
     assert list(df["square_dva"]) == [1.0, 4.0]
+
+
+def test_every_output_of_a_sweep_gets_the_mode_of_any_new_file(square_spec, tmp_path):
+    # On a cluster's shared filesystem the others must read the results: under umask 027
+    # a plain open() makes 0640, mkstemp 0600. The workers inherit the umask at spawn.
+    spec = square_spec(tmp_path, "x = [1.0, 2.0]", fixed="fail_at = 2.0")
+    old = os.umask(0o027)
+    try:
+        plain = tmp_path / "plain.txt"
+        plain.write_text("x", encoding="utf-8")
+        run_sweep(spec, out_dir=tmp_path / "out", n_workers=2, progress=False)
+    finally:
+        os.umask(old)
+    mode = stat.S_IMODE(plain.stat().st_mode)
+    assert mode == 0o640
+    out = tmp_path / "out"
+    written = ["point_000.ipynb", "point_000.json", "point_001.failed.ipynb", "summary.csv",
+               "summary.png"]
+    assert sorted(p.name for p in out.iterdir()) == sorted(written)
+    assert {name: oct(stat.S_IMODE((out / name).stat().st_mode)) for name in written} == {
+        name: oct(mode) for name in written}
 
 
 def test_dask_local_cluster_gives_the_same_summary(local_run, tmp_path, monkeypatch):

@@ -35,7 +35,6 @@ import multiprocessing
 import os
 import signal
 import sys
-import tempfile
 import threading
 import time
 from collections.abc import Callable, Mapping, Sequence
@@ -46,7 +45,7 @@ import pandas as pd
 from matplotlib.figure import Figure
 
 from ..errors import SweepError
-from ..io import read_json, to_jsonable, write_json_atomic, write_text_atomic
+from ..io import read_json, temporary_file, to_jsonable, write_json_atomic, write_text_atomic
 from ..plots.sweeps import sweep_summary_plot
 from .sweep_spec import KERNEL_NAME, RESULTS_PARAMETER, SUMMARY_COLUMNS, SweepSpec, load_sweep
 
@@ -188,7 +187,7 @@ def run_point(notebook: str, out_dir: str, label: str, parameters: dict[str, Any
     point_dir = str(out / label)
     if any(_mentions(v, point_dir) for k, v in parameters.items() if k != RESULTS_PARAMETER):
         Path(point_dir).mkdir(exist_ok=True)   # {point_dir} was used
-    fd, tmp_name = tempfile.mkstemp(prefix=f".{label}.", suffix=".tmp.ipynb", dir=out)
+    fd, tmp_name = temporary_file(out, prefix=f".{label}.", suffix=".tmp.ipynb")
     os.close(fd)
     tmp = Path(tmp_name)
     error = ""
@@ -406,7 +405,7 @@ def _same(a: Any, b: Any) -> bool:
 def _write_png(fig: Figure, path: Path) -> Path:
     """Save ``fig`` as a PNG at ``path`` through a temporary file and a rename."""
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    fd, tmp = temporary_file(path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
         with os.fdopen(fd, "wb") as fh:
             fig.savefig(fh, format="png", dpi=120)
