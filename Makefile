@@ -50,6 +50,10 @@ nbval: $(STAMP)
 lint: $(STAMP)
 	$(VENV)/bin/ruff check ndva_study tests benchmarks notebooks docs/conf.py
 
+# Speed against solve_ivp. Writes only to build/: the run (build/bench.json) and the
+# README table it would give (build/bench.md); the checkout stays clean. Publishing a run
+# is an explicit step: `$(PY) -m benchmarks.readme --record build/bench.json --update-readme`
+# keeps it as benchmarks/measured.json and rewrites the README's table from that record.
 bench: $(STAMP)
 	$(PY) -m benchmarks.run
 	$(PY) -m benchmarks.readme --record build/bench.json

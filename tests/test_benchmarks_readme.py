@@ -1,12 +1,17 @@
-"""The README's benchmark table against the committed record it is generated from."""
+"""The README's benchmark table against the committed record it is generated from, and
+``make bench`` writing only to ``build/``."""
 
 from __future__ import annotations
 
 import copy
+import shlex
+from pathlib import Path
 
 import pytest
 
 from benchmarks import readme as B
+from benchmarks import run as R
+from ndva_study import paths
 from ndva_study.errors import DataError
 from ndva_study.io import read_json, write_json_atomic
 
@@ -19,7 +24,7 @@ def record():
 def test_the_readme_shows_the_committed_record():
     assert B.update_readme(check=True), (
         "the README's benchmark table differs from benchmarks/measured.json: run "
-        "python -m benchmarks.readme --record build/bench.json after make bench")
+        "python -m benchmarks.readme --record benchmarks/measured.json --update-readme")
 
 
 def test_the_committed_record_is_a_full_run_whose_verdicts_match_its_numbers(record):
@@ -69,3 +74,82 @@ def test_update_rewrites_only_its_block_and_needs_its_markers(record, tmp_path):
     readme.write_text("# x\n", encoding="utf-8")
     with pytest.raises(DataError, match="no generated block"):
         B.update_readme(readme, path)
+
+
+# -- make bench leaves the checkout as it was; publishing a run is an explicit step -------
+
+
+def _bench_recipe() -> list[list[str]]:
+    """The commands of the Makefile's ``bench`` target, split as the shell would."""
+    lines = (paths.ROOT / "Makefile").read_text(encoding="utf-8").splitlines()
+    start = lines.index("bench: $(STAMP)")
+    recipe = []
+    for line in lines[start + 1:]:
+        if not line.startswith("\t"):
+            break
+        recipe.append(shlex.split(line.strip()))
+    return recipe
+
+
+@pytest.fixture
+def checkout(tmp_path, monkeypatch):
+    """Copies of the README and of the committed record where the module looks for them,
+    and a fresh run's record (another speed-up) as ``make bench`` would leave it."""
+    readme, measured = tmp_path / "README.md", tmp_path / "measured.json"
+    readme.write_bytes(paths.README.read_bytes())
+    measured.write_bytes(B.RECORD.read_bytes())
+    monkeypatch.setattr(B, "README", readme)
+    monkeypatch.setattr(B, "RECORD", measured)
+    monkeypatch.setattr(B, "PREVIEW", tmp_path / "build" / "bench.md")
+    run = read_json(measured)
+    run["benchmarks"]["simulate"]["speedup"] = 4321.0
+    fresh = write_json_atomic(tmp_path / "build" / "bench.json", run)
+    assert B.bench_markdown(run) != B.bench_markdown(read_json(measured))
+    return readme, measured, fresh, run
+
+
+def test_make_bench_writes_only_the_run_and_its_table_into_build(checkout):
+    readme, measured, fresh, run = checkout
+    recipe = _bench_recipe()
+    assert [cmd[:3] for cmd in recipe] == [["$(PY)", "-m", "benchmarks.run"],
+                                           ["$(PY)", "-m", "benchmarks.readme"]]
+    # The runner writes its default output, under build/.
+    assert recipe[0][3:] == [] and R.DEFAULT_OUTPUT.parent == paths.BUILD
+    # The table step reads that output and touches neither the README nor the record.
+    args = recipe[1][3:]
+    assert [paths.ROOT / a for a in args if a.endswith(".json")] == [R.DEFAULT_OUTPUT]
+    before = {p: p.read_bytes() for p in (readme, measured)}
+    assert B.main([str(fresh) if a.endswith(".json") else a for a in args]) == 0
+    assert {p: p.read_bytes() for p in (readme, measured)} == before
+    assert B.PREVIEW.read_text(encoding="utf-8") == B.bench_markdown(run) + "\n"
+    assert B.PREVIEW.parent == fresh.parent
+
+
+def test_update_readme_publishes_a_run_as_the_record_and_the_table(checkout):
+    readme, measured, fresh, run = checkout
+    old = readme.read_text(encoding="utf-8")
+    assert B.main(["--record", str(fresh), "--update-readme"]) == 0
+    assert read_json(measured) == run
+    new = readme.read_text(encoding="utf-8")
+    assert f"{B.START}\n{B.bench_markdown(run)}\n{B.END}" in new
+    assert new.split(B.START)[0] == old.split(B.START)[0]      # nothing else changed
+    assert new.split(B.END)[1] == old.split(B.END)[1]
+    # From the committed record itself: the table it already shows, nothing rewritten.
+    before = {p: p.read_bytes() for p in (readme, measured)}
+    assert B.main(["--record", str(measured), "--update-readme"]) == 0
+    assert {p: p.read_bytes() for p in (readme, measured)} == before
+
+
+@pytest.mark.parametrize("publish", [False, True])
+def test_a_quick_run_is_refused_in_one_line_and_nothing_is_written(checkout, capsys,
+                                                                   publish):
+    readme, measured, fresh, run = checkout
+    run["quick"] = True
+    quick = write_json_atomic(Path(fresh).with_name("quick.json"), run)
+    before = {p: p.read_bytes() for p in (readme, measured)}
+    assert B.main(["--record", str(quick), *(["--update-readme"] if publish else [])]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1
+    assert err.startswith(f"error: --record {quick}: bench record: expected a full run")
+    assert {p: p.read_bytes() for p in (readme, measured)} == before
+    assert not B.PREVIEW.exists()
