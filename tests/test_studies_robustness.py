@@ -188,3 +188,15 @@ def test_bad_absorbers_are_rejected(ref):
 def test_bad_threshold_is_rejected(rotor):
     with pytest.raises(ValueError, match="threshold"):
         robustness.robustness_bands(rotor, math.nan)
+
+
+def test_periodic_regime_stops_below_the_first_non_periodic_scale():
+    df = pd.DataFrame({"scale": [0.5, 0.5, 1.0, 1.0, 2.0, 2.0, 4.0, 4.0],
+                       "absorber": ["A", "B"] * 4,
+                       "periodic": [True, True, True, True, True, False, True, True]})
+    got = robustness.periodic_regime(df)
+    assert sorted(set(got.scale)) == [0.5, 1.0]
+    # Periodic again at 4x does not count: the comparison stops at the first failure.
+    assert 4.0 not in set(got.scale)
+    everywhere = df.assign(periodic=True)
+    assert robustness.periodic_regime(everywhere).equals(everywhere)

@@ -39,6 +39,7 @@ __all__ = [
     "advantage_intervals",
     "force_level_sweep",
     "parameter_sweep",
+    "periodic_regime",
     "periodic_rotor_sweep",
     "robustness_bands",
     "rotor_speed_robustness",
@@ -221,6 +222,32 @@ def force_level_sweep(scenario: Scenario, absorbers: Mapping[str, Any],
     """
     return parameter_sweep(scenario, absorbers, positive_grid(scales, "scales", DEFAULT_SCALES),
                  Scenario.with_force_scale, "scale", weights=weights, progress=progress)
+
+
+def periodic_regime(sweep_df: pd.DataFrame) -> pd.DataFrame:
+    """The part of a force-level sweep below the first scale with a response that is not periodic.
+
+    Beyond that scale some absorber has no T-periodic steady state: its amplitudes are
+    the last period of a response that depends on the last bit of its inputs (a force
+    scaled by 1 + 2^-52 moves them), so comparisons of absorbers there are not results.
+
+    Parameters
+    ----------
+    sweep_df : pandas.DataFrame
+        From :func:`force_level_sweep` (or :func:`rotor_speed_robustness`), with the
+        ``periodic`` column.
+
+    Returns
+    -------
+    pandas.DataFrame
+        The rows at grid values below the first one where any absorber's ``periodic`` is
+        False; all rows if every response is periodic.
+    """
+    by = swept_variable(sweep_df)
+    bad = sweep_df.loc[~sweep_df["periodic"].astype(bool), by]
+    if bad.empty:
+        return sweep_df
+    return sweep_df[sweep_df[by] < bad.min()]
 
 
 def swept_variable(df: pd.DataFrame) -> str:
