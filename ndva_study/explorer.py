@@ -21,6 +21,7 @@ import html
 import io
 import math
 import time
+import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -32,7 +33,7 @@ from numpy.typing import NDArray
 
 # Everything this module takes from the rest of the package, in one place.
 from .design import equal_weights, read_ga_result
-from .errors import ScenarioError
+from .errors import ScenarioError, ScenarioWarning
 from .model import Absorber
 from .paper import table1_absorber
 from .paths import RESULTS, SCENARIOS
@@ -454,7 +455,9 @@ class Explorer:
         if absorber not in choices:
             raise ValueError(f"absorber: unknown choice {absorber!r}; expected one of "
                              f"{choices}")
-        self._scenario = load_scenario(self._files[reading])
+        with warnings.catch_warnings():  # steady states here: no record, no leakage
+            warnings.simplefilter("ignore", ScenarioWarning)
+            self._scenario = load_scenario(self._files[reading])
         self._busy = False
         self.result: ExplorerResult | None = None
         self.error = ""
@@ -576,7 +579,9 @@ class Explorer:
     def _on_reading(self, change: Mapping[str, Any]) -> None:
         """A new reading brings its own forces and ζ1; speed and scale are kept."""
         c = self.controls
-        self._scenario = s = load_scenario(self._files[change["new"]])
+        with warnings.catch_warnings():  # steady states here: no record, no leakage
+            warnings.simplefilter("ignore", ScenarioWarning)
+            self._scenario = s = load_scenario(self._files[change["new"]])
         i8 = _index_of_harmonic(s, 2 * s.n_blades)
         self._busy = True
         try:

@@ -18,6 +18,7 @@ import argparse
 import copy
 import math
 import sys
+import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -26,7 +27,7 @@ from typing import Any
 
 import numpy as np
 
-from .errors import DataError
+from .errors import DataError, ScenarioWarning
 from .frf import receptance_1dof
 from .io import dump_toml, read_json, read_toml, write_text_atomic
 from .paper import TABLE1
@@ -311,7 +312,12 @@ def reading_scenario(name: str) -> Scenario:
     name : str
         A reading of ``data/readings.toml``.
     """
-    return load_scenario(SCENARIOS / f"{name}.toml")
+    # A reading's record length is part of what it reads into the paper, and its file
+    # says why (the consistency search chose paper_consistent's, leakage and all): the
+    # leakage warning of load_scenario is for files a user writes.
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ScenarioWarning)
+        return load_scenario(SCENARIOS / f"{name}.toml")
 
 
 def _text(reading: Reading, reference: Mapping[str, Any]) -> str:

@@ -29,7 +29,7 @@ import numpy as np
 from ._kernels import OMEGA_DT_LIMIT
 from .errors import ScenarioError, ScenarioWarning
 from .io import read_toml
-from .paths import REFERENCE_SCENARIO
+from .paths import REFERENCE_SCENARIO, repo_relative
 
 __all__ = [
     "PROVENANCES",
@@ -575,11 +575,11 @@ def load_scenario(path: str | Path) -> Scenario:
     if n != round(n):
         k = max(1, math.floor(n))
         warnings.warn(
-            f"t_end: {s.t_end!r} s in {path} is {n:.6g} rotor periods (f_rot = {s.f_rot:.6g} "
-            f"Hz), not a whole number: the FFT bins of the record (the paper's measurement) "
-            f"miss the harmonics, and each one's amplitude leaks into its neighbouring bins; "
-            f"expected a whole number of periods, e.g. {k / s.f_rot:.6g} s ({k} periods) or "
-            f"{(k + 1) / s.f_rot:.6g} s ({k + 1} periods)",
+            f"t_end: {s.t_end!r} s in {repo_relative(path)} is {n:.6g} rotor periods "
+            f"(f_rot = {s.f_rot:.6g} Hz), not a whole number: the FFT bins of the record "
+            f"(the paper's measurement) miss the harmonics, and each one's amplitude leaks "
+            f"into its neighbouring bins; expected a whole number of periods, e.g. "
+            f"{k / s.f_rot:.6g} s ({k} periods) or {(k + 1) / s.f_rot:.6g} s ({k + 1} periods)",
             ScenarioWarning, stacklevel=2,
         )
     return s
