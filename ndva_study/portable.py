@@ -20,6 +20,8 @@ midpoint between two doubles.
 from __future__ import annotations
 
 import functools
+import math
+from fractions import Fraction
 from typing import NamedTuple
 
 import mpmath
@@ -75,6 +77,13 @@ def _power(x: float, p: float) -> float:
         return float("nan")
     if x == 0:
         return 0.0 if p > 0 else (1.0 if p == 0 else float("inf"))
+    if p == int(p) and abs(p) <= 64:
+        # A whole exponent (the GA's 16 and 21): exact in rationals, then rounded once,
+        # several times faster than mpmath and the same double.
+        try:
+            return float(Fraction(x) ** int(p))
+        except OverflowError:
+            return math.copysign(math.inf, x) if int(p) % 2 else math.inf
     return float(_MP.power(_MP.mpf(x), _MP.mpf(p)))
 
 

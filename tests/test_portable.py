@@ -59,6 +59,14 @@ def test_exp10_log10_and_power_are_correctly_rounded():
                                     zip(b, p, strict=True)]
 
 
+def test_whole_exponents_are_exact_then_rounded_once():
+    rng = np.random.default_rng(6)
+    b = rng.uniform(0.05, 3.0, 300)
+    for n in (-16, 2, 5, 21):
+        assert power(b, float(n)).tolist() == [_decimal_power(float(v), n) for v in b]
+    assert power([1e300, -1e300], [2.0, 3.0]).tolist() == [np.inf, -np.inf]
+
+
 def test_powers_special_values():
     assert exp10([0.0, 2.0, np.nan]).tolist()[:2] == [1.0, 100.0]
     assert np.isnan(exp10(np.nan))
