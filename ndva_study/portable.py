@@ -26,6 +26,7 @@ from typing import NamedTuple
 
 import mpmath
 import numpy as np
+from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
 __all__ = [
@@ -231,7 +232,8 @@ def slowest_decay(m1: float, c1: float, k1: float, m2: ArrayLike, c2: ArrayLike,
     (c1 k2 + c2 k1) λ + k1 k2``. Every root has ``Re λ < -s`` exactly when the polynomial
     shifted by ``s`` is Hurwitz (Liénard–Chipart for a quartic: ``b0, b1, b3 > 0`` and
     ``b3 b2 b1 > b1² + b3² b0``), which is monotone in ``s``: the decay rate is found by
-    bisection on ``[0, a3 / 4]`` (a3/4 is the mean decay rate), with arithmetic alone,
+    bisection on ``[0, a3 / 4]`` (a3/4 is the mean decay rate), with arithmetic alone
+    (compiled, without fast-math),
     instead of by LAPACK's eigenvalues, whose last bits follow the CPU.
 
     Parameters
@@ -249,29 +251,44 @@ def slowest_decay(m1: float, c1: float, k1: float, m2: ArrayLike, c2: ArrayLike,
     numpy.ndarray
         ``min(-Re λ)`` per row (1/s); 0 for a system that does not decay.
     """
-    m2, c2, k2 = (np.asarray(v, dtype=float) for v in np.broadcast_arrays(m2, c2, k2))
-    den = m1 * m2
-    a3 = (m1 * c2 + m2 * c1 + m2 * c2) / den
-    a2 = (m1 * k2 + m2 * k1 + m2 * k2 + c1 * c2) / den
-    a1 = (c1 * k2 + c2 * k1) / den
-    a0 = (k1 * k2) / den
+    rows = np.broadcast_arrays(np.asarray(m2, float), np.asarray(c2, float),
+                               np.asarray(k2, float))
+    shape = rows[0].shape
+    m2, c2, k2 = (np.ascontiguousarray(v).ravel() for v in rows)
+    out = _slowest_decay_rows(float(m1), float(c1), float(k1), m2, c2, k2, int(iterations))
+    return out.reshape(shape)
 
-    def hurwitz(s: NDArray) -> NDArray:
-        b3 = a3 - 4.0 * s
-        b2 = a2 - 3.0 * a3 * s + 6.0 * s * s
-        b1 = a1 - 2.0 * a2 * s + 3.0 * a3 * s * s - 4.0 * s * s * s
-        b0 = a0 - a1 * s + a2 * s * s - a3 * s * s * s + s * s * s * s
-        return (b3 > 0) & (b1 > 0) & (b0 > 0) & (b3 * b2 * b1 > b1 * b1 + b3 * b3 * b0)
 
-    lo = np.zeros(a3.shape)
-    hi = np.maximum(a3 * 0.25, 0.0)
-    stable = hurwitz(lo)
-    for _ in range(int(iterations)):
-        mid = 0.5 * (lo + hi)
-        ok = hurwitz(mid)
-        lo = np.where(ok, mid, lo)
-        hi = np.where(ok, hi, mid)
-    return np.where(stable, lo, 0.0)
+@njit(cache=True)
+def _hurwitz(a3, a2, a1, a0, s):
+    b3 = a3 - 4.0 * s
+    b2 = a2 - 3.0 * a3 * s + 6.0 * s * s
+    b1 = a1 - 2.0 * a2 * s + 3.0 * a3 * s * s - 4.0 * s * s * s
+    b0 = a0 - a1 * s + a2 * s * s - a3 * s * s * s + s * s * s * s
+    return b3 > 0 and b1 > 0 and b0 > 0 and b3 * b2 * b1 > b1 * b1 + b3 * b3 * b0
+
+
+@njit(cache=True)
+def _slowest_decay_rows(m1, c1, k1, m2, c2, k2, iterations):
+    # Compiled without fastmath: each operation rounds on its own, as NumPy's would.
+    out = np.empty(m2.size)
+    for i in range(m2.size):
+        den = m1 * m2[i]
+        a3 = (m1 * c2[i] + m2[i] * c1 + m2[i] * c2[i]) / den
+        a2 = (m1 * k2[i] + m2[i] * k1 + m2[i] * k2[i] + c1 * c2[i]) / den
+        a1 = (c1 * k2[i] + c2[i] * k1) / den
+        a0 = (k1 * k2[i]) / den
+        lo = 0.0
+        hi = a3 * 0.25 if a3 * 0.25 > 0.0 else 0.0
+        stable = _hurwitz(a3, a2, a1, a0, 0.0)
+        for _ in range(iterations):
+            mid = 0.5 * (lo + hi)
+            if _hurwitz(a3, a2, a1, a0, mid):
+                lo = mid
+            else:
+                hi = mid
+        out[i] = lo if stable else 0.0
+    return out
 
 
 def solve(A: ArrayLike, b: ArrayLike) -> NDArray:

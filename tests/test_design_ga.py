@@ -18,6 +18,7 @@ from pymoo.core.population import Population
 from ndva_study import design as O
 from ndva_study import io as R
 from ndva_study.model import Absorber
+from ndva_study.simulate import settle_periods
 from ndva_study.spectrum import steady_state
 
 TABLE1_A = (2.21e5, -8.1e9, 2.45e14)
@@ -125,6 +126,9 @@ _RESULTS = Path(__file__).resolve().parent.parent / "data" / "results"
 
 _SAVED = sorted(p.name for p in _RESULTS.glob("ga_*.json") if "best_X" in json.loads(p.read_text()))
 _SEEDS = [n for n in _SAVED if "_seed" in n]
+# A design whose spring nearly loses its stiffness at its softest stroke settles for
+# thousands of periods; on DOP853 at rtol 1e-10 that is minutes of make test for one case.
+_DOP853_SETTLE_LIMIT = 1000
 
 
 def test_every_saved_best_design_is_one_of_its_seeds():
@@ -148,6 +152,10 @@ def test_every_saved_design_is_a_reproducible_steady_state_under_dop853(ref, nam
     r = O.read_ga_result(_RESULTS / name)
     assert r.best_feasible and r.best_status == "ok"
     m2, a1, a3, a5 = r.best_X
+    settle = int(settle_periods(ref, np.array([[m2, ref.zeta2, a1, a3, a5]]))[0])
+    if settle > _DOP853_SETTLE_LIMIT and not os.environ.get("NDVA_SLOW"):
+        pytest.skip(f"{name}: {settle} settling periods take DOP853 several minutes; "
+                    f"NDVA_SLOW=1 runs it")
     res = steady_state(ref, Absorber(m2, ref.zeta2, a1, a3, a5), method="reference",
                        solver="DOP853", rtol=1e-10, atol=1e-14)
     assert res.status == "ok", (name, res.status, res.return_residual, res.growth)

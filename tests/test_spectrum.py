@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import importlib
 import math
 
 import numpy as np
@@ -182,19 +183,24 @@ def test_steady_state_reports_non_convergence(reference):
     assert np.all(np.isfinite(res.amplitudes))
 
 
-@pytest.mark.parametrize("method", ["fast", "reference"])
-def test_a_capped_settling_is_named_in_the_warning_not_blamed_on_subharmonics(reference,
-                                                                              method):
+@pytest.mark.parametrize(("method", "cap"), [("fast", 4000), ("reference", 40)])
+def test_a_capped_settling_is_named_in_the_warning_not_blamed_on_subharmonics(
+        reference, method, cap, monkeypatch):
     # A rotor 1000 times faster: the settling the primary's decay asks for (31831 periods)
-    # is cut at the cap, and the bare primary is no steady state yet.
+    # is cut at the cap, and the bare primary is no steady state yet. On solve_ivp the cap
+    # is lowered to 40 periods: 4000 of them take DOP853 minutes and test nothing more.
+    import ndva_study.spectrum as spectrum_module
+    simulate_module = importlib.import_module("ndva_study.simulate")
+    for module in (simulate_module, spectrum_module):
+        monkeypatch.setattr(module, "_MAX_SETTLE_PERIODS", cap)
     s = reference.with_rotor_speed(1000.0)
     with pytest.warns(SteadyStateWarning, match="settling capped") as record:
         res = steady_state(s, "none", method=method)
     msg = str(record[0].message)
-    assert "31831 rotor periods" in msg and "its cap of 4000 rotor periods" in msg
+    assert "31831 rotor periods" in msg and f"its cap of {cap} rotor periods" in msg
     assert "subharmonic" not in msg
     assert res.status == "settling capped" and not res.converged
-    assert res.t_settle == pytest.approx(4000 / s.f_rot)
+    assert res.t_settle == pytest.approx(cap / s.f_rot)
 
 
 def test_record_window_outside_the_record_is_named(reference):
