@@ -25,17 +25,43 @@ The layout, from the bottom up:
 
 from __future__ import annotations
 
-from .design import GAResult, evaluate_table1, fitness, read_ga_result, run_ga
-from .errors import ScenarioError, ScenarioWarning, SimulationError, SteadyStateWarning
-from .frf import linear_amplitudes, receptance
-from .model import CONFIGURATIONS, Absorber, absorber_for
-from .periodic import PeriodicSolution, natural_continuation, solve_periodic
-from .scenario import Scenario, load_scenario, reference_scenario_path
-from .simulate import TimeHistory, simulate
-from .spectrum import attenuation, attenuation_ratio, harmonic_amplitudes, record_amplitudes
-from .status import Status
-from .steady import SteadyState, steady_state, steady_state_amplitudes, steady_state_batch
-from .tuning import tuned_absorber, tuned_scenario, tuning_table
+import importlib
+import sys
+import types
+from typing import TYPE_CHECKING, Any
+
+# The names below are loaded on first use (PEP 562), so that ``import ndva_study`` and the
+# import of a light module (``ndva_study.io``, ``ndva_study.paths``) do not pay for scipy,
+# numba, pandas and pymoo: 3 s in every sweep worker, notebook kernel and explorer start.
+_HOMES = {
+    "design": ("GAResult", "evaluate_table1", "fitness", "read_ga_result", "run_ga"),
+    "errors": ("ScenarioError", "ScenarioWarning", "SimulationError", "SteadyStateWarning"),
+    "frf": ("linear_amplitudes", "receptance"),
+    "model": ("CONFIGURATIONS", "Absorber", "absorber_for"),
+    "periodic": ("PeriodicSolution", "natural_continuation", "solve_periodic"),
+    "scenario": ("Scenario", "load_scenario", "reference_scenario_path"),
+    "simulate": ("TimeHistory", "simulate"),
+    "spectrum": ("attenuation", "attenuation_ratio", "harmonic_amplitudes",
+                 "record_amplitudes"),
+    "status": ("Status",),
+    "steady": ("SteadyState", "steady_state", "steady_state_amplitudes",
+               "steady_state_batch"),
+    "tuning": ("tuned_absorber", "tuned_scenario", "tuning_table"),
+}
+_HOME_OF = {name: module for module, names in _HOMES.items() for name in names}
+
+if TYPE_CHECKING:
+    from .design import GAResult, evaluate_table1, fitness, read_ga_result, run_ga
+    from .errors import ScenarioError, ScenarioWarning, SimulationError, SteadyStateWarning
+    from .frf import linear_amplitudes, receptance
+    from .model import CONFIGURATIONS, Absorber, absorber_for
+    from .periodic import PeriodicSolution, natural_continuation, solve_periodic
+    from .scenario import Scenario, load_scenario, reference_scenario_path
+    from .simulate import TimeHistory, simulate
+    from .spectrum import attenuation, attenuation_ratio, harmonic_amplitudes, record_amplitudes
+    from .status import Status
+    from .steady import SteadyState, steady_state, steady_state_amplitudes, steady_state_batch
+    from .tuning import tuned_absorber, tuned_scenario, tuning_table
 
 __version__ = "0.1.0"
 
@@ -75,3 +101,35 @@ __all__ = [
     "tuned_scenario",
     "tuning_table",
 ]
+
+
+def __getattr__(name: str) -> Any:
+    """The public name ``name``, imported from its module on first use."""
+    try:
+        module = _HOME_OF[name]
+    except KeyError:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}") from None
+    value = getattr(importlib.import_module(f".{module}", __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))
+
+
+class _Package(types.ModuleType):
+    """The package module, which keeps a public name that is also a submodule's name.
+
+    The import system binds each submodule to its package's attribute of that name once
+    the submodule is loaded; ``simulate`` is both a module and its function, and the
+    function is the public name (as it was when the package imported it eagerly).
+    """
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        if name in _HOME_OF and isinstance(value, types.ModuleType):
+            return
+        super().__setattr__(name, value)
+
+
+sys.modules[__name__].__class__ = _Package

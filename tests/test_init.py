@@ -1,0 +1,46 @@
+"""The package's top level (ndva_study/__init__.py): every public name, loaded on first use."""
+
+from __future__ import annotations
+
+import importlib
+import subprocess
+import sys
+
+import pytest
+
+import ndva_study
+
+
+def test_every_public_name_is_the_object_of_its_home_module():
+    assert sorted(ndva_study.__all__) == sorted(ndva_study._HOME_OF)
+    for name in ndva_study.__all__:
+        home = importlib.import_module(f"ndva_study.{ndva_study._HOME_OF[name]}")
+        assert getattr(ndva_study, name) is getattr(home, name), name
+    assert set(ndva_study.__all__) <= set(dir(ndva_study))
+
+
+def test_an_unknown_name_is_an_attribute_error_naming_it():
+    with pytest.raises(AttributeError, match="'ndva_study' has no attribute 'steady_sate'"):
+        ndva_study.steady_sate  # noqa: B018
+
+
+def test_importing_the_package_or_a_light_module_loads_no_heavy_library():
+    # A fresh interpreter: what `import ndva_study.io` (a sweep notebook's first line)
+    # pulls in. scipy, numba, pandas and pymoo cost seconds each process.
+    code = ("import sys, ndva_study, ndva_study.io, ndva_study.paths; "
+            "print(sorted(m for m in ('scipy', 'numba', 'pandas', 'pymoo', 'matplotlib') "
+            "if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout
+    assert out.strip() == "[]"
+
+
+def test_simulate_stays_the_function_after_its_module_is_imported():
+    # ndva_study.simulate is a module and, as a public name, its function: importing the
+    # module (as ndva_study.steady does) must not rebind the name (notebook 01 calls it).
+    import ndva_study.simulate as _module  # noqa: F401
+    from ndva_study.simulate import TimeHistory, simulate
+
+    assert ndva_study.simulate is simulate and callable(ndva_study.simulate)
+    assert ndva_study.TimeHistory is TimeHistory
+    assert sys.modules["ndva_study.simulate"].simulate is simulate
