@@ -192,3 +192,37 @@ def test_every_saved_design_is_a_reproducible_steady_state_under_dop853(ref, nam
         # within the steady state's own tolerance, steady_rtol |X| + steady_atol, tenfold
         np.testing.assert_allclose(res.amplitudes, r.best_amplitudes, rtol=5e-4,
                                    atol=10 * ref.steady_atol)
+
+
+def test_write_ga_variants_gives_every_committed_file_of_every_variant(tmp_path):
+    # From the committed seed files, one call writes data/results' GA files byte for byte.
+    variants = {v: [O.read_ga_result(p) for p in ga_seed_results("reference", v)]
+                for v in _VARIANTS}
+    written = O.write_ga_variants({**variants, "empty": []}, tmp_path)
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(p.name for p in written)
+    assert sorted(p.name for p in written) == sorted(p.name for p in RESULTS.glob("ga_*.json"))
+    for p in written:
+        assert p.read_bytes() == (RESULTS / p.name).read_bytes(), p.name
+
+
+def test_run_table_by_hand(tiny_runs):
+    a, _, c = tiny_runs
+    counts = {st.slug: 0 for st in Status}
+    hand = dataclasses.replace(a, best_X=np.array([18.92, 3.73e5, -5.22e8, 2.26e17]),
+                               best_fitness=48.197e-6, seed=7,
+                               status_counts={**counts, "ok": 2400, "not_converged": 1,
+                                              "k_eff_nonpositive": 32, "sensitive": 533})
+    clean = dataclasses.replace(c, status_counts={**counts, "ok": 60})
+    t = O.run_table({"equal mass": [hand], "free mass": [clean]})
+    assert list(t.index) == [("equal mass", 7), ("free mass", c.seed)]
+    row = t.loc[("equal mass", 7)]
+    assert (row.best_fitness, row.m2, row.a1, row.a3, row.a5) == (
+        48.197e-6, 18.92, 3.73e5, -5.22e8, 2.26e17)
+    assert row.status == "ok"
+    assert (row.not_converged, row.k_eff_nonpositive, row.sensitive, row.diverged) == (
+        1, 32, 533, 0)
+    assert row.rejected == "1 not converged, 32 k_eff <= 0, 533 sensitive"
+    assert t.loc[("free mass", c.seed), "rejected"] == "none"
+    assert "ok" not in t.columns
+    with pytest.raises(ValueError, match="variants: expected at least one GA run"):
+        O.run_table({"equal mass": []})

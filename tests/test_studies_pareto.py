@@ -77,3 +77,19 @@ def test_pareto_gap_on_constructed_points():
     pts = pd.DataFrame({"att_bpf": [57.0, 10.0, 70.0, 8.0],
                         "att_mean_other": [4.0, 15.0, 1.0, 10.0]})
     np.testing.assert_allclose(pareto.pareto_gap(front, pts), [1.0, 0.0, -10.0, 2.0])
+
+
+def test_dominates_by_hand():
+    placed = pd.DataFrame({"design": ["DVA", "T1", "GA", "tie", "none"],
+                           "att_bpf": [52.05, 18.19, -3.68, 52.05, math.nan],
+                           "att_mean_other": [5.75, 5.14, 8.63, 5.75, 9.0]})
+    assert pareto.dominates(placed, "DVA", "T1")       # better on both
+    assert not pareto.dominates(placed, "T1", "DVA")
+    assert not pareto.dominates(placed, "DVA", "GA")   # a trade-off: neither dominates
+    assert not pareto.dominates(placed, "GA", "DVA")
+    assert pareto.dominates(placed, "DVA", "tie") and pareto.dominates(placed, "tie", "DVA")
+    assert not pareto.dominates(placed, "none", "T1")  # no measurement: no dominance
+    assert not pareto.dominates(placed, "DVA", "none")
+    assert pareto.dominates(placed.set_index("design"), "DVA", "T1")
+    with pytest.raises(ValueError, match=r"b: expected one of the designs .* got 'X'"):
+        pareto.dominates(placed, "DVA", "X")

@@ -200,3 +200,58 @@ def test_periodic_regime_stops_below_the_first_non_periodic_scale():
     assert 4.0 not in set(got.scale)
     everywhere = df.assign(periodic=True)
     assert robustness.periodic_regime(everywhere).equals(everywhere)
+
+
+def test_speed_deviation_and_band_text_by_hand():
+    assert robustness.speed_deviation(0.935) == "-6.50 %"
+    assert robustness.speed_deviation(1.0275) == "+2.75 %"
+    assert robustness.speed_deviation(1.0) == "+0.00 %"
+    bands = pd.DataFrame({"bpf_lo": [0.9975, math.nan], "bpf_hi": [1.0275, math.nan],
+                          "fitness_lo": [0.9425, 1.0], "fitness_hi": [1.0025, 1.0]},
+                         index=pd.Index(["DVA", "GA"], name="absorber"))
+    assert robustness.rotor_band_text(bands, "DVA") == (
+        "between -0.25 % and +2.75 % of nominal speed")
+    assert robustness.rotor_band_text(bands, "GA") == "at no speed next to nominal"
+    assert robustness.rotor_band_text(bands, "GA", "fitness") == (
+        "between +0.00 % and +0.00 % of nominal speed")
+    with pytest.raises(ValueError, match="absorber: expected one of \\['DVA', 'GA'\\], got 'X'"):
+        robustness.rotor_band_text(bands, "X")
+    with pytest.raises(ValueError, match="criterion: expected one of 'bpf', 'fitness', 'both'"):
+        robustness.rotor_band_text(bands, "DVA", "att")
+
+
+def test_band_text_of_constructed_curves_names_the_grid_points_of_the_band():
+    x = np.round(np.linspace(0.9, 1.1, 21), 10)
+    att = 60.0 - 4000.0 * (x - 1.0) ** 2  # >= 25 % for |x - 1| <= 0.0935: 0.91 .. 1.09
+    df = _synthetic("factor", x, {"A": (att, np.full(x.size, 0.5))})
+    bands = robustness.robustness_bands(df, 25.0)
+    assert robustness.rotor_band_text(bands, "A") == (
+        "between -9.00 % and +9.00 % of nominal speed")
+
+
+def test_extreme_point_finds_the_best_and_worst_by_hand():
+    x = np.array([0.9, 1.0, 1.1])
+    df = _synthetic("factor", x, {"A": (np.array([10.0, 40.0, -5.0]), np.array([3.0, 1.0, 2.0])),
+                                  "B": (np.array([50.0, 50.0, 0.0]), np.array([1.0, 1.0, 1.0]))})
+    assert robustness.extreme_point(df, "A") == (40.0, 1.0)
+    assert robustness.extreme_point(df, "A", "att_bpf", "worst") == (-5.0, 1.1)
+    # Eq. (12): lower is better.
+    assert robustness.extreme_point(df, "A", "fitness", "best") == (1.0, 1.0)
+    assert robustness.extreme_point(df, "A", "fitness", "worst") == (3.0, 0.9)
+    # Of equal values, the first in the table's order.
+    assert robustness.extreme_point(df, "B") == (50.0, 0.9)
+    force = _synthetic("scale", x, {"A": (np.array([1.0, math.nan, 2.0]), np.ones(3))})
+    assert robustness.extreme_point(force, "A") == (2.0, 1.1)  # NaN skipped
+
+
+def test_extreme_point_names_bad_input():
+    x = np.array([0.9, 1.0])
+    df = _synthetic("factor", x, {"A": (np.array([math.nan, math.nan]), np.ones(2))})
+    with pytest.raises(ValueError, match="absorber: expected one of \\['A'\\], got 'B'"):
+        robustness.extreme_point(df, "B")
+    with pytest.raises(ValueError, match=r"metric: expected one of .* got 'stroke'"):
+        robustness.extreme_point(df, "A", "stroke")
+    with pytest.raises(ValueError, match="which: expected one of 'best', 'worst', got 'max'"):
+        robustness.extreme_point(df, "A", "att_bpf", "max")
+    with pytest.raises(ValueError, match="att_bpf: no value for absorber 'A'"):
+        robustness.extreme_point(df, "A")

@@ -2,7 +2,7 @@
 
 * :mod:`~ndva_study.design.objective` — Eq. (12)–(13), weights, the k_eff constraint;
 * :mod:`~ndva_study.design.genes` — the four dimensionless genes and their box;
-* :mod:`~ndva_study.design.ga` — the pymoo GA and its result files;
+* :mod:`~ndva_study.design.ga` — the pymoo GA, its result files and run tables;
 * :mod:`~ndva_study.design.comparison` — named designs side by side, the study's absorbers;
 * :mod:`~ndva_study.design.cli` — ``python -m ndva_study.design``.
 """
@@ -29,9 +29,11 @@ from .ga import (
     NDVAProblem,
     read_ga_result,
     run_ga,
+    run_table,
     summarise_results,
     write_ga_result,
     write_ga_summary,
+    write_ga_variants,
 )
 from .genes import (
     GENES,
@@ -81,10 +83,12 @@ __all__ = [
     "read_rejected_designs",
     "reference_absorbers",
     "run_ga",
+    "run_table",
     "summarise_results",
     "validate_weights",
     "vibration_table",
     "with_fixed_mass_ratio",
     "write_ga_result",
     "write_ga_summary",
+    "write_ga_variants",
 ]

@@ -3,8 +3,9 @@
 :class:`NDVAProblem` hands whole populations of genes (:mod:`ndva_study.design.genes`) to
 the batched objective (:mod:`ndva_study.design.objective`); :func:`run_ga` runs one
 seeded GA and returns a :class:`GAResult` that :func:`write_ga_result` stores atomically;
-:func:`write_ga_summary` writes the best seed's result and the spread over seeds (file
-names from :func:`ndva_study.paths.ga_result`).
+:func:`write_ga_summary` writes the best seed's result and the spread over seeds, and
+:func:`write_ga_variants` every file of a set of variants (file names from
+:func:`ndva_study.paths.ga_result`); :func:`run_table` puts the runs side by side.
 A candidate without a valid Eq. (12) value gets a finite penalty objective with the
 violated constraint ``G1 = 1``, so it can neither crash the run (no NaN reaches pymoo) nor
 win it; the result counts the candidates rejected for each reason.
@@ -21,6 +22,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import pandas as pd
 from numpy.typing import ArrayLike, NDArray
 from pymoo.algorithms.soo.nonconvex.ga import GA
 from pymoo.core.callback import Callback
@@ -50,10 +52,12 @@ __all__ = [
     "optimiser_scenario",
     "read_ga_result",
     "run_ga",
+    "run_table",
     "summarise_results",
     "variation",
     "write_ga_result",
     "write_ga_summary",
+    "write_ga_variants",
 ]
 
 
@@ -564,6 +568,86 @@ def write_ga_summary(results: Sequence[GAResult], variant: str,
     write_ga_result(best, ga_result(reading, variant, GAFile.BEST, folder))
     write_json_atomic(ga_result(reading, variant, GAFile.SUMMARY, folder), summary)
     return summary
+
+
+def write_ga_variants(variants: Mapping[str, Sequence[GAResult]],
+                      folder: str | Path = RESULTS) -> list[Path]:
+    """Write every file of a set of GA variants: each seed's result, the best, the summary.
+
+    The layout of ``data/results`` for the GA (:func:`ndva_study.paths.ga_result`): per
+    variant, ``ga_<reading><tag>_seed<n>.json`` for each run (:func:`write_ga_result`),
+    then ``..._best.json`` and ``..._summary.json`` (:func:`write_ga_summary`). A variant
+    without runs writes nothing.
+
+    Parameters
+    ----------
+    variants : mapping of str to sequence of GAResult
+        Variant name (``"equal"``, ``"free"``, ``"relative"``, ``"wide"``, ...) to its
+        runs, one per seed, all of one reading.
+    folder : str or pathlib.Path
+        Where the files go; default ``data/results``.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written, in the order written.
+
+    Raises
+    ------
+    ValueError
+        For a variant that is not a variant name, or whose runs mix readings.
+    """
+    written = []
+    for variant, results in variants.items():
+        for r in results:
+            written.append(write_ga_result(r, ga_result(r.scenario_name, variant, r.seed,
+                                                        folder)))
+        if results:
+            write_ga_summary(results, variant, folder)
+            reading = results[0].scenario_name
+            written += [ga_result(reading, variant, GAFile.BEST, folder),
+                        ga_result(reading, variant, GAFile.SUMMARY, folder)]
+    return written
+
+
+def run_table(variants: Mapping[str, Sequence[GAResult]]) -> pd.DataFrame:
+    """The best design of each GA run, and the candidates it rejected, one row per run.
+
+    Parameters
+    ----------
+    variants : mapping of str to sequence of GAResult
+        A name for each set of runs (e.g. ``"equal mass"``) to its runs, one per seed.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Index ``(variant, seed)``; ``best_fitness`` (Eq. (12) of the best design, m),
+        ``m2`` (kg), ``a1`` (N/m), ``a3`` (N/m³), ``a5`` (N/m⁵), ``status`` (the best
+        design's :attr:`Status.label`), one column per rejection reason (every
+        :class:`~ndva_study.status.Status` but ``OK``, by its slug: candidates of the run
+        with that status), and ``rejected`` (the nonzero counts in words, e.g.
+        ``"1 not converged, 32 k_eff <= 0"``; ``"none"`` when nothing was rejected).
+
+    Raises
+    ------
+    ValueError
+        If no variant has a run.
+    """
+    rows = []
+    for variant, results in variants.items():
+        for r in results:
+            m2, a1, a3, a5 = map(float, r.best_X)
+            rejected = {st: int(r.status_counts.get(st.slug, 0)) for st in Status
+                        if st is not Status.OK}
+            rows.append({"variant": variant, "seed": r.seed,
+                         "best_fitness": float(r.best_fitness), "m2": m2, "a1": a1,
+                         "a3": a3, "a5": a5, "status": r.best_status.label,
+                         **{st.slug: n for st, n in rejected.items()},
+                         "rejected": ", ".join(f"{n} {st.label}" for st, n in rejected.items()
+                                               if n) or "none"})
+    if not rows:
+        raise ValueError(f"variants: expected at least one GA run, got {dict(variants)!r}")
+    return pd.DataFrame(rows).set_index(["variant", "seed"])
 
 
 def _result_row(r: GAResult) -> dict[str, Any]:

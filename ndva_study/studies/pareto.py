@@ -2,7 +2,9 @@
 
 NSGA-II (:func:`pareto_front`) over the GA's genes and box maximises both objectives;
 :func:`place_designs` and :func:`linear_family` put named designs and linear absorbers
-on the same plane, and :func:`pareto_gap` measures how far each lies from the front.
+on the same plane, :func:`pareto_gap` measures how far each lies from the front, and
+:func:`dominates` tells whether one placed design is as good as another on both
+objectives.
 """
 
 from __future__ import annotations
@@ -35,6 +37,7 @@ __all__ = [
     "DEFAULT_TUNING_RATIOS",
     "ParetoResult",
     "TradeOffProblem",
+    "dominates",
     "linear_family",
     "pareto_front",
     "pareto_gap",
@@ -322,3 +325,38 @@ def pareto_gap(front: pd.DataFrame, points: pd.DataFrame) -> NDArray:
     p = points[["att_bpf", "att_mean_other"]].to_numpy(dtype=float)
     diff = q[None, :, :] - p[:, None, :]
     return np.max(np.min(diff, axis=2), axis=1)
+
+
+def dominates(designs: pd.DataFrame, a: str, b: str) -> bool:
+    """Whether design ``a`` is at least as good as design ``b`` on both objectives.
+
+    The objectives are those of the front, both maximised: attenuation at the BPF
+    (``att_bpf``, %) and mean attenuation over the other harmonics (``att_mean_other``,
+    %). ``a`` dominates ``b`` (weakly) when ``a``'s value is at least ``b``'s on each: then
+    ``b`` offers nothing on the trade-off that ``a`` does not. A missing value (a design
+    without a measurement) dominates nothing and is dominated by nothing.
+
+    Parameters
+    ----------
+    designs : pandas.DataFrame
+        Placed designs, from :func:`place_designs` (a ``design`` column, or designs as
+        the index).
+    a, b : str
+        Names of two designs.
+
+    Returns
+    -------
+    bool
+
+    Raises
+    ------
+    ValueError
+        For a name that is not a design of the table.
+    """
+    table = designs.set_index("design") if "design" in designs.columns else designs
+    for arg, name in (("a", a), ("b", b)):
+        if name not in table.index:
+            raise ValueError(f"{arg}: expected one of the designs {list(table.index)}, got "
+                             f"{name!r}")
+    pa, pb = table.loc[a], table.loc[b]
+    return bool(all(pa[k] >= pb[k] for k in ("att_bpf", "att_mean_other")))

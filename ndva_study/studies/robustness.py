@@ -5,7 +5,9 @@ absorbers are hardware, tuned once; every excitation frequency ``f_i`` moves wit
 rotor speed (:func:`rotor_speed_robustness`) or every force amplitude with a common scale
 (:func:`force_level_sweep`), and the steady state from rest is measured at each point.
 :func:`robustness_bands` gives the ranges where an absorber keeps its attenuation,
-:func:`advantage_intervals` where one beats another, and :func:`periodic_rotor_sweep` the
+:func:`advantage_intervals` where one beats another, :func:`extreme_point` an absorber's
+best and worst point and :func:`rotor_band_text` a band in words, and
+:func:`periodic_rotor_sweep` the
 states a slow run-up and run-down follow (a nonlinear absorber can have coexisting
 states, of which a run from rest picks one). Responses that are not T-periodic, sensitive
 to their start or still approaching are kept with their last period's amplitudes and
@@ -16,14 +18,14 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Mapping, Sequence
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 import pandas as pd
 from numpy.typing import ArrayLike, NDArray
 from tqdm import tqdm
 
-from ..checks import positive_grid
+from ..checks import check_choice, positive_grid
 from ..design.objective import validate_weights
 from ..frf import linear_amplitudes
 from ..model import Absorber, absorber_for, absorber_rows, as_absorbers
@@ -36,13 +38,18 @@ from ..steady import steady_state_batch
 __all__ = [
     "DEFAULT_FACTORS",
     "DEFAULT_SCALES",
+    "BandCriterion",
+    "Extreme",
     "advantage_intervals",
+    "extreme_point",
     "force_level_sweep",
     "parameter_sweep",
     "periodic_regime",
     "periodic_rotor_sweep",
     "robustness_bands",
+    "rotor_band_text",
     "rotor_speed_robustness",
+    "speed_deviation",
 ]
 
 #: Rotor-speed factors of question 1: -10 % to +10 % in 1 % steps.
@@ -362,8 +369,120 @@ def robustness_bands(sweep_df: pd.DataFrame, threshold: float = 25.0, *,
     return pd.DataFrame(out).set_index("absorber")
 
 
+#: The criteria of :func:`robustness_bands`: attenuation at the BPF, Eq. (12), or both.
+BandCriterion = Literal["bpf", "fitness", "both"]
+
+#: Which end of a metric :func:`extreme_point` finds: its best or its worst value.
+Extreme = Literal["best", "worst"]
+
+
+def speed_deviation(factor: float) -> str:
+    """A rotor-speed factor as its signed deviation from nominal speed, in percent.
+
+    Parameters
+    ----------
+    factor : float
+        Rotor speed over nominal speed (-).
+
+    Returns
+    -------
+    str
+        ``100 (factor - 1)`` to two decimals with its sign, e.g. ``"-6.50 %"``.
+
+    Examples
+    --------
+    >>> speed_deviation(0.935), speed_deviation(1.0275)
+    ('-6.50 %', '+2.75 %')
+    """
+    return f"{100 * (factor - 1):+.2f} %"
+
+
+def rotor_band_text(bands: pd.DataFrame, absorber: str, criterion: BandCriterion = "bpf"
+                    ) -> str:
+    """An absorber's band around nominal rotor speed (:func:`robustness_bands`) in words.
+
+    Parameters
+    ----------
+    bands : pandas.DataFrame
+        From :func:`robustness_bands` of a rotor-speed sweep (index ``absorber``).
+    absorber : str
+        The absorber, a row of ``bands``.
+    criterion : {"bpf", "fitness", "both"}
+        Which band: attenuation at the BPF at or above the threshold, Eq. (12) below the
+        primary alone's, or both.
+
+    Returns
+    -------
+    str
+        ``"between -6.50 % and +2.75 % of nominal speed"`` (:func:`speed_deviation` of
+        the band's ends), or ``"at no speed next to nominal"`` when the nominal point
+        fails (the band's ends are NaN).
+
+    Raises
+    ------
+    ValueError
+        For an absorber not in ``bands`` or an unknown ``criterion``.
+    """
+    check_choice(criterion, "criterion", BandCriterion)
+    if absorber not in bands.index:
+        raise ValueError(f"absorber: expected one of {list(bands.index)}, got {absorber!r}")
+    lo, hi = bands.loc[absorber, f"{criterion}_lo"], bands.loc[absorber, f"{criterion}_hi"]
+    if not np.isfinite(lo):
+        return "at no speed next to nominal"
+    return f"between {speed_deviation(lo)} and {speed_deviation(hi)} of nominal speed"
+
+
 _BETTER_IF_HIGHER = {"att_bpf": True, "att_mean": True, "att_mean_other": True,
                      "fitness": False, "fitness_ratio": False}
+
+
+def extreme_point(sweep_df: pd.DataFrame, absorber: str, metric: str = "att_bpf",
+                  which: Extreme = "best") -> tuple[float, float]:
+    """An absorber's best or worst value of a metric over a sweep, and where it lies.
+
+    Best is the highest attenuation (``att_*``, %) or the lowest Eq. (12) (``fitness``,
+    m; ``fitness_ratio``, -); worst the other end. Missing values are skipped; of equal
+    values the first in the table's order counts.
+
+    Parameters
+    ----------
+    sweep_df : pandas.DataFrame
+        From :func:`rotor_speed_robustness` or :func:`force_level_sweep`.
+    absorber : str
+        The absorber, a value of the ``absorber`` column.
+    metric : str
+        One of ``att_bpf``, ``att_mean``, ``att_mean_other``, ``fitness``,
+        ``fitness_ratio``.
+    which : {"best", "worst"}
+        Which end.
+
+    Returns
+    -------
+    value : float
+        The metric there, in its units.
+    at : float
+        The swept variable there (the rotor-speed factor or the force scale, -).
+
+    Raises
+    ------
+    ValueError
+        For an absorber not in the table, an unknown metric or ``which``, a table with
+        neither ``factor`` nor ``scale``, or an absorber without a value of the metric.
+    """
+    by = swept_variable(sweep_df)
+    check_choice(which, "which", Extreme)
+    if metric not in _BETTER_IF_HIGHER:
+        raise ValueError(f"metric: expected one of {list(_BETTER_IF_HIGHER)}, got {metric!r}")
+    rows = sweep_df[sweep_df["absorber"] == absorber]
+    if rows.empty:
+        raise ValueError(f"absorber: expected one of {list(dict.fromkeys(sweep_df['absorber']))}"
+                         f", got {absorber!r}")
+    values = rows[metric]
+    if values.isna().all():
+        raise ValueError(f"{metric}: no value for absorber {absorber!r} in the sweep")
+    highest = _BETTER_IF_HIGHER[metric] == (which == "best")
+    row = rows.loc[values.idxmax() if highest else values.idxmin()]
+    return float(row[metric]), float(row[by])
 
 
 def advantage_intervals(sweep_df: pd.DataFrame, reference: str = "DVA",
