@@ -144,6 +144,65 @@ def _dop853_steady_state_fixture():
     return steady
 
 
+@pytest.fixture(name="dop853_periodic", scope="session")
+def _dop853_periodic_fixture():
+    """The T-periodic orbit of Eq. (10)–(11) on scipy's DOP853 (rtol 1e-10), by Newton on
+    the one-period map from a guess, with a finite-difference monodromy: an independent
+    check, in a dozen periods, that a design has a stable periodic steady state with the
+    amplitudes the fast path measured (the guess only picks the orbit Newton lands on).
+
+    ``(scenario, absorber, y0) -> SimpleNamespace(y0, amplitudes, multipliers, residual,
+    iterations)``: ``amplitudes`` (m) at each ``scenario.f``, ``multipliers`` the Floquet
+    multipliers largest first, ``residual`` the last scaled ``|y(T) - y0|``.
+    """
+    from types import SimpleNamespace
+
+    import numpy as np
+    from scipy.integrate import solve_ivp
+
+    from ndva_study.model import equations_of_motion
+
+    def periodic(scenario, absorber, y0, *, tol=1e-9, max_iter=8, samples=2048):
+        ab = absorber_for(scenario, absorber)
+        rhs = equations_of_motion(scenario, ab)
+        T = 1.0 / scenario.f_rot
+
+        def flow(y, t_eval=None):
+            sol = solve_ivp(rhs, (0.0, T), y, method="DOP853", rtol=1e-10, atol=1e-14,
+                            t_eval=t_eval)
+            assert sol.success, sol.message
+            return sol.y
+
+        def monodromy(y, yT, scale):
+            Phi = np.empty((4, 4))
+            for j in range(4):
+                h = 1e-6 * scale[j]
+                Phi[:, j] = (flow(y + h * np.eye(4)[j])[:, -1] - yT) / h
+            return Phi
+
+        grid = np.linspace(0.0, T, samples + 1)
+        y = np.asarray(y0, dtype=float)
+        Y = flow(y, grid)
+        # displacements and velocities each scaled by their largest value over the orbit
+        sx, sv = np.max(np.abs(Y[0::2])), np.max(np.abs(Y[1::2]))
+        scale = np.array([sx, sv, sx, sv])
+        for iterations in range(max_iter + 1):
+            yT = Y[:, -1]
+            residual = float(np.max(np.abs(yT - y) / scale))
+            if residual <= tol or iterations == max_iter:
+                break
+            y = y - np.linalg.solve(monodromy(y, yT, scale) - np.eye(4), yT - y)
+            Y = flow(y, grid)
+        multipliers = np.linalg.eigvals(monodromy(y, yT, scale))
+        multipliers = multipliers[np.argsort(-np.abs(multipliers), kind="stable")]
+        X1 = np.fft.rfft(Y[0, :-1])
+        amplitudes = 2.0 * np.abs(X1[np.rint(scenario.f / scenario.f_rot).astype(int)]) / samples
+        return SimpleNamespace(y0=y, amplitudes=amplitudes, multipliers=multipliers,
+                               residual=residual, iterations=iterations)
+
+    return periodic
+
+
 # -- sweep specifications ---------------------------------------------------------------
 
 SWEEP_NOTEBOOK = Path(__file__).resolve().parent / "data" / "sweep_square.ipynb"

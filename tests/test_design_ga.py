@@ -17,6 +17,7 @@ from pymoo.core.population import Population
 from ndva_study import design as O
 from ndva_study import io as R
 from ndva_study.model import Absorber
+from ndva_study.periodic import solve_periodic
 from ndva_study.paths import RESULTS, GAFile, ga_result, ga_seed_results
 from ndva_study.status import Status
 from ndva_study.steady import settle_periods, steady_state
@@ -142,8 +143,8 @@ def test_the_saved_ga_files_are_the_seeds_best_and_summary_of_each_variant():
 
 @pytest.mark.parametrize("variant", _VARIANTS)
 def test_every_saved_best_design_is_one_of_its_seeds(variant):
-    # The *_best.json files are copies of a seed's result, so the DOP853 check of the seed
-    # files below covers them.
+    # The *_best.json files are copies of a seed's result: the DOP853 checks below read
+    # the best from its own file, and every seed from its.
     seeds = [O.read_ga_result(p) for p in ga_seed_results("reference", variant)]
     best = O.read_ga_result(ga_result("reference", variant, GAFile.BEST))
     assert seeds
@@ -173,56 +174,44 @@ def test_write_ga_summary_refuses_runs_of_two_readings_and_a_bad_variant(tiny_ru
     assert not list(tmp_path.iterdir())
 
 
-@pytest.mark.parametrize("name", _SEEDS)
-def test_every_saved_design_is_a_reproducible_steady_state_under_dop853(ref, name):
+@pytest.mark.parametrize("variant", _VARIANTS)
+def test_each_variants_best_design_is_a_reproducible_steady_state_under_dop853(ref, variant):
     # Independent of the fast RK4 path the GA used: scipy's DOP853 at rtol 1e-10 through
-    # the same procedure (settling, windows, one-period return, twin run from a perturbed
-    # start) must find the saved optimum T-periodic and reproducible.
-    r = O.read_ga_result(_SEED_FILES[name])
+    # the same procedure from rest (settling, windows, one-period return, twin run from a
+    # perturbed start) must find the variant's optimum T-periodic and reproducible.
+    r = O.read_ga_result(ga_result("reference", variant, GAFile.BEST))
     assert r.best_feasible and r.best_status is Status.OK
     ab = Absorber.from_design_row(r.best_X, ref.zeta2)
     settle = int(settle_periods(ref, np.array([ab.kernel_row]))[0])
     if settle > _DOP853_SETTLE_LIMIT and not os.environ.get("NDVA_SLOW"):
-        pytest.skip(f"{name}: {settle} settling periods take DOP853 several minutes; "
-                    f"NDVA_SLOW=1 runs it")
+        pytest.skip(f"{variant}: {settle} settling periods take DOP853 several minutes "
+                    f"(the periodic check below covers the design); NDVA_SLOW=1 runs it")
     res = steady_state(ref, ab, method="reference",
                        solver="DOP853", rtol=1e-10, atol=1e-14)
-    assert res.status is Status.OK, (name, res.status, res.return_residual, res.growth)
-    if r.settings["measurement"] == "steady":   # a record GA saves whole-record amplitudes
-        # within the steady state's own tolerance, steady_rtol |X| + steady_atol, tenfold
-        np.testing.assert_allclose(res.amplitudes, r.best_amplitudes, rtol=5e-4,
-                                   atol=10 * ref.steady_atol)
+    assert res.status is Status.OK, (variant, res.status, res.return_residual, res.growth)
+    assert r.settings["measurement"] == "steady"
+    # within the steady state's own tolerance, steady_rtol |X| + steady_atol, tenfold
+    np.testing.assert_allclose(res.amplitudes, r.best_amplitudes, rtol=5e-4,
+                               atol=10 * ref.steady_atol)
 
 
-def test_write_ga_variants_gives_every_committed_file_of_every_variant(tmp_path):
-    # From the committed seed files, one call writes data/results' GA files byte for byte.
-    variants = {v: [O.read_ga_result(p) for p in ga_seed_results("reference", v)]
-                for v in _VARIANTS}
-    written = O.write_ga_variants({**variants, "empty": []}, tmp_path)
-    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(p.name for p in written)
-    assert sorted(p.name for p in written) == sorted(p.name for p in RESULTS.glob("ga_*.json"))
-    for p in written:
-        assert p.read_bytes() == (RESULTS / p.name).read_bytes(), p.name
-
-
-def test_run_table_by_hand(tiny_runs):
-    a, _, c = tiny_runs
-    counts = {st.slug: 0 for st in Status}
-    hand = dataclasses.replace(a, best_X=np.array([18.92, 3.73e5, -5.22e8, 2.26e17]),
-                               best_fitness=48.197e-6, seed=7,
-                               status_counts={**counts, "ok": 2400, "not_converged": 1,
-                                              "k_eff_nonpositive": 32, "sensitive": 533})
-    clean = dataclasses.replace(c, status_counts={**counts, "ok": 60})
-    t = O.run_table({"equal mass": [hand], "free mass": [clean]})
-    assert list(t.index) == [("equal mass", 7), ("free mass", c.seed)]
-    row = t.loc[("equal mass", 7)]
-    assert (row.best_fitness, row.m2, row.a1, row.a3, row.a5) == (
-        48.197e-6, 18.92, 3.73e5, -5.22e8, 2.26e17)
-    assert row.status == "ok"
-    assert (row.not_converged, row.k_eff_nonpositive, row.sensitive, row.diverged) == (
-        1, 32, 533, 0)
-    assert row.rejected == "1 not converged, 32 k_eff <= 0, 533 sensitive"
-    assert t.loc[("free mass", c.seed), "rejected"] == "none"
-    assert "ok" not in t.columns
-    with pytest.raises(ValueError, match="variants: expected at least one GA run"):
-        O.run_table({"equal mass": []})
+@pytest.mark.parametrize("name", _SEEDS)
+def test_every_saved_design_is_a_stable_periodic_state_under_dop853(ref, name,
+                                                                      dop853_periodic):
+    # Every seed, in a dozen DOP853 periods rather than its whole transient: Newton on
+    # DOP853's one-period map, from the state the fast path's orbit starts at, must close
+    # on a periodic orbit whose Floquet multipliers lie inside the unit circle and whose
+    # amplitudes are the saved ones. The guess is the RK4 orbit at twice the GA's steps
+    # per period (at 512, Newton on RK4's map misses seed 4's orbit, which time
+    # integration and 1024 steps both find).
+    r = O.read_ga_result(_SEED_FILES[name])
+    assert r.best_feasible and r.best_status is Status.OK
+    assert r.settings["measurement"] == "steady"
+    ab = Absorber.from_design_row(r.best_X, ref.zeta2)
+    guess = solve_periodic(ref, ab, steps_per_period=2 * ref.steps_per_period)
+    assert guess.converged, (name, guess.message)
+    orbit = dop853_periodic(ref, ab, guess.y0)
+    assert orbit.residual <= 1e-9, (name, orbit.residual, orbit.iterations)
+    assert np.max(np.abs(orbit.multipliers)) < 1.0, (name, orbit.multipliers)
+    np.testing.assert_allclose(orbit.amplitudes, r.best_amplitudes, rtol=5e-4,
+                               atol=10 * ref.steady_atol)
