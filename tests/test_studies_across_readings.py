@@ -17,6 +17,7 @@ from ndva_study.design import evaluate, read_ga_result
 from ndva_study.errors import DataError
 from ndva_study.model import Absorber
 from ndva_study.paths import READINGS, READINGS_RESULTS, RESULTS, ga_result
+from ndva_study.periodic import solve_periodic
 from ndva_study.status import Status
 from ndva_study.studies import across_readings as A
 from ndva_study.studies import verdicts
@@ -260,18 +261,27 @@ def test_every_saved_ga_design_re_evaluates_to_its_fitness(name):
 
 
 @pytest.mark.parametrize("name", NAMES)
-def test_each_readings_best_equal_mass_design_is_a_steady_state_under_dop853(
-        name, dop853_steady_state):
+def test_each_readings_best_equal_mass_design_is_a_stable_periodic_state_under_dop853(
+        name, dop853_periodic):
+    # Newton on DOP853's one-period map (rtol 1e-10), from the fast path's RK4 orbit at
+    # twice the steps: a periodic orbit, stable, with the amplitudes the GA was scored
+    # on. (The reference reading's designs are notebook 03's, which
+    # tests/test_design_ga.py also runs from rest on DOP853.)
     r = _saved(name)
     s = _ga_scenario(readings.reading_scenario(name), "equal")
     best = min(r.ga["equal"], key=lambda g: g["fitness"])
-    res = dop853_steady_state(s, Absorber.from_design_row(best["X"], s.zeta2))
-    assert res.status is Status.OK, (name, best["seed"], res.status, res.return_residual,
-                                     res.growth)
-    fast = evaluate([best["X"]], s).amplitudes[0]
+    ab = Absorber.from_design_row(best["X"], s.zeta2)
+    guess = solve_periodic(s, ab, steps_per_period=2 * s.steps_per_period)
+    assert guess.converged, (name, best["seed"], guess.message)
+    orbit = dop853_periodic(s, ab, guess.y0)
+    assert orbit.residual <= 1e-9, (name, orbit.residual, orbit.iterations)
+    assert np.max(np.abs(orbit.multipliers)) < 1.0, (name, orbit.multipliers)
+    fast = evaluate([best["X"]], s)
+    assert fast.status[0] == Status.OK, (name, best["seed"], fast.status[0])
     # within the steady state's own tolerance, steady_rtol |X| + steady_atol, tenfold: a
     # harmonic forced at a fraction of a newton moves nanometres
-    np.testing.assert_allclose(res.amplitudes, fast, rtol=5e-4, atol=10 * s.steady_atol)
+    np.testing.assert_allclose(orbit.amplitudes, fast.amplitudes[0], rtol=5e-4,
+                               atol=10 * s.steady_atol)
 
 
 @pytest.mark.parametrize("variant", A.VARIANTS)
