@@ -1,5 +1,7 @@
 """Verdicts (ndva_study.studies.verdicts) follow their stated thresholds: every judge on a
-hand-built Evidence whose right verdict is known, with the thresholds of data/claims.toml."""
+hand-built Evidence whose right verdict, margin and uncertainty are known by hand, with the
+thresholds of data/claims.toml; and "undecided" where a choice without physics (the median
+seed, the whole-record measurement, the box edge) moves the value across a threshold."""
 
 from __future__ import annotations
 
@@ -15,14 +17,15 @@ import pytest
 from ndva_study.errors import DataError
 from ndva_study.paths import CLAIMS
 from ndva_study.studies import verdicts
-from ndva_study.studies.verdicts import Evidence, Spread
+from ndva_study.studies.verdicts import Condition, Evidence, Outcome, Spread
 
 DVA, T1 = "DVA", "Table 1 NDVA"
 H = list(range(1, 12))
 MU, A1, A3, A5 = 0.055, 2.21e5, -8.1e9, 2.45e14      # Table 1, written out here
 MEASURES = {"dva_exact": 52.0, "zeta_for_paper": 0.0032, "record_dva_bpf": 43.7,
             "record_ndva_bpf": 15.8, "record_ndva_neighbour": -16.4, "peak_ratio": 1.06,
-            "side_ratio": 2.27, "side_f": 16.2, "scan_peak": 55.9, "scan_peak_F": 112.5,
+            "side_ratio": 2.27, "side_f": 16.2, "side_ratio_below": 2.27,
+            "side_ratio_above": 0.9, "side_share": 0.004, "scan_peak": 55.9, "scan_peak_F": 112.5,
             "fig6_peak_dva": 1.0, "fig6_peak_ndva": 1.0, "fig6_bpf_share_dva": 0.06,
             "fig5_decay_dva": 1.26}
 
@@ -46,22 +49,28 @@ def _col(values=None, default=0.0):
     return [float(values.get(h, default)) for h in H]
 
 
-def _seed(variant, k, m2=None, a1=A1, a3=A3, a5=A5, stroke=1e-3, fitness=1e-5):
+def _seed(variant, k, m2=None, a1=A1, a3=A3, a5=A5, stroke=1e-3, fitness=None, bounds=()):
+    """A GA seed's row; by default seed k is the k-th best (Eq. (12) = (k + 1) 1e-5 m)."""
+    fitness = (k + 1) * 1e-5 if fitness is None else fitness
     return f"{variant} seed{k}", {"m2": m2, "a1": a1, "a3": a3, "a5": a5, "fitness": fitness,
-                                  "status": "ok", "stroke": stroke, "variant": variant}
+                                  "status": "ok", "stroke": stroke, "variant": variant,
+                                  "bounds": tuple(bounds)}
 
 
 def _evidence(scenario, att, seeds=(), measures=None, record=None, crossings=()):
     """An Evidence with the attenuation columns ``att`` (name -> list over H) and the GA
-    seed rows ``seeds`` ((name, row) pairs)."""
+    seed rows ``seeds`` ((name, row) pairs; a row's ``bounds`` are its active bounds)."""
     idx = pd.Index(H, name="harmonic")
     att = {DVA: _col(), T1: _col(), **att}
     rows = {DVA: {"m2": scenario.m2, "a1": scenario.k2, "a3": 0.0, "a5": 0.0, "fitness": 3e-5,
                   "status": "ok", "stroke": 1e-3, "variant": ""},
             T1: {"m2": scenario.m2, "a1": A1, "a3": A3, "a5": A5, "fitness": 4e-5,
                  "status": "ok", "stroke": 3e-3, "variant": ""}}
+    bounds = {}
     for name, row in seeds:
-        rows[name] = {**row, "m2": scenario.m2 if row["m2"] is None else row["m2"]}
+        rows[name] = {k: v for k, v in row.items() if k != "bounds"}
+        rows[name]["m2"] = scenario.m2 if row["m2"] is None else row["m2"]
+        bounds[name] = row["bounds"]
         att.setdefault(name, _col())
     designs = pd.DataFrame.from_dict(rows, orient="index").rename_axis("design")
     record = record or {DVA: _col(), T1: _col()}
@@ -71,7 +80,7 @@ def _evidence(scenario, att, seeds=(), measures=None, record=None, crossings=())
                     record_attenuation=pd.DataFrame(record, index=idx),
                     amplitudes=amps, designs=designs,
                     measures=MappingProxyType({**MEASURES, **(measures or {})}),
-                    crossings=tuple(crossings))
+                    crossings=tuple(crossings), active_bounds=MappingProxyType(bounds))
 
 
 @pytest.fixture(scope="module")
@@ -96,11 +105,17 @@ def test_every_claim_of_the_file_has_a_judge_and_its_thresholds(claims):
     assert list(claims) == list(raw)
     assert set(claims) == set(verdicts.JUDGES)
     texts = ("statement", "paper", "metric", "criterion")
+    optional = ("unit", "uncertainty", "rationale")
     for cid, c in claims.items():
         assert c.id == cid and all(getattr(c, k) == raw[cid][k] for k in texts)
-        assert dict(c.thresholds) == {k: v for k, v in raw[cid].items() if k not in texts}
-    assert claims["C1"].thresholds["margin"] == 1.0
+        assert all(getattr(c, k) == raw[cid].get(k, "") for k in optional)
+        assert dict(c.thresholds) == {k: v for k, v in raw[cid].items()
+                                      if k not in texts + optional}
+        # A claim with thresholds says in what unit its margin is, and what moves it.
+        assert bool(c.thresholds) == bool(c.unit) == bool(c.uncertainty), cid
+    assert claims["C1"].thresholds["lead"] == 1.0
     assert claims["T1-a3"].thresholds["effect"] == 0.05
+    assert "both sides" in claims["F6"].rationale
 
 
 _GOOD = 'statement = "s"\npaper = "p"\nmetric = "m"\ncriterion = "c"\n'
@@ -110,8 +125,9 @@ _GOOD = 'statement = "s"\npaper = "p"\nmetric = "m"\ncriterion = "c"\n'
     ('[C1]\nstatement = "s"\npaper = "p"\nmetric = "m"\n', r"\[C1\] needs 'criterion'"),
     ('[C1]\nstatement = "s"\npaper = " "\nmetric = "m"\ncriterion = "c"\n',
      r"\[C1\] needs 'paper'"),
-    ("[C1]\n" + _GOOD + 'margin = "one"\n', r"\[C1\] margin = 'one'; expected a number"),
-    ("[C1]\n" + _GOOD + "margin = true\n", r"\[C1\] margin = True; expected a number"),
+    ("[C1]\n" + _GOOD + 'lead = "one"\n', r"\[C1\] lead = 'one'; expected a number"),
+    ("[C1]\n" + _GOOD + "lead = true\n", r"\[C1\] lead = True; expected a number"),
+    ("[C1]\n" + _GOOD + "unit = 3\n", r"\[C1\] unit = 3; expected a string"),
     ("[C9]\n" + _GOOD, r"\[C9\]: no judging function"),
     ("[C1\n", "not valid TOML"),
 ])
@@ -129,9 +145,13 @@ def test_a_claim_that_is_not_a_table_is_a_data_error(tmp_path):
         verdicts.load_claims(path)
 
 
-def test_a_verdict_outside_the_four_is_refused():
-    with pytest.raises(ValueError, match="verdict: 'maybe'"):
+def test_a_verdict_outside_the_five_is_refused_and_a_string_becomes_an_outcome():
+    with pytest.raises(ValueError, match=r"verdict: 'maybe'.*'undecided'"):
         verdicts.Verdict(id="C1", ours="ours", verdict="maybe", reason="why")
+    v = verdicts.Verdict(id="C1", ours="ours", verdict="undecided", reason="why")
+    assert v.verdict is Outcome.UNDECIDED and math.isnan(v.margin)
+    assert [str(o) for o in verdicts.VERDICTS] == [
+        "reproduced", "partly", "undecided", "not reproduced", "not checkable"]
 
 
 # -- Spread ---------------------------------------------------------------------------------
@@ -152,6 +172,50 @@ def test_spread_over_seeds_ignores_nan_and_formats():
     assert Spread(5.0, 5.0, 5.0).text(".0f", " N") == "5 N"
 
 
+# -- margins, uncertainty and "undecided" ----------------------------------------------------
+
+
+def _band_rule(flags):
+    return "reproduced" if flags[0] else "partly" if flags[1] else "not reproduced"
+
+
+def test_a_tests_uncertainty_is_how_far_its_alternatives_move_it_toward_the_threshold():
+    t = Condition.of(3.0, [1.0, 5.0])
+    assert t.passed and t.uncertainty == 2.0            # 1.0 is 2 closer; 5.0 moves away
+    t = Condition.of(-2.0, [1.0])
+    assert not t.passed and t.uncertainty == 3.0
+    assert Condition.of(-2.0, [-5.0]).uncertainty == 0.0     # further from passing
+    assert math.isnan(Condition.of(1.0).uncertainty)         # no alternative in the evidence
+    assert math.isnan(Condition.of(1.0, [math.nan]).uncertainty)
+    assert Condition.of(0.0).passed and not Condition.of(0.0, strict=True).passed
+    assert not Condition.of(math.nan).passed
+
+
+def test_settle_is_undecided_when_the_deciding_margin_is_below_its_uncertainty():
+    # Partly by 1 point, but the alternative is reproduced: 1.5 points move it across.
+    out, m, u = verdicts.settle(_band_rule, [Condition.of(-1.0, [0.5]), Condition.of(7.0, [8.5])])
+    assert (out, m, u) == ("undecided", -1.0, 1.5)
+    # Far from both thresholds: the nearer decides (near: 3 left, the alternative moves
+    # away), and it stands.
+    out, m, u = verdicts.settle(_band_rule, [Condition.of(-5.0, [-4.0]), Condition.of(3.0, [4.0])])
+    assert (out, m, u) == ("partly", 3.0, 0.0)
+    # A test whose flip alone changes nothing does not decide: reproduced by 4, whatever
+    # the "near" test says (its tiny margin and large uncertainty do not count).
+    out, m, u = verdicts.settle(_band_rule, [Condition.of(4.0), Condition.of(0.01, [-9.0])])
+    assert (out, m) == ("reproduced", 4.0) and math.isnan(u)
+    # No checkable test: the outcome, without a margin.
+    out, m, u = verdicts.settle(_band_rule, [Condition.of(math.nan), Condition.of(math.nan)])
+    assert out == "not reproduced" and math.isnan(m) and math.isnan(u)
+
+
+def test_best_seed_is_the_lowest_finite_eq12(ref):
+    ev = _evidence(ref, {}, [_seed("equal", 0, fitness=3e-5), _seed("equal", 1, fitness=1e-5),
+                             _seed("equal", 2, fitness=math.nan), _seed("free", 0)])
+    assert verdicts.best_seed(ev, "equal") == "equal seed1"
+    assert verdicts.best_seed(ev, "free") == "free seed0"
+    assert verdicts.best_seed(_evidence(ref, {}), "equal") is None
+
+
 # -- one test per judge ----------------------------------------------------------------------
 
 
@@ -164,7 +228,8 @@ def test_t1_mu_is_an_input_with_the_free_mass_ratio_beside_it(ref, claims):
                                    enumerate(factors)])
 
     for factors in ((1.0, 1.0, 1.0), (1.05, 1.08, 3.0), (0.2, 2.0, 3.0)):
-        assert _judge(ev(*factors), c).verdict == "not checkable"
+        v = _judge(ev(*factors), c)
+        assert v.verdict == "not checkable" and math.isnan(v.margin)
     v = _judge(ev(1.0, 1.08, 1.2), c)
     assert v.ours.startswith(f"{MU:g}")
     assert v.free_mass.startswith(f"{1.08 * MU:.3f} ({MU:.3f}..{1.2 * MU:.3f})")
@@ -179,42 +244,97 @@ def test_table1_inputs_are_not_checkable(ref, claims):
     assert z.verdict == "not checkable" and z.ours == f"{ref.zeta1:g} / {ref.zeta2:g}"
 
 
-def test_t1_a1_judges_the_equal_mass_median(ref, claims):
+def _a1_seeds(ref, *factors, bounds=()):
+    """Equal-mass seeds with a1 = factor x Table 1's, the first the best."""
+    return _evidence(ref, {}, [_seed("equal", k, a1=f * A1, bounds=bounds if k == 0 else ())
+                               for k, f in enumerate(factors)])
+
+
+def test_t1_a1_judges_the_best_seed_with_the_median_as_its_uncertainty(ref, claims):
     c = claims["T1-a1"]
-
-    def ev(*factors):
-        return _evidence(ref, {}, [_seed("equal", k, a1=f * A1) for k, f in enumerate(factors)])
-
-    assert _judge(ev(1.03, 1.04, 1.5), c).verdict == "reproduced"
-    assert _judge(ev(0.5, 1.2, 1.3), c).verdict == "partly"
-    assert _judge(ev(1.3, 1.3, 1.3), c).verdict == "not reproduced"
-    assert _judge(ev(1.03, 1.04, 1.5), _with(c, close=0.01)).verdict == "partly"
-    v = _judge(ev(1.03, 1.04, 1.5), c)
+    # Best 3 % off, median 4 %: reproduced, 2 % inside the 5 %, the median 1 % closer.
+    v = _judge(_a1_seeds(ref, 1.03, 1.04, 1.5), c)
+    assert v.verdict == "reproduced"
+    assert (v.margin, v.uncertainty) == (pytest.approx(2.0), pytest.approx(1.0))
     assert v.spread == f"{1.03 * A1:.3g} / {1.04 * A1:.3g} / {1.5 * A1:.3g} N/m"
+    assert "best seed" in v.ours
+    # The best seed tuned like Table 1, the median 30 % off: the seed flips it.
+    v = _judge(_a1_seeds(ref, 1.03, 1.3, 1.3), c)
+    assert v.verdict == "undecided" and v.reason.startswith("Undecided")
+    assert (v.margin, v.uncertainty) == (pytest.approx(2.0), pytest.approx(27.0))
+    # All 30 % off: not reproduced, 5 % beyond the 25 %, no seed closer.
+    v = _judge(_a1_seeds(ref, 1.3, 1.3, 1.3), c)
+    assert v.verdict == "not reproduced"
+    assert (v.margin, v.uncertainty) == (pytest.approx(-5.0), pytest.approx(0.0))
+    assert _judge(_a1_seeds(ref, 1.03, 1.04, 1.05), _with(c, close=0.01)).verdict == "partly"
     assert _judge(_evidence(ref, {}), c).verdict == "not checkable"
+
+
+def test_t1_a1_at_the_box_edge_is_judged_against_the_edge(ref, claims):
+    c = claims["T1-a1"]
+    # At r = upper with a1 30 % above Table 1's: past the edge it only grows, away.
+    v = _judge(_a1_seeds(ref, 1.3, 1.3, bounds=["r = upper (1.3)"]), c)
+    assert v.verdict == "not reproduced" and "upper edge of the GA's box in r" in v.reason
+    assert (v.margin, v.uncertainty) == (pytest.approx(-5.0), pytest.approx(0.0))
+    # At r = upper 10 % below Table 1's: Table 1's a1 lies past the edge.
+    v = _judge(_a1_seeds(ref, 0.9, 0.9, bounds=["r = upper (1.3)"]), c)
+    assert v.verdict == "undecided"
+    # The same seed inside the box: partly, 15 % inside the 25 %.
+    v = _judge(_a1_seeds(ref, 0.9, 0.9), c)
+    assert v.verdict == "partly" and v.margin == pytest.approx(-5.0)
+
+
+def _a3_seeds(ref, a3, stroke, bounds=(), n=1):
+    return _evidence(ref, {}, [_seed("equal", k, a3=a3, stroke=stroke,
+                                     bounds=bounds if k == 0 else ()) for k in range(n)])
 
 
 def test_t1_a3_is_not_checkable_when_the_cubic_force_does_nothing_at_the_stroke(ref, claims):
     c = claims["T1-a3"]
     a3 = 1.02 * A3
 
-    def ev(*strokes):
+    def ev(*strokes):   # seed k is the k-th best
         return _evidence(ref, {}, [_seed("equal", k, a3=a3, stroke=x)
                                    for k, x in enumerate(strokes)])
 
     def stroke(effect):   # |a3| x^2 / a1 = effect
         return math.sqrt(effect * A1 / abs(a3))
 
-    v = _judge(ev(stroke(0.01), stroke(0.02), stroke(0.9)), c)   # median 2 % of a1 x
-    assert v.verdict == "not checkable" and "2.0 %" in v.reason
-    assert _judge(ev(stroke(0.01), stroke(0.06), stroke(0.9)), c).verdict == "reproduced"
+    v = _judge(ev(stroke(0.02), stroke(0.9), stroke(0.9)), c)   # the best: 2 % of a1 x
+    assert v.verdict == "not checkable" and "2.0 %" in v.reason and math.isnan(v.margin)
+    v = _judge(ev(stroke(0.06), stroke(0.01), stroke(0.01)), c)
+    assert v.verdict == "reproduced" and v.margin == pytest.approx(8.0)   # 10 - 2 %
     # With the threshold of the file replaced, the same evidence gets a real verdict.
     loose = _with(c, effect=0.01)
-    assert _judge(ev(stroke(0.01), stroke(0.02), stroke(0.9)), loose).verdict == "reproduced"
-    assert _judge(ev(stroke(0.01), stroke(0.02), stroke(0.9)), _with(loose, close=0.01)
-                  ).verdict == "partly"
+    assert _judge(ev(stroke(0.02), stroke(0.9)), loose).verdict == "reproduced"
+    assert _judge(ev(stroke(0.02), stroke(0.9)), _with(loose, close=0.01)).verdict == "partly"
     far = _evidence(ref, {}, [_seed("equal", 0, a3=3.0 * A3, stroke=stroke(0.5))])
     assert _judge(far, c).verdict == "not reproduced"
+
+
+def test_t1_a3_at_the_box_edge_is_judged_against_the_edge_not_left_unchecked(ref, claims):
+    c = claims["T1-a3"]
+    edge = ["log_x3 = upper (1)"]
+    tiny = 1e-5                    # a stroke at which the cubic force does nothing
+    # The reference's case: at the upper edge |a3| is 6.4 % of Table 1's, and the box
+    # stops it only from shrinking further: 93.6 % off, 43.6 % beyond the 50 %.
+    v = _judge(_a3_seeds(ref, 0.064 * A3, tiny, edge, n=3), c)
+    assert v.verdict == "not reproduced"
+    assert (v.margin, v.uncertainty) == (pytest.approx(-43.6), pytest.approx(0.0))
+    assert "upper edge of the GA's box in log_x3" in v.reason
+    # Table 1's cubic force at its own stroke (3 mm here): 8.1e9 x 9e-6 / 2.21e5 = 33 %.
+    assert "Table 1's term adds 33 % of the linear force at its own 3.0 mm stroke" in v.reason
+    # The same seed inside the box does nothing at its stroke: not checkable.
+    assert _judge(_a3_seeds(ref, 0.064 * A3, tiny, n=3), c).verdict == "not checkable"
+    # At the upper edge with |a3| three times Table 1's, Table 1's lies past the edge, in
+    # the direction the search was going: undecided, not "not reproduced".
+    v = _judge(_a3_seeds(ref, 3.0 * A3, tiny, edge), c)
+    assert v.verdict == "undecided"
+    assert (v.margin, v.uncertainty) == (pytest.approx(-150.0), pytest.approx(200.0))
+    # At the lower edge the box stops |a3| from growing: Table 1's, 5 times larger, lies
+    # within the ten times probed past it.
+    v = _judge(_a3_seeds(ref, 0.2 * A3, tiny, ["log_x3 = lower (-1)"]), c)
+    assert v.verdict == "undecided" and "lower edge" in v.reason
 
 
 def test_t1_a5_weighs_the_quintic_force_by_the_fourth_power(ref, claims):
@@ -226,17 +346,38 @@ def test_t1_a5_weighs_the_quintic_force_by_the_fourth_power(ref, claims):
     small = _evidence(ref, {}, [_seed("equal", 0, a5=1.3 * A5, stroke=stroke(0.04 / 1.3))])
     assert _judge(small, c).verdict == "not checkable"
     large = _evidence(ref, {}, [_seed("equal", 0, a5=1.3 * A5, stroke=stroke(0.06 / 1.3))])
-    assert _judge(large, c).verdict == "partly"                        # +30 %
+    v = _judge(large, c)
+    assert v.verdict == "partly" and abs(v.margin) == pytest.approx(20.0)   # +30 %
+    # At the upper edge in log_x5 an a5 twice Table 1's could still shrink onto it.
+    edge = _evidence(ref, {}, [_seed("equal", 0, a5=2.0 * A5, stroke=stroke(0.06 / 2.0),
+                                     bounds=["log_x5 = upper (1)"])])
+    assert _judge(edge, c).verdict == "undecided"
+
+
+def _dva(ref, claims, exact, record):
+    return _judge(_evidence(ref, {}, measures={"dva_exact": exact, "record_dva_bpf": record}),
+                  claims["R-dva-bpf"])
 
 
 def test_r_dva_bpf_compares_the_exact_value_with_67_1(ref, claims):
-    c = claims["R-dva-bpf"]
-    got = {x: _judge(_evidence(ref, {}, measures={"dva_exact": x}), c).verdict
-           for x in (66.0, 69.0, 60.0, 78.0, 50.0)}
+    got = {x: _dva(ref, claims, x, x).verdict for x in (66.0, 69.0, 60.0, 78.0, 50.0)}
     assert got == {66.0: "reproduced", 69.0: "reproduced", 60.0: "partly", 78.0: "not reproduced",
                    50.0: "not reproduced"}
-    assert _judge(_evidence(ref, {}, measures={"dva_exact": 66.0}), _with(c, close=0.5)
+    c = _with(claims["R-dva-bpf"], close=0.5)
+    assert _judge(_evidence(ref, {}, measures={"dva_exact": 66.0, "record_dva_bpf": 66.0}), c
                   ).verdict == "partly"
+
+
+def test_r_dva_bpf_is_undecided_where_the_papers_measurement_crosses_a_threshold(ref, claims):
+    # paper_consistent: partly by 0.1 point, and the record would be reproduced.
+    v = _dva(ref, claims, 69.2, 67.9)
+    assert v.verdict == "undecided"
+    assert (v.margin, v.uncertainty) == (pytest.approx(-0.1), pytest.approx(1.3))
+    assert v.reason.startswith("Undecided: 0.1 points from its threshold")
+    # The reference: 5.1 points beyond the 10, and the record is further off still.
+    v = _dva(ref, claims, 52.0, 43.7)
+    assert v.verdict == "not reproduced"
+    assert (v.margin, v.uncertainty) == (pytest.approx(-5.1), pytest.approx(0.0))
 
 
 @pytest.mark.parametrize(("ndva", "dva", "verdict"), [
@@ -247,53 +388,109 @@ def test_r_dva_bpf_compares_the_exact_value_with_67_1(ref, claims):
     (40.0, 67.0, "not reproduced"),    # 15 points off
 ])
 def test_r_ndva_bpf_needs_the_papers_order(ref, claims, ndva, dva, verdict):
-    ev = _evidence(ref, {T1: _col({4: ndva})}, measures={"dva_exact": dva})
+    # The whole record measures the same: nothing without physics moves it.
+    ev = _evidence(ref, {T1: _col({4: ndva})}, measures={
+        "dva_exact": dva, "record_dva_bpf": dva, "record_ndva_bpf": ndva})
     assert _judge(ev, claims["R-ndva-bpf"]).verdict == verdict
+
+
+def test_r_ndva_bpf_is_undecided_where_the_record_flips_it(ref, claims):
+    # Reproduced in the steady state by 1.6 points; the record (15.8 %) is 39.6 off.
+    ev = _evidence(ref, {T1: _col({4: 55.0})}, measures={
+        "dva_exact": 67.0, "record_dva_bpf": 43.7, "record_ndva_bpf": 15.8})
+    v = _judge(ev, claims["R-ndva-bpf"])
+    assert v.verdict == "undecided"
+    assert (v.margin, v.uncertainty) == (pytest.approx(1.6), pytest.approx(39.2))
 
 
 def test_r_ndva_bpf_names_the_forces_that_reach_55_4(ref, claims):
     c = claims["R-ndva-bpf"]
-    v = _judge(_evidence(ref, {T1: _col({4: 55.0})}, crossings=(80.9, 139.4)), c)
+    same = {"record_ndva_bpf": 55.0, "record_dva_bpf": 67.0, "dva_exact": 67.0}
+    v = _judge(_evidence(ref, {T1: _col({4: 55.0})}, measures=same, crossings=(80.9, 139.4)), c)
     assert "reached at F_BPF = 81 N and 139 N" in v.reason
-    v = _judge(_evidence(ref, {T1: _col({4: 55.0})}), c)
+    v = _judge(_evidence(ref, {T1: _col({4: 55.0})}, measures=same), c)
     assert "no force level reaches 55.4 %" in v.reason
-    assert _judge(_evidence(ref, {T1: _col({4: 56.0})}, measures={"dva_exact": 67.0}),
+    assert _judge(_evidence(ref, {T1: _col({4: 56.0})}, measures={**same,
+                                                                 "record_ndva_bpf": 56.0}),
                   _with(c, close=0.5)).verdict == "partly"
 
 
-def test_r_ndva_next_takes_the_better_neighbour_of_the_bpf(ref, claims):
+def test_r_ndva_next_takes_the_better_neighbour_and_the_best_seed(ref, claims):
     c = claims["R-ndva-next"]
 
-    def ev(t1, *ga):
+    def ev(t1, *ga, record=None):
         seeds = [_seed("equal", k) for k in range(len(ga))]
         att = {T1: _col(t1), **{name: _col(g) for (name, _), g in zip(seeds, ga, strict=True)}}
-        return _evidence(ref, att, seeds)
+        rec = _neighbour(t1) if record is None else record
+        return _evidence(ref, att, seeds, measures={"record_ndva_neighbour": rec})
 
     assert _judge(ev({3: 66.0, 5: 10.0}), c).verdict == "reproduced"     # 67 - 2
     assert _judge(ev({3: 10.0, 5: 66.0}), c).verdict == "reproduced"
     assert _judge(ev({4: 90.0, 6: 90.0}), c).verdict == "not reproduced"  # not a neighbour
-    assert _judge(ev({3: 50.0}, {5: 70.0}, {3: 66.0}, {3: 20.0}), c).verdict == "partly"
-    assert _judge(ev({3: 50.0}, {5: 70.0}, {3: 60.0}, {3: 20.0}), c).verdict == "not reproduced"
+    v = _judge(ev({3: 50.0}, {5: 70.0}, {3: 66.0}, {3: 20.0}), c)         # the best: 70 %
+    assert v.verdict == "partly" and v.margin == pytest.approx(5.0)
+    assert v.uncertainty == pytest.approx(4.0)                           # median seed 66 %
     assert _judge(ev({3: 66.0}), _with(c, close=0.5)).verdict == "not reproduced"
     assert _judge(ev({3: 66.0}), c).free_mass == ""                      # no free-mass seeds
+    # ratio_048: the best seed is tuned to the BPF (5.1 % next to it), the median to
+    # 5/rev (79.9 %): the seed flips the verdict.
+    v = _judge(ev({3: 4.5}, {3: 5.1}, {5: 79.9}, {5: 79.9}, record=4.2), c)
+    assert v.verdict == "undecided"
+    assert (v.margin, v.uncertainty) == (pytest.approx(-59.9), pytest.approx(74.8))
+    # paper_consistent: the whole record gives the Table 1 NDVA 66 %, the steady state 4.8.
+    v = _judge(ev({3: 4.8}, {3: -1.2}, record=66.0), c)
+    assert v.verdict == "undecided" and v.margin == pytest.approx(-60.2)
 
 
-def test_f5_and_f6_follow_their_thresholds(ref, claims):
-    f5, f6 = claims["F5"], claims["F6"]
-    assert _judge(_evidence(ref, {}, measures={"peak_ratio": 1.1}), f5).verdict == "reproduced"
-    assert _judge(_evidence(ref, {}, measures={"peak_ratio": 0.9}), f5).verdict == "reproduced"
-    assert _judge(_evidence(ref, {}, measures={"peak_ratio": 1.2}), f5).verdict == \
-        "not reproduced"
+def _neighbour(att):
+    return max(att.get(3, 0.0), att.get(5, 0.0))
+
+
+def test_f5_follows_its_threshold_with_its_margin(ref, claims):
+    f5 = claims["F5"]
+    for ratio, verdict, margin in ((1.1, "reproduced", 0.05), (0.9, "reproduced", 0.05),
+                                   (1.2, "not reproduced", -0.05)):
+        v = _judge(_evidence(ref, {}, measures={"peak_ratio": ratio}), f5)
+        assert v.verdict == verdict and v.margin == pytest.approx(margin)
+        assert math.isnan(v.uncertainty)          # nothing in the evidence moves it
     assert _judge(_evidence(ref, {}, measures={"peak_ratio": 1.1}), _with(f5, close=0.05)
                   ).verdict == "not reproduced"
-    assert _judge(_evidence(ref, {}, measures={"side_ratio": 2.5}), f6).verdict == "reproduced"
-    assert _judge(_evidence(ref, {}, measures={"side_ratio": 2.0}), f6).verdict == \
-        "not reproduced"                                                  # strictly above
-    assert _judge(_evidence(ref, {}, measures={"side_ratio": 2.5}), _with(f6, close=3.0)
-                  ).verdict == "not reproduced"
 
 
-def test_c1_needs_both_ndvas_to_beat_the_dva_by_the_margin(ref, claims):
+def test_f6_takes_the_larger_side_of_the_bpf(ref, claims):
+    f6 = claims["F6"]
+
+    def ev(below, above):
+        return _evidence(ref, {}, measures={"side_ratio_below": below,
+                                            "side_ratio_above": above,
+                                            "side_ratio": max(below, above)})
+
+    v = _judge(ev(1.2, 2.5), f6)                  # only above the BPF: still beside it
+    assert v.verdict == "reproduced" and v.margin == pytest.approx(0.5)
+    assert "1.2 x the DVA's below it" in v.ours and "2.5 x above it" in v.ours
+    assert "0.4 % of the NDVA's tallest line" in v.ours
+    assert _judge(ev(2.0, 1.0), f6).verdict == "not reproduced"          # strictly above
+    assert _judge(ev(2.5, 1.0), _with(f6, close=3.0)).verdict == "not reproduced"
+
+
+def test_side_ratios_measure_both_sides_of_the_bpf_away_from_the_lines(ref):
+    s = ref                               # 4.3 Hz rotor, the BPF at 17.2 Hz
+    freq = np.arange(0.0, 50.0, 0.1)
+    dva = np.full(freq.size, 1e-6)
+    ndva = dva.copy()
+    line = np.isclose(freq, 17.2)
+    dva[line] = ndva[line] = 1e-3         # the BPF line itself: never counted
+    ndva[np.isclose(freq, 15.0)] = 3e-6   # 3 x below the BPF
+    ndva[np.isclose(freq, 19.0)] = 5e-6   # 5 x above it
+    ndva[np.isclose(freq, 21.5)] = 9e-6   # on the 5/rev line: not beside the BPF
+    got = verdicts.side_ratios(s, freq, ndva, dva)
+    assert got["side_ratio_below"] == pytest.approx(3.0)
+    assert got["side_ratio_above"] == pytest.approx(5.0)
+    assert got["side_ratio"] == pytest.approx(5.0) and got["side_f"] == pytest.approx(19.0)
+    assert got["side_share"] == pytest.approx(5e-6 / 1e-3)
+
+
+def test_c1_needs_both_ndvas_to_beat_the_dva_by_the_lead(ref, claims):
     c = claims["C1"]
     dva = _col({3: 30.0, 4: 60.0, 5: 30.0})                               # mean 40 around
 
@@ -304,19 +501,28 @@ def test_c1_needs_both_ndvas_to_beat_the_dva_by_the_margin(ref, claims):
         return _evidence(ref, att, seeds)
 
     beats = {3: 33.0, 4: 60.0, 5: 31.5}                                   # mean 41.5
-    on_margin = {3: 33.0, 4: 60.0, 5: 30.0}                               # mean 41 = 40 + 1
+    on_lead = {3: 33.0, 4: 60.0, 5: 30.0}                                 # mean 41 = 40 + 1
     assert _judge(ev(beats, beats, beats), c).verdict == "reproduced"
-    assert _judge(ev(beats, on_margin, beats, on_margin), c).verdict == "partly"
-    assert _judge(ev(on_margin, beats, on_margin, on_margin), c).verdict == "not reproduced"
-    assert _judge(ev(beats, beats), _with(c, margin=2.0)).verdict == "not reproduced"
-    assert _judge(ev(on_margin, on_margin), _with(c, margin=0.5)).verdict == "reproduced"
-    v = _judge(ev(beats, beats, on_margin, beats), c)
+    assert _judge(ev(beats, on_lead, on_lead, on_lead), c).verdict == "partly"
+    assert _judge(ev(on_lead, beats, beats), c).verdict == "partly"
+    assert _judge(ev(on_lead, on_lead, on_lead), c).verdict == "not reproduced"
+    # The best seed on the lead, the median beyond it: the seed decides, undecided.
+    assert _judge(ev(beats, on_lead, beats, beats), c).verdict == "undecided"
+    assert _judge(ev(beats, beats), _with(c, lead=2.0)).verdict == "not reproduced"
+    assert _judge(ev(on_lead, on_lead), _with(c, lead=0.5)).verdict == "reproduced"
+    v = _judge(ev(beats, beats, on_lead, beats), c)
     assert v.spread == "41.0 / 41.5 / 41.5 %"
+    # ratio_052: the best seed misses the lead by 0.264 points, the median beats it by 0.02.
+    best = {3: 30.0, 4: 60.0, 5: 32.208}                                  # mean 40.736
+    median = {3: 30.0, 4: 60.0, 5: 33.06}                                 # mean 41.02
+    v = _judge(ev({4: 30.0}, best, median, beats), c)
+    assert v.verdict == "undecided"
+    assert (v.margin, v.uncertainty) == (pytest.approx(-0.264), pytest.approx(0.284))
     # Harmonics away from the BPF and its neighbours do not count.
     assert _judge(ev({1: 99.0, 8: 99.0}, {1: 99.0}), c).verdict == "not reproduced"
 
 
-def test_c2_dva_only_at_the_bpf_ndva_at_three_harmonics_is_reproduced(ref, claims):
+def test_c2_asks_for_a_superset_of_the_dvas_harmonics_with_the_bpf(ref, claims):
     c = claims["C2"]
 
     def ev(dva, t1, *ga):
@@ -327,17 +533,31 @@ def test_c2_dva_only_at_the_bpf_ndva_at_three_harmonics_is_reproduced(ref, claim
 
     only_bpf = {4: 60.0, 3: 10.0, 5: 9.0}                 # 10 % itself is not "above 10 %"
     three = {3: 20.0, 4: 40.0, 5: 15.0}
-    assert _judge(ev(only_bpf, three), c).verdict == "reproduced"
+    v = _judge(ev(only_bpf, three), c)
+    assert v.verdict == "reproduced"
+    assert v.margin == pytest.approx(0.0)       # the DVA at 3/rev sits on the 10 % itself
     assert _judge(ev(only_bpf, {4: 60.0}, three), c).verdict == "reproduced"   # the GA's
-    assert _judge(ev({4: 60.0, 8: 50.0}, three), c).verdict == "partly"      # DVA at 8/rev too
     assert _judge(ev(only_bpf, {4: 60.0}), c).verdict == "partly"            # NDVA no wider
-    assert _judge(ev({4: 60.0, 8: 50.0}, {4: 60.0}), c).verdict == "not reproduced"
     assert _judge(ev({3: 60.0}, three), c).verdict == "partly"               # DVA off the BPF
     assert _judge(ev(only_bpf, three), _with(c, effective=30.0)).verdict == "partly"
-    # The GA's median seed by count of effective harmonics (1, 3 and 5 here).
+    # The reference: the DVA is effective at 4 and 8/rev, the GA at {6, 7, 8}, more
+    # harmonics but without the BPF: not wider. Counting would have said "partly".
+    dva48 = {4: 60.0, 8: 50.0}
+    v = _judge(ev(dva48, dva48, {6: 20.0, 7: 20.0, 8: 30.0}), c)
+    assert v.verdict == "not reproduced"
+    assert "equal-mass GA (best seed) [6, 7, 8]" in v.ours
+    # With the BPF kept, the same GA set is wider than the DVA's: partly (the DVA also at
+    # 8/rev); by 10 points, the smallest of 4/rev's 20 % and 6/rev's 20 % over 10.
+    v = _judge(ev(dva48, dva48, {4: 20.0, 6: 20.0, 7: 20.0, 8: 30.0}), c)
+    assert v.verdict == "partly"
+    # Two harmonics, neither the BPF: more than the DVA's one, but not a superset.
+    assert _judge(ev(only_bpf, {3: 20.0, 5: 20.0}), c).verdict == "partly"
+    # The best seed adds 5/rev by 2 points; the median adds nothing: undecided.
+    v = _judge(ev({4: 60.0}, {4: 60.0}, {4: 50.0, 5: 12.0}, {4: 50.0}, {4: 50.0}), c)
+    assert v.verdict == "undecided"
+    assert (v.margin, v.uncertainty) == (pytest.approx(2.0), pytest.approx(12.0))
     v = _judge(ev(only_bpf, {4: 60.0}, {4: 50.0}, {2: 20.0, 3: 20.0, 4: 50.0, 5: 20.0,
                                                    6: 20.0}, three), c)
-    assert "equal-mass GA (median seed) [3, 4, 5]" in v.ours
     assert v.spread == "1 / 3 / 5 harmonics"
 
 
@@ -350,12 +570,17 @@ def test_c3_judges_the_harmonics_up_to_half_the_bpf_order(ref, claims):
                **{name: _col(g) for (name, _), g in zip(seeds, ga, strict=True)}}
         return _evidence(scenario, att, seeds, record={DVA: _col({1: -30.0}), T1: _col()})
 
-    assert _judge(ev({1: 5.0, 3: 50.0}, {2: -8.0}, {1: 3.0}, {2: 4.0}, {1: 20.0}), c
-                  ).verdict == "reproduced"
+    v = _judge(ev({1: 5.0, 3: 50.0}, {2: -8.0}, {1: 3.0}, {2: 4.0}, {1: 20.0}), c)
+    assert v.verdict == "reproduced"
+    assert v.margin == pytest.approx(2.0) and math.isnan(v.uncertainty)   # Table 1's 8 %
     assert _judge(ev({1: 5.0}, {2: -12.0}, {1: 3.0}), c).verdict == "partly"   # |-12| > 10
     assert _judge(ev({1: 11.0}, {2: -12.0}, {1: 30.0}), c).verdict == "not reproduced"
     assert _judge(ev({1: 5.0}, {2: -8.0}, {1: 3.0}), _with(c, effective=6.0)
                   ).verdict == "partly"
+    # The best seed 3 %, the median 12 %: the seed flips it.
+    v = _judge(ev({1: 1.0}, {2: -1.0}, {1: 3.0}, {1: 12.0}, {1: 12.0}), c)
+    assert v.verdict == "undecided"
+    assert (v.margin, v.uncertainty) == (pytest.approx(7.0), pytest.approx(9.0))
     v = _judge(ev({1: 5.0}, {2: -8.0}, {1: 3.0}), c)
     assert "at 1, 2/rev" in v.ours and "whole-record measurement 30.0 %" in v.ours
     # With 3 blades only 1/rev is below half the BPF order.
@@ -370,6 +595,7 @@ def test_c4_is_advice_and_reports_the_largest_amplification(ref, claims):
                          "equal seed1": _col({2: -30.0})}, seeds)
     v = _judge(ev, claims["C4"])
     assert v.verdict == "not checkable" and "Table 1 NDVA -45.0 %" in v.ours
+    assert "-20.0 % (best seed; seeds -30.0..-20.0)" in v.ours
     assert v.spread == "-30.0 / -25.0 / -20.0 %"
 
 
@@ -387,15 +613,20 @@ def test_without_free_mass_seeds_no_claim_shows_a_free_mass_number(ref, claims):
 def test_verdict_table_has_one_row_per_claim_in_file_order(ref, claims):
     seeds = [_seed("equal", 0), _seed("equal", 1), _seed("free", 0, m2=0.08 * ref.m1)]
     ev = _evidence(ref, {T1: _col({3: 20.0, 4: 55.0, 5: 15.0}), DVA: _col({4: 60.0})}, seeds,
-                   measures={"dva_exact": 66.0})
+                   measures={"dva_exact": 66.0, "record_dva_bpf": 66.5,
+                             "record_ndva_bpf": 55.0})
     table = verdicts.verdict_table(ev, claims)
-    assert list(table.columns) == ["id", "claim", "paper", "ours", "verdict", "reason",
-                                   "free_mass", "spread"]
+    assert list(table.columns) == ["id", "claim", "paper", "ours", "verdict", "margin",
+                                   "uncertainty", "unit", "reason", "free_mass", "spread"]
     assert list(table.id) == list(claims)
     assert list(table.claim) == [c.statement for c in claims.values()]
     assert list(table.paper) == [c.paper for c in claims.values()]
     assert set(table.verdict) <= set(verdicts.VERDICTS)
-    got = table.set_index("id").verdict
-    assert got["R-dva-bpf"] == "reproduced" and got["R-ndva-bpf"] == "reproduced"
-    assert got["C2"] == "reproduced" and got["T1-r"] == "not checkable"
-    assert list(verdicts.claims_table(claims).index) == list(claims)
+    assert all(type(v) is str for v in table.verdict)       # plain strings in files
+    got = table.set_index("id")
+    assert got.verdict["R-dva-bpf"] == "reproduced" and got.verdict["R-ndva-bpf"] == "reproduced"
+    assert got.verdict["C2"] == "reproduced" and got.verdict["T1-r"] == "not checkable"
+    # R-dva-bpf: 66.0 is 1.1 points off, 0.9 inside the 2; the record 0.6 off moves away.
+    assert (got.margin["R-dva-bpf"], got.uncertainty["R-dva-bpf"]) == (0.9, 0.0)
+    assert got.unit["R-dva-bpf"] == "points"
+    assert math.isnan(got.margin["T1-r"]) and got.unit["T1-r"] == ""
