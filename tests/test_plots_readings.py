@@ -1,5 +1,5 @@
 """The verdict matrix figure (ndva_study.plots.readings): every cell's colour, code and
-initial is its verdict's; robust rows are marked."""
+initial is its verdict's, "undecided" among them; robust rows are marked."""
 
 from __future__ import annotations
 
@@ -10,22 +10,25 @@ from matplotlib.colors import to_rgba
 from matplotlib.figure import Figure
 
 from ndva_study.plots.readings import VERDICT_COLORS, verdict_matrix_plot
+from ndva_study.studies.verdicts import VERDICTS
 
-ORDER = ["reproduced", "partly", "not reproduced", "not checkable"]
-INITIALS = {"reproduced": "R", "partly": "P", "not reproduced": "N", "not checkable": "–"}
+ORDER = ["reproduced", "partly", "undecided", "not reproduced", "not checkable"]
+INITIALS = {"reproduced": "R", "partly": "P", "undecided": "U", "not reproduced": "N",
+            "not checkable": "–"}
 
 
 @pytest.fixture
 def matrix():
     return pd.DataFrame({"reference": ["reproduced", "partly", "not checkable"],
                          "b": ["reproduced", "not reproduced", "not checkable"],
-                         "c": ["reproduced", "partly", "partly"],
+                         "c": ["reproduced", "undecided", "partly"],
                          "d": ["reproduced", "not checkable", "not reproduced"]},
                         index=["C1", "C2", "C3"])
 
 
-def test_the_colours_are_the_four_verdicts_in_order():
-    assert list(VERDICT_COLORS) == ORDER
+def test_the_colours_are_the_five_verdicts_in_order():
+    assert list(VERDICT_COLORS) == ORDER == [str(v) for v in VERDICTS]
+    assert len(set(VERDICT_COLORS.values())) == len(ORDER)          # one colour each
 
 
 def test_each_cell_shows_its_verdict_by_code_colour_and_initial(matrix):

@@ -3,6 +3,7 @@ inputs, a tiny run, and the saved results of `make readings` re-checked design b
 
 from __future__ import annotations
 
+import dataclasses
 import io
 import math
 import tomllib
@@ -87,7 +88,9 @@ def test_acceleration_table_in_um_and_g_from_the_closed_form(ref):
 
 def _result(name, verdict_of):
     v = pd.DataFrame([{"id": cid, "claim": f"claim {cid}", "paper": "yes", "ours": f"{name} {cid}",
-                       "verdict": verdict, "reason": "r", "free_mass": "", "spread": "1 / 2 / 3"}
+                       "verdict": verdict, "margin": -0.5 if verdict == "undecided" else 3.0,
+                       "uncertainty": 1.25, "unit": "points", "reason": "r", "free_mass": "",
+                       "spread": "1 / 2 / 3"}
                       for cid, verdict in verdict_of.items()])
     return A.ReadingResult(name=name, statement=f"statement of {name}", scenario={},
                            designs=pd.DataFrame(), verdicts=v, accelerations=pd.DataFrame(),
@@ -99,7 +102,7 @@ def hand_results():
     return {"reference": _result("reference", {"C1": "reproduced", "C2": "partly",
                                                "C3": "not checkable"}),
             "b": _result("b", {"C1": "reproduced", "C2": "partly", "C3": "reproduced"}),
-            "c": _result("c", {"C1": "reproduced", "C2": "not reproduced", "C3": "partly"})}
+            "c": _result("c", {"C1": "reproduced", "C2": "not reproduced", "C3": "undecided"})}
 
 
 def test_verdict_matrix_and_robustness_on_a_hand_built_matrix(hand_results):
@@ -110,12 +113,12 @@ def test_verdict_matrix_and_robustness_on_a_hand_built_matrix(hand_results):
     assert rob.index.name == "claim" and list(rob.index) == ["C1", "C2", "C3"]
     assert list(rob.robust) == [True, False, False]
     assert list(rob.verdict) == ["reproduced", "partly", "not checkable"]
-    assert list(rob.hinges_on) == ["", "c: not reproduced", "b: reproduced; c: partly"]
+    assert list(rob.hinges_on) == ["", "c: not reproduced", "b: reproduced; c: undecided"]
     assert rob.loc["C1", "counts"] == "reproduced 3"
     assert rob.loc["C2", "counts"] == "partly 2, not reproduced 1"
     # Another reference column: the others are compared with it.
     rob_b = A.robustness(m, reference="b")
-    assert rob_b.loc["C3", "hinges_on"] == "reference: not checkable; c: partly"
+    assert rob_b.loc["C3", "hinges_on"] == "reference: not checkable; c: undecided"
     with pytest.raises(DataError, match="no reading 'zzz'"):
         A.robustness(m, reference="zzz")
     with pytest.raises(DataError, match="no reading 'reference'"):
@@ -125,10 +128,17 @@ def test_verdict_matrix_and_robustness_on_a_hand_built_matrix(hand_results):
 def test_readings_table_is_one_row_per_claim_and_reading(hand_results):
     t = A.readings_table(hand_results)
     assert list(t.columns) == ["claim", "reading", "statement", "paper", "ours", "verdict",
-                               "spread", "free_mass"]
+                               "margin", "uncertainty", "unit", "spread", "free_mass"]
     assert len(t) == 9
     row = t[(t.claim == "C3") & (t.reading == "c")].iloc[0]
-    assert (row.verdict, row.ours, row.statement) == ("partly", "c C3", "claim C3")
+    assert (row.verdict, row.ours, row.statement) == ("undecided", "c C3", "claim C3")
+    assert (row.margin, row.uncertainty, row.unit) == (-0.5, 1.25, "points")
+    # A result saved before margins existed, or with a NaN margin (a JSON null): NaN.
+    old = dict(hand_results)
+    old["b"] = dataclasses.replace(old["b"], verdicts=old["b"].verdicts.drop(
+        columns=["margin", "uncertainty", "unit"]).assign(margin=None))
+    t = A.readings_table(old)
+    assert t[t.reading == "b"].margin.isna().all() and (t[t.reading == "b"].unit == "").all()
 
 
 def test_read_reading_results_names_the_missing_reading_and_make_readings(tmp_path):
@@ -224,6 +234,25 @@ def test_a_read_back_reading_result_keeps_its_column_order(tiny, tmp_path):
         assert list(getattr(back, key).columns) == list(getattr(tiny, key).columns), key
 
 
+def test_rejudge_gives_the_verdicts_of_a_run_from_its_saved_optima(tiny, reference):
+    again = A.rejudge(tiny, reference)
+    pd.testing.assert_frame_equal(again.verdicts, tiny.verdicts)
+    assert again.designs is tiny.designs and again.ga is tiny.ga        # nothing else changes
+    # A saved optimum that no longer measures as saved: stale, and the error says so.
+    ga = {**tiny.ga, "equal": [{**tiny.ga["equal"][0],
+                                "X": [tiny.ga["equal"][0]["X"][0], 2.5e5, -1e9, 1e14]},
+                               *tiny.ga["equal"][1:]]}
+    with pytest.raises(DataError, match=r"'reference': its designs .*make readings"):
+        A.rejudge(dataclasses.replace(tiny, ga=ga), reference)
+
+
+def test_an_optimum_from_a_saved_record():
+    o = verdicts.Optimum.of({"seed": 3, "X": [18.9, 2.2e5, -8e9, 2e14], "fitness": 1.0,
+                             "active_bounds": ["r = upper (1.3)"]})
+    assert o == verdicts.Optimum(3, (18.9, 2.2e5, -8e9, 2e14), ("r = upper (1.3)",))
+    assert verdicts.Optimum.of({"seed": 0, "X": [1, 2, 3, 4]}).active_bounds == ()
+
+
 # -- the saved results of `make readings` ----------------------------------------------------
 
 
@@ -302,3 +331,13 @@ def test_the_committed_readings_csv_is_the_table_of_the_saved_results():
     results = A.read_reading_results(READINGS_RESULTS, readings.load_readings())
     expected = pd.read_csv(io.StringIO(A.readings_table(results).to_csv(index=False)))
     pd.testing.assert_frame_equal(pd.read_csv(path), expected)
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_the_saved_verdicts_are_those_of_the_saved_optima(name):
+    # The verdicts are judged again from the saved designs by the rules of today's
+    # data/claims.toml (`python -m ndva_study.studies.across_readings --rejudge`).
+    r = _saved(name)
+    again = A.rejudge(r, readings.reading_scenario(name))
+    saved = r.verdicts[list(again.verdicts.columns)].replace({None: np.nan})
+    pd.testing.assert_frame_equal(saved, again.verdicts, check_dtype=False)

@@ -24,9 +24,10 @@ IDS = list(CLAIMS)
 
 
 def _verdicts_of(k):
-    """Verdicts of reading number k: claim i gets VERDICTS[(i (k + 1)) % 4], except the
-    first five claims, "reproduced" in every reading."""
-    return {cid: VERDICTS[0 if i < 5 else (i * (k + 1)) % 4] for i, cid in enumerate(IDS)}
+    """Verdicts of reading number k: claim i gets VERDICTS[(i (k + 1)) % 5] ("undecided"
+    among them), except the first five claims, "reproduced" in every reading."""
+    return {cid: str(VERDICTS[0 if i < 5 else (i * (k + 1)) % len(VERDICTS)])
+            for i, cid in enumerate(IDS)}
 
 
 def _result(name, verdict_of):
@@ -95,6 +96,27 @@ def test_robustness_text_lists_every_claim_exactly_once(three):
         assert (f"**{cid}**" in hinge) == (cid not in robust), cid
     assert f"({len(robust)} of {len(IDS)} claims)" in head
     assert "all 3 readings" in head
+
+
+def _search():
+    x = [2.0, 1.2, -1.9, 26.0, 0.4987, 2.0, 2.0]
+    return {"best": {"residual": 1.05, "gap": 0.018, "x": x,
+                     "measures": {"dva_bpf": 67.9, "ndva_bpf": 54.0, "ndva_neighbour": 66.0}},
+            "unique": False,
+            "runs": [{"residual": 1.05, "x": x}, {"residual": 3.7, "x": [*x[:6], 0.0]}],
+            "on_bounds": [], "settings": {"ranges": {k: list(v) for k, v in
+                                                     C.UNKNOWNS.items()}},
+            "changes": {"damping_convention": {"value": "loss_factor", "reason": "r"}}}
+
+
+def test_the_consistent_reading_text_counts_every_verdict_undecided_among_them(tmp_path):
+    verdict_of = dict(zip(IDS, ["reproduced"] * 2 + ["partly"] * 3 + ["undecided"] * 4
+                          + ["not reproduced"] * 5 + ["not checkable"], strict=True))
+    path = tmp_path / "paper_consistent.json"
+    path.write_text(json.dumps(_search()), encoding="utf-8")
+    text = R.consistent_reading_text(_result("paper_consistent", verdict_of), path)
+    assert ("gives 2 claims reproduced, 3 partly, 4 undecided (a choice without physics "
+            "flips them) and 5 not reproduced") in text
 
 
 def test_update_readme_without_markers_is_a_data_error(tmp_path):

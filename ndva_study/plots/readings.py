@@ -7,13 +7,19 @@ from matplotlib.colors import ListedColormap
 from matplotlib.figure import Figure
 from matplotlib.patches import Patch
 
+from ..studies.verdicts import Outcome
+
 __all__ = ["VERDICT_COLORS", "verdict_matrix_plot"]
 
-#: One colour per verdict, from green (reproduced) to grey (not checkable); colour-blind
-#: safe (Okabe–Ito), and each cell also carries its verdict's initial.
-VERDICT_COLORS = {"reproduced": "#009E73", "partly": "#F0E442",
-                  "not reproduced": "#D55E00", "not checkable": "#BBBBBB"}
-_INITIALS = {"reproduced": "R", "partly": "P", "not reproduced": "N", "not checkable": "–"}
+#: One colour per verdict, in the order of :data:`~ndva_study.studies.verdicts.VERDICTS`,
+#: from green (reproduced) to grey (not checkable), "undecided" in sky blue, apart from the
+#: scale of passing and failing; colour-blind safe (Okabe–Ito), and each cell also carries
+#: its verdict's initial.
+VERDICT_COLORS: dict[str, str] = {
+    Outcome.REPRODUCED: "#009E73", Outcome.PARTLY: "#F0E442", Outcome.UNDECIDED: "#56B4E9",
+    Outcome.NOT_REPRODUCED: "#D55E00", Outcome.NOT_CHECKABLE: "#BBBBBB"}
+_INITIALS = {Outcome.REPRODUCED: "R", Outcome.PARTLY: "P", Outcome.UNDECIDED: "U",
+             Outcome.NOT_REPRODUCED: "N", Outcome.NOT_CHECKABLE: "–"}
 
 
 def verdict_matrix_plot(matrix: pd.DataFrame, robust: pd.Series | None = None) -> Figure:
@@ -36,12 +42,12 @@ def verdict_matrix_plot(matrix: pd.DataFrame, robust: pd.Series | None = None) -
     Raises
     ------
     ValueError
-        For a cell that is not one of the four verdicts.
+        For a cell that is not one of the verdicts.
     """
     order = list(VERDICT_COLORS)
     bad = sorted({v for v in matrix.to_numpy().ravel() if v not in VERDICT_COLORS})
     if bad:
-        raise ValueError(f"matrix: verdict {bad[0]!r}; expected one of {order}")
+        raise ValueError(f"matrix: verdict {bad[0]!r}; expected one of {[str(v) for v in order]}")
     codes = matrix.map(order.index).to_numpy()
     n_rows, n_cols = codes.shape
     fig = Figure(figsize=(1.5 + 0.62 * n_cols, 1.4 + 0.32 * n_rows), layout="constrained")
@@ -60,7 +66,7 @@ def verdict_matrix_plot(matrix: pd.DataFrame, robust: pd.Series | None = None) -
     ax.grid(which="minor", color="white", lw=1.5)
     ax.grid(which="major", visible=False)
     ax.tick_params(which="minor", length=0)
-    ax.legend(handles=[Patch(color=VERDICT_COLORS[v], label=v) for v in order],
+    ax.legend(handles=[Patch(color=VERDICT_COLORS[v], label=str(v)) for v in order],
               loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False, fontsize=8,
               title="• same verdict in\nevery reading" if robust is not None else None,
               title_fontsize=8)

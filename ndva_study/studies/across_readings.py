@@ -13,10 +13,15 @@ Across readings, :func:`verdict_matrix` puts the verdicts side by side,
 :func:`readings_table` gives the long table of ``data/results/readings.csv``, and
 :func:`robustness` says, per claim, whether its verdict holds in every reading or on which
 readings it hinges.
+
+The verdicts can be judged again from a saved result without rerunning the GA
+(:func:`rejudge`, ``python -m ndva_study.studies.across_readings --rejudge``): the saved
+optima are measured again, and only the verdicts change.
 """
 
 from __future__ import annotations
 
+import argparse
 import dataclasses
 import math
 from collections.abc import Iterable, Mapping, Sequence
@@ -30,12 +35,21 @@ import pandas as pd
 from ..design.ga import GAResult, run_ga
 from ..design.genes import GABounds, load_bounds, with_fixed_mass_ratio
 from ..errors import DataError
-from ..io import read_json, write_json_atomic
+from ..io import read_json, to_jsonable, write_json_atomic
 from ..paper import TABLE1
+from ..paths import READINGS_RESULTS
 from ..scenario import Scenario
 from ..spectrum import acceleration_g
 from ..tuning import tuned_scenario
-from .verdicts import DVA, TABLE1_NDVA, VERDICTS, Evidence, gather_evidence, verdict_table
+from .verdicts import (
+    DVA,
+    TABLE1_NDVA,
+    VERDICTS,
+    Evidence,
+    Optimum,
+    gather_evidence,
+    verdict_table,
+)
 
 __all__ = [
     "ACCELERATION_COLUMNS",
@@ -55,6 +69,7 @@ __all__ = [
     "read_reading_results",
     "reading_scalars",
     "readings_table",
+    "rejudge",
     "robustness",
     "run_reading",
     "verdict_matrix",
@@ -301,7 +316,8 @@ class ReadingResult:
 #: The tables' columns in their documented order (a JSON file keeps records' keys sorted).
 DESIGN_COLUMNS = ("design", "m2", "a1", "a3", "a5", "fitness", "status", "stroke",
                   "k_eff_min", "variant")
-VERDICT_COLUMNS = ("id", "claim", "paper", "ours", "verdict", "reason", "free_mass", "spread")
+VERDICT_COLUMNS = ("id", "claim", "paper", "ours", "verdict", "margin", "uncertainty", "unit",
+                   "reason", "free_mass", "spread")
 ACCELERATION_COLUMNS = ("harmonic", "f", "design", "x_um", "a_g")
 
 
@@ -356,6 +372,47 @@ def run_reading(name: str, statement: str, scenario: Scenario, seeds: Sequence[i
         ga={v: [_ga_record(r) for r in runs] for v, runs in ga.items()},
         settings={"seeds": [int(s) for s in seeds], "pop_size": int(pop_size),
                   "n_gen": int(n_gen)})
+
+
+def rejudge(result: ReadingResult, scenario: Scenario) -> ReadingResult:
+    """The verdicts of a saved reading judged again, from its saved GA optima.
+
+    The evidence is measured again from the saved designs (no GA run); everything else
+    the result holds must come out as saved, so only the verdicts change.
+
+    Parameters
+    ----------
+    result : ReadingResult
+        A saved result (:func:`read_reading_result`).
+    scenario : Scenario
+        Its reading's scenario (:func:`ndva_study.readings.reading_scenario`).
+
+    Returns
+    -------
+    ReadingResult
+        ``result`` with new ``verdicts``.
+
+    Raises
+    ------
+    DataError
+        If the measured designs, accelerations or figure signature differ from the saved
+        ones: the saved result is stale, and ``make readings`` must make it again.
+    """
+    runs = {v: [Optimum.of(g) for g in result.ga.get(v, [])] for v in VARIANTS}
+    ev = gather_evidence(scenario, runs["equal"], runs["free"])
+    fresh = {"designs": ev.designs[list(result.designs.columns)].reset_index(),
+             "accelerations": acceleration_table(ev), "signature": figure_signature(ev)}
+    saved = {"designs": result.designs.reset_index(), "accelerations": result.accelerations,
+             "signature": result.signature}
+    for key, table in fresh.items():
+        # As the file holds them: a non-finite number is a JSON null either way.
+        now, then = ((table, saved[key]) if isinstance(table, dict) else
+                     (table.to_dict("records"),
+                      saved[key][list(table.columns)].to_dict("records")))
+        if to_jsonable(now) != to_jsonable(then):
+            raise DataError(f"reading {result.name!r}: its {key} measured again differ from "
+                            "the saved ones; expected the same (run `make readings`)")
+    return dataclasses.replace(result, verdicts=verdict_table(ev))
 
 
 def write_reading_result(result: ReadingResult, path: str | Path) -> Path:
@@ -456,18 +513,27 @@ def readings_table(results: Mapping[str, ReadingResult]) -> pd.DataFrame:
     Returns
     -------
     pandas.DataFrame
-        Columns ``claim, reading, statement, paper, ours, verdict, spread, free_mass``:
-        ``spread`` is min / median / max over the equal-mass GA's seeds of the number the
-        verdict rests on.
+        Columns ``claim, reading, statement, paper, ours, verdict, margin, uncertainty,
+        unit, spread, free_mass``: ``margin`` and ``uncertainty`` those of
+        :class:`~ndva_study.studies.verdicts.Verdict` in ``unit`` (NaN where they do not
+        apply), ``spread`` min / median / max over the equal-mass GA's seeds of the
+        number the verdict rests on.
     """
     rows = []
     for name, r in results.items():
         for rec in r.verdicts.to_dict("records"):
             rows.append({"claim": rec["id"], "reading": name, "statement": rec["claim"],
                          "paper": rec["paper"], "ours": rec["ours"],
-                         "verdict": rec["verdict"], "spread": rec["spread"],
+                         "verdict": rec["verdict"],
+                         **{k: _number(rec.get(k)) for k in ("margin", "uncertainty")},
+                         "unit": rec.get("unit") or "", "spread": rec["spread"],
                          "free_mass": rec["free_mass"]})
     return pd.DataFrame(rows)
+
+
+def _number(v: Any) -> float:
+    """A saved number; a JSON null (a NaN when written) or a missing one as NaN."""
+    return math.nan if v is None else float(v)
 
 
 def robustness(matrix: pd.DataFrame, reference: str = "reference") -> pd.DataFrame:
@@ -499,3 +565,44 @@ def robustness(matrix: pd.DataFrame, reference: str = "reference") -> pd.DataFra
         rows[cid] = {"verdict": ref, "robust": not other, "hinges_on": "; ".join(other),
                      "counts": ", ".join(f"{v} {n}" for v, n in counts.items())}
     return pd.DataFrame.from_dict(rows, orient="index").rename_axis("claim")
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """``python -m ndva_study.studies.across_readings --rejudge [READING ...]``.
+
+    Judges the saved readings again (:func:`rejudge`) and rewrites their verdicts in
+    ``data/results/readings/<reading>.json``; no GA runs.
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        Command-line arguments (default ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        0.
+    """
+    from ..readings import load_readings, reading_scenario
+
+    p = argparse.ArgumentParser(prog="python -m ndva_study.studies.across_readings",
+                                description="Judge the saved readings again, from their "
+                                            "saved GA optima (no GA run).")
+    p.add_argument("--rejudge", action="store_true", required=True,
+                   help="rewrite the verdicts of the saved results")
+    p.add_argument("readings", nargs="*", help="the readings (default: all)")
+    p.add_argument("--results-dir", default=str(READINGS_RESULTS),
+                   help="where <reading>.json are")
+    a = p.parse_args(argv)
+    names = a.readings or list(load_readings())
+    for name, result in read_reading_results(a.results_dir, names).items():
+        new = rejudge(result, reading_scenario(name))
+        write_reading_result(new, Path(a.results_dir) / f"{name}.json")
+        changed = (result.verdicts.set_index("id").verdict
+                   != new.verdicts.set_index("id").verdict).sum()
+        print(f"{name}: {changed} verdicts changed", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -32,7 +32,7 @@ from .across_readings import (
     verdict_matrix,
 )
 from .consistency import agreement
-from .verdicts import load_claims
+from .verdicts import Outcome, load_claims
 
 __all__ = [
     "FINDINGS_END",
@@ -133,9 +133,12 @@ def consistent_reading_text(result: ReadingResult, search_path: str | Path) -> s
         f"{sig['bare_peak_g']:.2g} g at {sig['bare_peak_per_rev']}/rev"
         + ("" if sig["plausible"] else
            f", more than the {PLAUSIBLE_G:g} g a fuselage section plausibly reaches") + ". "
-        f"In the steady state, which is what the verdicts judge, it gives "
-        f"{counts.get('reproduced', 0)} claims reproduced, {counts.get('partly', 0)} partly "
-        f"and {counts.get('not reproduced', 0)} not reproduced: a reading that fits the "
+        f"Judged in the steady state, with the paper's whole-record measurement as the "
+        f"uncertainty of the claims on its percentages, it gives "
+        f"{counts.get(Outcome.REPRODUCED, 0)} claims reproduced, "
+        f"{counts.get(Outcome.PARTLY, 0)} partly, {counts.get(Outcome.UNDECIDED, 0)} "
+        f"undecided (a choice without physics flips them) and "
+        f"{counts.get(Outcome.NOT_REPRODUCED, 0)} not reproduced: a reading that fits the "
         f"paper's numbers as the paper measured them need not reproduce its conclusions "
         f"about the absorbers.")
 
@@ -265,7 +268,7 @@ def conclusions_text(rob: pd.DataFrame, results: Mapping[str, ReadingResult]) ->
     beats = [n for n, r in results.items()
              if r.designs.loc[TABLE1_NDVA, "fitness"] < r.designs.loc[DVA, "fitness"]]
     robust = [f"{cid} ({row.verdict})" for cid, row in rob[rob.robust].iterrows()
-              if row.verdict != "not checkable"]
+              if row.verdict != Outcome.NOT_CHECKABLE]
     hinge = [f"{cid} ({names[cid]})" for cid in rob.index[~rob.robust]]
     return "\n".join([
         "* **Robust across readings:** " + (", ".join(robust) or "no checkable claim") + ".",
