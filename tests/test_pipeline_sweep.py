@@ -10,6 +10,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import shutil
 import signal
 import stat
 import subprocess
@@ -95,17 +96,27 @@ def test_rerun_retries_only_the_failed_point(local_run):
     assert {p.name: p.stat().st_mtime_ns for p in out.glob("point_00[02].*")} == before
 
 
-def _two_point_sweep(square_spec, folder: Path, xs: str = "1.0, 2.0") -> tuple[Path, Path]:
-    """A 2-point sweep of squares, run once; returns its specification and output folder."""
-    spec = square_spec(folder, f"x = [{xs}]")
-    out = folder / "out"
-    df = run_sweep(spec, out_dir=out, n_workers=2, progress=False)
+@pytest.fixture(scope="module")
+def two_point_run(tmp_path_factory, square_spec):
+    """A 2-point sweep of squares, run once for the module (kernel starts cost seconds)."""
+    folder = tmp_path_factory.mktemp("two_points")
+    spec = square_spec(folder, "x = [1.0, 2.0]")
+    df = run_sweep(spec, out_dir=folder / "out", n_workers=2, progress=False)
     assert df.attrs["n_run"] == 2 and list(df["status"]) == ["ok", "ok"]
+    return folder
+
+
+def _two_point_sweep(two_point_run: Path, folder: Path) -> tuple[Path, Path]:
+    """A copy of the finished 2-point sweep in ``folder``: its specification and output."""
+    shutil.copytree(two_point_run, folder, dirs_exist_ok=True)
+    spec, out = folder / "test.toml", folder / "out"
+    assert sorted(p.name for p in out.glob("point_*")) == [
+        "point_000.ipynb", "point_000.json", "point_001.ipynb", "point_001.json"]
     return spec, out
 
 
-def test_a_point_whose_json_was_cut_short_is_rerun(square_spec, tmp_path):
-    spec, out = _two_point_sweep(square_spec, tmp_path)
+def test_a_point_whose_json_was_cut_short_is_rerun(two_point_run, tmp_path):
+    spec, out = _two_point_sweep(two_point_run, tmp_path)
     # What a full disk or a copy that stopped half-way leaves: half a JSON object, next
     # to an intact notebook.
     whole = (out / "point_000.json").read_text(encoding="utf-8")
@@ -119,8 +130,9 @@ def test_a_point_whose_json_was_cut_short_is_rerun(square_spec, tmp_path):
     assert (out / "point_001.ipynb").stat().st_mtime_ns == kept
 
 
-def test_a_point_whose_parameters_an_edited_spec_changed_is_rerun(square_spec, tmp_path):
-    spec, out = _two_point_sweep(square_spec, tmp_path)
+def test_a_point_whose_parameters_an_edited_spec_changed_is_rerun(two_point_run, square_spec,
+                                                                  tmp_path):
+    spec, out = _two_point_sweep(two_point_run, tmp_path)
     kept = (out / "point_000.ipynb").stat().st_mtime_ns
     square_spec(tmp_path, "x = [1.0, 5.0]")          # the second point edited, in place
     df = run_sweep(spec, out_dir=out, n_workers=1, progress=False)
@@ -131,10 +143,10 @@ def test_a_point_whose_parameters_an_edited_spec_changed_is_rerun(square_spec, t
     assert (out / "point_000.ipynb").stat().st_mtime_ns == kept
 
 
-def test_a_point_json_holding_another_points_results_is_rerun(square_spec, tmp_path):
+def test_a_point_json_holding_another_points_results_is_rerun(two_point_run, tmp_path):
     # Whole, parseable, next to an intact notebook of the right parameters, but written by
     # the other point (a file copied over, an edit undone after a partial rerun).
-    spec, out = _two_point_sweep(square_spec, tmp_path)
+    spec, out = _two_point_sweep(two_point_run, tmp_path)
     (out / "point_001.json").write_bytes((out / "point_000.json").read_bytes())
     df = run_sweep(spec, out_dir=out, n_workers=1, progress=False)
     assert (df.attrs["n_run"], df.attrs["n_reused"]) == (1, 1)
