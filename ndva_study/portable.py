@@ -11,10 +11,15 @@ different optimum.
 
 This module is the one home of the replacements. Everything here uses only operations
 whose results IEEE 754 fixes (``+ - * /`` and ``sqrt``, each a separate NumPy loop, so no
-multiply-add is fused), in a fixed order, or it is correctly rounded: the transcendental
-functions are evaluated by :mod:`mpmath` at 128 bits and rounded once to a double, which
-is the correctly rounded result unless the exact value lies within 2^-128 (relative) of a
-midpoint between two doubles.
+multiply-add is fused), in a fixed order, or it is correctly rounded, and so the same
+double however it was computed. :func:`exp10`, :func:`log10` and :func:`power` are
+evaluated first in compiled double-double arithmetic (about 104 bits) with a proven bound
+of its error, and that double is returned when the whole interval the bound allows rounds
+to it; the rare others (a value within about 2^-95 of a midpoint between two doubles,
+special values, the edges of the range) are evaluated by :mod:`mpmath` at 128 bits, or
+exactly in rationals for a whole exponent, and rounded once. The circle table comes from
+mpmath. An mpmath result is the correctly rounded one unless the exact value lies within
+2^-128 (relative) of a midpoint.
 """
 
 from __future__ import annotations
@@ -45,14 +50,17 @@ _MP = mpmath.MPContext()
 _MP.prec = 128
 
 
-def _elementwise(fn, *args: ArrayLike) -> NDArray:
+def _elementwise(fast, exact, *args: ArrayLike) -> NDArray:
+    # The compiled double-double path decides almost every element; the rest (a result
+    # too close to a midpoint between two doubles, special values, the edges of the range)
+    # take the 128-bit one, element by element.
     arrays = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in args))
-    out = np.empty(arrays[0].shape)
-    flat = [a.ravel() for a in arrays]
-    res = out.reshape(-1)
-    for i in range(res.size):
-        res[i] = fn(*(float(a[i]) for a in flat))
-    return out
+    shape = arrays[0].shape
+    flat = [np.ascontiguousarray(a).ravel() for a in arrays]
+    out, ok = fast(*flat)
+    for i in np.flatnonzero(~ok):
+        out[i] = exact(*(float(a[i]) for a in flat))
+    return out.reshape(shape)
 
 
 def _exp10(x: float) -> float:
@@ -88,6 +96,277 @@ def _power(x: float, p: float) -> float:
     return float(_MP.power(_MP.mpf(x), _MP.mpf(p)))
 
 
+# --- The fast path: double-double arithmetic, compiled, with a proven error bound -------
+#
+# A double-double (h, l) stands for h + l with |l| <= ulp(h)/2. Only + - * / enter it,
+# each rounded on its own (numba without fastmath fuses no multiply-add), so the
+# error-free transformations two_sum and two_prod are exact and every result below is the
+# same on every CPU -- except the starting guess of the logarithm, which comes from libm
+# and is corrected by a Newton step whose residual is measured. Each function carries an
+# upper bound of its error, in units of U2 = u^2 = 2^-106 from the bounds of Joldes,
+# Muller and Popescu (ACM TOMS 44(2), 2017), rounded up: 4 U2 for a sum of two
+# double-doubles (their 3 u^2 + 13 u^3), 8 U2 for a product (their 7 u^2), 3 U2 for a
+# double-double times a double (their 1.5 u^2 + 4 u^3). A result is returned only when the
+# whole interval (value ± 4 × bound) lies inside one double's rounding interval: it is
+# then the correctly rounded double, whatever the computation's last bits were.
+
+_U2 = 2.0**-106
+_EXP_TERMS = 12     # Taylor terms of expm1 on |r| <= ln2/128: remainder below 2^-120 |r|
+_EXP_MAX_ARG = 700.0  # |t| of exp(t) on the fast path: the result stays a normal double
+
+
+def _dd(v) -> tuple[float, float]:
+    """The double-double nearest an mpmath number (or an exact Fraction)."""
+    hi = float(v)
+    return hi, float(v - _MP.mpf(hi))
+
+
+def _split(v, bits: int) -> tuple[float, float, float]:
+    """``v`` as ``c1 + c2 + c3``, ``c1`` with ``bits`` significant bits (so that ``c1``
+    times a small whole number is exact), ``c2`` and ``c3`` the next 53 bits each."""
+    m, e = _MP.frexp(v)
+    c1 = float(_MP.ldexp(_MP.nint(_MP.ldexp(m, bits)), e - bits))
+    r = v - c1
+    c2 = float(r)
+    return c1, c2, float(r - c2)
+
+
+def _constants() -> NDArray:
+    with _MP.workprec(320):
+        ln2, ln10 = _MP.log(2), _MP.log(10)
+        rows = [
+            *_split(ln2 / 64, 36),      # _LN2_64: |n| < 2^17, so n c1 is exact
+            *_split(ln2, 42),           # _LN2: |e| < 2^11, so e c1 is exact
+            *_split(ln10, 53),          # _LN10
+            *_dd(1 / ln10),             # _INV_LN10
+            float(64 / ln2),            # _N_PER_UNIT: only picks n
+        ]
+        for j in range(64):             # _TABLE: 2^(j/64)
+            rows += _dd(_MP.power(2, _MP.mpf(j) / 64))
+        for k in range(_EXP_TERMS + 1):  # _FACT: 1/k!
+            rows += _dd(1 / _MP.factorial(k))
+    out = np.array(rows)
+    out.setflags(write=False)
+    return out
+
+
+# Offsets into _C (compile-time constants of the kernels).
+_LN2_64, _LN2, _LN10, _INV_LN10, _N_PER_UNIT, _TABLE, _FACT = 0, 3, 6, 9, 11, 12, 140
+_C = _constants()
+
+
+@njit(cache=True)
+def _two_sum(a, b):
+    s = a + b
+    bb = s - a
+    return s, (a - (s - bb)) + (b - bb)
+
+
+@njit(cache=True)
+def _fast_two_sum(a, b):
+    s = a + b
+    return s, b - (s - a)
+
+
+@njit(cache=True)
+def _two_prod(a, b):
+    # Dekker's product with Veltkamp's splitting (exact for |a|, |b| < 2^995).
+    p = a * b
+    c = 134217729.0 * a
+    ah = c - (c - a)
+    al = a - ah
+    c = 134217729.0 * b
+    bh = c - (c - b)
+    bl = b - bh
+    return p, ((ah * bh - p) + ah * bl + al * bh) + al * bl
+
+
+@njit(cache=True)
+def _dd_add(ah, al, bh, bl):
+    s, e = _two_sum(ah, bh)
+    t, f = _two_sum(al, bl)
+    s, e = _fast_two_sum(s, e + t)
+    return _fast_two_sum(s, e + f)
+
+
+@njit(cache=True)
+def _dd_mul(ah, al, bh, bl):
+    p, e = _two_prod(ah, bh)
+    return _fast_two_sum(p, e + (ah * bl + al * bh))
+
+
+@njit(cache=True)
+def _dd_mul_d(ah, al, b):
+    p, e = _two_prod(ah, b)
+    return _fast_two_sum(p, e + al * b)
+
+
+@njit(cache=True)
+def _expm1_taylor(rh, rl, C):
+    """``exp(r) - 1`` for ``|r| <= 0.0055``, relative error below 14 U2."""
+    k = _EXP_TERMS
+    ph, pl = C[_FACT + 2 * k], C[_FACT + 1 + 2 * k]
+    for k in range(_EXP_TERMS - 1, 0, -1):
+        ph, pl = _dd_mul(ph, pl, rh, rl)
+        ph, pl = _dd_add(ph, pl, C[_FACT + 2 * k], C[_FACT + 1 + 2 * k])
+    return _dd_mul(ph, pl, rh, rl)
+
+
+@njit(cache=True)
+def _exp_dd(th, tl, C):
+    """``exp(t) = 2^k (zh + zl) (1 + θ)`` with ``|θ| <= 8 U2`` for ``|t| <= 700``.
+
+    ``t = n ln2/64 + r``, ``|r| <= ln2/128``: ``exp(t) = 2^(n // 64) 2^((n mod 64)/64)
+    exp(r)``, the table from mpmath, ``r`` exact to within 0.1 U2 (ln2/64 in three parts,
+    ``n c1`` exact).
+    """
+    n = math.floor(th * C[_N_PER_UNIT] + 0.5)
+    rh, rl = _dd_add(th, tl, -n * C[_LN2_64], 0.0)
+    p2, e2 = _two_prod(n, C[_LN2_64 + 1])
+    rh, rl = _dd_add(rh, rl, -p2, -e2)
+    rh, rl = _dd_add(rh, rl, -n * C[_LN2_64 + 2], 0.0)
+    ph, pl = _expm1_taylor(rh, rl, C)
+    j = int(n) % 64
+    Th, Tl = C[_TABLE + 2 * j], C[_TABLE + 1 + 2 * j]
+    qh, ql = _dd_mul(Th, Tl, ph, pl)
+    zh, zl = _dd_add(Th, Tl, qh, ql)
+    return (int(n) - j) // 64, zh, zl
+
+
+@njit(cache=True)
+def _round_dd(zh, zl, err):
+    """``(zh, True)`` when every number within ``4 err`` of ``zh + zl`` rounds to ``zh``.
+
+    Else ``(zh, False)``; also for a zero, not finite or not comfortably normal ``zh``.
+    """
+    a = abs(zh)
+    if not (a >= 2.0**-1000 and a <= 2.0**1000):
+        return zh, False
+    low = zl if zh > 0 else -zl
+    m, e = math.frexp(a)
+    half = math.ldexp(1.0, e - 54)        # half the spacing of the doubles above a
+    below = 0.5 * half if m == 0.5 else half
+    err4 = 4.0 * err
+    slack = 1.0 - 2.0**-30                # covers the rounding of these two sums
+    return zh, (low + err4 < slack * half) and (err4 - low < slack * below)
+
+
+@njit(cache=True)
+def _ln_dd(x, C):
+    """``ln x = eh + el`` within ``err`` for a positive normal finite ``x``; ``ok`` False
+    when the starting guess was too poor for one Newton step.
+
+    ``x = 2^e m``, ``m`` in [1/√2, √2); ``y0`` = libm's ``log(m)`` (any CPU's, a guess
+    only); one Newton step on ``exp(y) = m``: ``y1 = y0 + (m e^-y0 - 1)``, with
+    ``m e^-y0 - 1 = (m - 1)(1 + E) + E``, ``E = expm1(-y0)``, so that it keeps its relative
+    accuracy for ``m`` near 1 (``m - 1`` is exact). ``y1 - ln m = e^δ - 1 - δ`` for
+    ``δ = ln m - y0``, at most ``0.6 δ²``, and ``|δ| <= 1.01 |m e^-y0 - 1|``.
+    """
+    m, e = math.frexp(x)
+    if m < 0.7071067811865476:
+        m, e = 2.0 * m, e - 1
+    y0 = math.log(m)
+    w = -y0
+    if math.floor(w * C[_N_PER_UNIT] + 0.5) == 0.0:
+        Eh, El = _expm1_taylor(w, 0.0, C)
+        errE = 14.0 * _U2 * abs(Eh)
+    else:
+        k, zh, zl = _exp_dd(w, 0.0, C)    # k is 0 or -1 here: scaling is exact
+        Eh, El = _dd_add(math.ldexp(zh, k), math.ldexp(zl, k), -1.0, 0.0)
+        errE = 8.0 * _U2 * math.ldexp(abs(zh), k) + 4.0 * _U2 * abs(Eh)
+    d = m - 1.0                           # exact (Sterbenz)
+    qh, ql = _dd_mul_d(Eh, El, d)
+    uh, ul = _dd_add(d, 0.0, Eh, El)
+    uh, ul = _dd_add(uh, ul, qh, ql)
+    if not abs(uh) <= 2.0**-30:
+        return 0.0, 0.0, 0.0, False
+    lh, ll = _dd_add(y0, 0.0, uh, ul)
+    err = (errE * (1.0 + abs(d)) + 12.0 * _U2 * (abs(d) + abs(Eh) + abs(qh) + abs(lh))
+           + 0.6 * (1.01 * abs(uh)) ** 2)
+    if e == 0:
+        return lh, ll, err, True
+    fe = float(e)
+    sh, sl = _two_prod(fe, C[_LN2 + 1])
+    sh, sl = _dd_add(fe * C[_LN2], 0.0, sh, sl)        # e c1 exact
+    c = fe * C[_LN2 + 2]
+    sh, sl = _dd_add(sh, sl, c, 0.0)
+    rh, rl = _dd_add(sh, sl, lh, ll)
+    err = err + 8.0 * _U2 * abs(sh) + 2.0**-53 * abs(c) + 4.0 * _U2 * abs(rh) + 2.0**-140
+    return rh, rl, err, True
+
+
+@njit(cache=True)
+def _finish_exp(th, tl, errt, C):
+    """``exp(t)`` rounded, ``t`` known to within ``errt``; ``ok`` False if undecided."""
+    if not abs(th) <= _EXP_MAX_ARG:
+        return 0.0, False
+    k, zh, zl = _exp_dd(th, tl, C)
+    y, ok = _round_dd(zh, zl, (8.0 * _U2 + 1.02 * errt) * abs(zh))
+    return math.ldexp(y, k), ok           # exact: the result is a normal double
+
+
+@njit(cache=True)
+def _exp10_rows(x, C):
+    out = np.empty(x.size)
+    ok = np.zeros(x.size, np.bool_)
+    for i in range(x.size):
+        v = x[i]
+        if not abs(v) <= 300.0:
+            continue
+        ah, al = _two_prod(v, C[_LN10])
+        bh, bl = _two_prod(v, C[_LN10 + 1])
+        c = v * C[_LN10 + 2]
+        th, tl = _dd_add(ah, al, bh, bl)
+        th, tl = _dd_add(th, tl, c, 0.0)
+        errt = 8.0 * _U2 * abs(th) + 2.0**-53 * abs(c) + 2.0**-150 * abs(v)
+        out[i], ok[i] = _finish_exp(th, tl, errt, C)
+    return out, ok
+
+
+@njit(cache=True)
+def _log10_rows(x, C):
+    out = np.empty(x.size)
+    ok = np.zeros(x.size, np.bool_)
+    for i in range(x.size):
+        v = x[i]
+        if not (v >= 2.0**-1022 and v <= 1.7976931348623157e308):
+            continue
+        lh, ll, err, good = _ln_dd(v, C)
+        if not good:
+            continue
+        rh, rl = _dd_mul(lh, ll, C[_INV_LN10], C[_INV_LN10 + 1])
+        out[i], ok[i] = _round_dd(rh, rl, 0.44 * err + 9.0 * _U2 * abs(rh))
+    return out, ok
+
+
+@njit(cache=True)
+def _power_rows(x, p, C):
+    out = np.empty(x.size)
+    ok = np.zeros(x.size, np.bool_)
+    for i in range(x.size):
+        v, q = x[i], p[i]
+        if not (v >= 2.0**-1022 and v <= 1.7976931348623157e308 and abs(q) <= 2.0**900):
+            continue
+        lh, ll, err, good = _ln_dd(v, C)
+        if not good:
+            continue
+        th, tl = _dd_mul_d(lh, ll, q)
+        out[i], ok[i] = _finish_exp(th, tl, abs(q) * err + 3.0 * _U2 * abs(th), C)
+    return out, ok
+
+
+def _exp10_fast(x: NDArray) -> tuple[NDArray, NDArray]:
+    return _exp10_rows(x, _C)
+
+
+def _log10_fast(x: NDArray) -> tuple[NDArray, NDArray]:
+    return _log10_rows(x, _C)
+
+
+def _power_fast(x: NDArray, p: NDArray) -> tuple[NDArray, NDArray]:
+    return _power_rows(x, p, _C)
+
+
 def exp10(x: ArrayLike) -> NDArray:
     """``10**x``, correctly rounded, elementwise.
 
@@ -106,7 +385,7 @@ def exp10(x: ArrayLike) -> NDArray:
     >>> float(exp10(0.5)) == 3.1622776601683795
     True
     """
-    return _elementwise(_exp10, x)
+    return _elementwise(_exp10_fast, _exp10, x)
 
 
 def log10(x: ArrayLike) -> NDArray:
@@ -122,7 +401,7 @@ def log10(x: ArrayLike) -> NDArray:
     numpy.ndarray
         ``log10(x)`` with the shape of ``x``.
     """
-    return _elementwise(_log10, x)
+    return _elementwise(_log10_fast, _log10, x)
 
 
 def power(x: ArrayLike, p: ArrayLike) -> NDArray:
@@ -140,7 +419,7 @@ def power(x: ArrayLike, p: ArrayLike) -> NDArray:
     numpy.ndarray
         ``x**p`` with the broadcast shape.
     """
-    return _elementwise(_power, x, p)
+    return _elementwise(_power_fast, _power, x, p)
 
 
 class CircleTable(NamedTuple):

@@ -9,11 +9,14 @@ import platform
 import subprocess
 import sys
 from decimal import Decimal, localcontext
+from fractions import Fraction
 from pathlib import Path
 
+import mpmath
 import numpy as np
 import pytest
 
+from ndva_study import portable as P
 from ndva_study.model import excitation
 from ndva_study.portable import (
     cos_sin_2pi,
@@ -71,6 +74,175 @@ def test_powers_special_values():
     assert power([0.0, 0.0, -2.0, -2.0], [2.0, -1.0, 3.0, 0.5]).tolist()[:3] == [0.0, np.inf,
                                                                                -8.0]
     assert np.isnan(power(-2.0, 0.5))
+
+
+_TRUTH = mpmath.MPContext()
+_TRUTH.prec = 320
+
+
+def _rounded(v) -> float:
+    """The double nearest an mpmath number, ties to even, subnormals included (CPython's
+    int / int is correctly rounded)."""
+    v = _TRUTH.mpf(v)
+    if not _TRUTH.isfinite(v) or v == 0:
+        return float(v)
+    man, exp = int(v.man) * (-1 if v < 0 else 1), int(v.exp)
+    return float(Fraction(man * 2**exp) if exp >= 0 else Fraction(man, 2**-exp))
+
+
+def _true_exp10(x: float) -> float:
+    if x == int(x) and abs(x) < 400:
+        return float(Fraction(10) ** int(x))
+    return _rounded(_TRUTH.power(10, _TRUTH.mpf(x)))
+
+
+def _true_log10(x: float) -> float:
+    return _rounded(_TRUTH.log10(_TRUTH.mpf(x)))
+
+
+def _true_power(x: float, p: float) -> float:
+    if p == int(p) and abs(p) <= 64:
+        return float(Fraction(x) ** int(p))
+    return _rounded(_TRUTH.power(_TRUTH.mpf(x), _TRUTH.mpf(p)))
+
+
+def _hard_inputs() -> dict[str, tuple[np.ndarray, ...]]:
+    """Random and adversarial inputs of the three functions, as (arguments, ...) per name.
+
+    Adversarial: results on or within about 2^-105 of a midpoint between two doubles
+    (``sqrt(1 + j 2^-52)`` for odd ``j`` lies 2^-107 j² below the midpoint ``1 + j 2^-53``;
+    ``(2^27 - j)^2`` for odd ``j`` is a 54-bit odd integer, a midpoint; ``10^23`` too), exact
+    results, results at the powers of two where the spacing of the doubles halves,
+    subnormal and overflowing results, and the exponents the GA and the CMA-ES use.
+    """
+    rng = np.random.default_rng(11)
+    j = np.arange(1, 400, 2, dtype=float)
+    # Inputs rounded from the exact preimage of a midpoint M = 1 ± m 2^-53 (m odd): an
+    # input's rounding moves the result by its condition number (about m 2^-53) times
+    # 2^-53, so these lie within m 2^-106 of M.
+    mids = [_TRUTH.mpf(1) + m * _TRUTH.mpf(2) ** -53 for m in range(1, 120, 2)]
+    mids += [_TRUTH.mpf(1) - m * _TRUTH.mpf(2) ** -54 for m in range(1, 120, 2)]
+    near_exp10 = [float(_TRUTH.log10(M)) for M in mids]
+    bases = np.repeat([3.0, 0.3, 1.7, 20.0], len(mids))
+    near_p = [float(_TRUTH.log(M) / _TRUTH.log(b)) for b in (3.0, 0.3, 1.7, 20.0) for M in mids]
+    one = np.ones_like(j)
+    bits = rng.integers(1, 0x7FF0000000000000, 3000, dtype=np.int64).view(float)
+    eta = np.repeat([16.0, 21.0, -16.0, -21.0, 1 / 16, 1 / 21], 300)
+    pow_x = np.concatenate([
+        rng.uniform(0.0, 2.0, 4000), rng.uniform(0.9, 1.1, eta.size), 1.0 + j * 2.0**-52,
+        1.0 - j * 2.0**-53, 2.0**27 - j, 2.0**18 - j, np.exp(rng.uniform(-700, 700, 2000)),
+        bits[:2000], [2.0, 4.0, 8.0, 9.0, 1e-310, 5e-324, 1.7976931348623157e308, 1.0],
+        rng.uniform(-3.0, 3.0, 300), [0.0, 0.0, 0.0, -8.0, np.inf, np.nan], bases,
+    ])
+    pow_p = np.concatenate([
+        rng.uniform(-21.0, 21.0, 4000), eta, 0.5 * one, 0.5 * one, 2.0 * one, 3.0 * one,
+        rng.uniform(-1.5, 1.5, 2000), rng.uniform(-3.0, 3.0, 2000),
+        [1023.9999, 0.5, 1 / 3, 0.5, 1.01, 0.02, 0.999, 1e300],
+        rng.integers(-5, 6, 300).astype(float), [2.0, -1.0, 0.0, 1 / 3, 0.5, 0.5], near_p,
+    ])
+    exp10_x = np.concatenate([
+        rng.uniform(-1.5, 1.5, 4000), rng.uniform(-310.0, 310.0, 3000),
+        rng.uniform(-324.0, -307.0, 500), np.arange(-30.0, 31.0),
+        rng.uniform(-40.0, 40.0, 500) / 2.302585092994046,  # CMA-ES's step sizes
+        j * 2.0**-53 / 2.302585092994046, -j * 2.0**-54 / 2.302585092994046,
+        [308.2547155599167, 308.25471555991675, 309.0, -323.3, -324.0, 0.0, -0.0, 5e-324,
+         np.inf, -np.inf, np.nan], near_exp10,
+    ])
+    log10_x = np.concatenate([
+        rng.uniform(1e-6, 1e6, 2000), 1.0 + rng.uniform(-1e-6, 1e-6, 1000),
+        1.0 + j * 2.0**-52, 1.0 - j * 2.0**-53, 10.0 ** np.arange(-20.0, 23.0),
+        np.abs(bits), np.arange(1.0, 2000.0), 2.0 ** np.arange(-1074.0, 1024.0, 7.0),
+        [5e-324, 2.2250738585072014e-308, 1.7976931348623157e308, 0.0, -1.0, np.inf, np.nan],
+    ])
+    return {"exp10": (exp10_x,), "log10": (log10_x,), "power": (pow_x, pow_p)}
+
+
+@pytest.fixture(scope="module")
+def hard_inputs():
+    return _hard_inputs()
+
+
+_TRUE = {"exp10": _true_exp10, "log10": _true_log10, "power": _true_power}
+_FAST = {"exp10": P._exp10_rows, "log10": P._log10_rows, "power": P._power_rows}
+_EXACT = {"exp10": P._exp10, "log10": P._log10, "power": P._power}
+_PUBLIC = {"exp10": exp10, "log10": log10, "power": power}
+
+
+@pytest.mark.parametrize("name", ["exp10", "log10", "power"])
+def test_fast_path_is_the_correctly_rounded_result_where_it_decides(name, hard_inputs):
+    args = hard_inputs[name]
+    got, ok = _FAST[name](*args, P._C)
+    idx = np.flatnonzero(ok)
+    truth = [_TRUE[name](*(float(a[i]) for a in args)) for i in idx]
+    assert got[idx].tolist() == truth
+    # Where it does not decide, the 128-bit path does, and the public function is that
+    # path everywhere (the old, all-mpmath implementation, to the bit: NaNs included).
+    public = _PUBLIC[name](*args)
+    exact = np.array([_EXACT[name](*(float(a[i]) for a in args)) for i in range(got.size)])
+    assert public.view(np.int64).tolist() == exact.view(np.int64).tolist()
+    # It decides most of these (the rest are out of its range or adversarial), and
+    # refuses every midpoint it meets.
+    assert ok.mean() > {"exp10": 0.85, "log10": 0.99, "power": 0.8}[name]
+    if name == "power":
+        on_midpoint = (args[1] == 2.0) & (args[0] > 2.0**26) & (args[0] < 2.0**27)
+        assert on_midpoint.sum() == 200 and not ok[on_midpoint].any()
+        assert exact[on_midpoint].tolist() == [float((2**27 - k) ** 2) for k in
+                                               range(1, 400, 2)]
+
+
+def test_fast_path_decides_the_ga_workload():
+    rng = np.random.default_rng(3)
+    genes = rng.uniform(-1.5, 1.5, 20000)
+    _, ok = P._exp10_rows(genes, P._C)
+    assert ok.all()
+    base = rng.uniform(1e-3, 2.0, 20000)
+    for p in (16.0, 21.0, -16.0, -21.0, 1 / 16, 1 / 21):
+        _, ok = P._power_rows(base, np.full(base.size, p), P._C)
+        assert ok.mean() > 0.9999
+
+
+def test_fast_path_error_bounds_hold():
+    # The double-double building blocks against mpmath: their errors stay well inside the
+    # bounds the rounding test assumes (4x of these).
+    rng = np.random.default_rng(8)
+    u2 = 2.0**-106
+    for t in np.concatenate([rng.uniform(-700, 700, 400), rng.uniform(-0.01, 0.01, 200)]):
+        k, zh, zl = P._exp_dd(float(t), 0.0, P._C)
+        true = _TRUTH.exp(_TRUTH.mpf(float(t))) / _TRUTH.mpf(2) ** k
+        assert abs((_TRUTH.mpf(zh) + zl) / true - 1) < 8 * u2
+    for x in np.concatenate([np.exp(rng.uniform(-700, 700, 400)),
+                             1.0 + rng.uniform(-1e-9, 1e-9, 200)]):
+        lh, ll, err, ok = P._ln_dd(float(x), P._C)
+        assert ok and abs(_TRUTH.mpf(lh) + ll - _TRUTH.log(_TRUTH.mpf(float(x)))) < err
+
+
+def test_rounding_test_refuses_every_interval_that_holds_a_midpoint():
+    # Above 1.0 the doubles are 2^-52 apart (midpoint 1 + 2^-53), below it 2^-53 (1 - 2^-54);
+    # the interval is value ± 4 err.
+    def decided(zh, zl, err):
+        return P._round_dd(zh, zl, err)[1]
+
+    assert decided(1.0, 2.0**-53 - 2.0**-70, 2.0**-75)
+    assert not decided(1.0, 2.0**-53 - 2.0**-70, 2.0**-72)
+    assert decided(1.0, -(2.0**-54 - 2.0**-71), 2.0**-76)
+    assert not decided(1.0, -(2.0**-54 - 2.0**-71), 2.0**-73)
+    assert not decided(1.0, -(2.0**-54 + 2.0**-60), 0.0)     # past the midpoint below
+    assert not decided(-1.0, 2.0**-54 - 2.0**-71, 2.0**-73)  # the same, mirrored
+    assert decided(-1.0, 2.0**-54 - 2.0**-71, 2.0**-76)
+    assert decided(3.0, 0.0, 0.0) and decided(1.5, 2.0**-54, 2.0**-60)
+    assert not decided(1.5, 2.0**-54, 2.0**-56)
+    for zh in (0.0, 1e-305, np.inf, np.nan):                # zero, near subnormal, special
+        assert not decided(zh, 0.0, 0.0)
+
+
+def test_a_wrong_fast_path_fails_these_tests(hard_inputs):
+    # The tests above can see a fault: one table entry of 2^(j/64) off in its 56th bit.
+    bad = P._C.copy()
+    bad[P._TABLE + 2 * 37 + 1] += 2.0**-56
+    x = hard_inputs["exp10"][0]
+    got, ok = P._exp10_rows(x, bad)
+    wrong = [i for i in np.flatnonzero(ok) if got[i] != _true_exp10(float(x[i]))]
+    assert len(wrong) > 0
 
 
 def test_circle_table_is_exact_where_the_value_is_known_and_close_elsewhere():
