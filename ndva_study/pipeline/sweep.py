@@ -39,16 +39,17 @@ import threading
 import time
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import pandas as pd
-from matplotlib.figure import Figure
 
 from ..errors import SweepError
 from ..io import read_json, temporary_file, to_jsonable, write_json_atomic, write_text_atomic
-from ..plots.sweeps import sweep_summary_plot
 from ..status import PointStatus
 from .sweep_spec import KERNEL_NAME, RESULTS_PARAMETER, SUMMARY_COLUMNS, SweepSpec, load_sweep
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 __all__ = [
     "PARAMETERS_KEY",
@@ -406,6 +407,10 @@ def _summary(spec: SweepSpec, out_dir: Path, outcomes: Mapping[str, dict[str, An
 
 def _summary_plot(df: pd.DataFrame, spec: SweepSpec) -> Figure:
     """:func:`ndva_study.plots.sweeps.sweep_summary_plot` of the summary, as ``spec`` asks."""
+    # Imported here, in the process that draws: every worker process imports this module,
+    # and the plots package (with matplotlib and the studies it draws) costs seconds each.
+    from ..plots.sweeps import sweep_summary_plot
+
     fixed = {*SUMMARY_COLUMNS, *spec.vary}
     others = [k for k in spec.vary if k != spec.plot_x] if spec.mode == "grid" else []
     return sweep_summary_plot(df, spec.plot_x, [c for c in df.columns if c not in fixed],
