@@ -16,14 +16,17 @@ from ndva_study.plots.tables import MISSING, display_table, format_value
 @pytest.mark.parametrize(("value", "kwargs", "text"), [
     # Significant figures, counted by hand.
     (0.123456, {}, "0.1235"),
-    (123456.0, {}, "123456"),
-    (12345.6, {}, "12346"),
+    (123456.0, {}, "1.235×10⁵"),
+    (12345.6, {}, "1.235×10⁴"),
     (1.0, {}, "1.000"),
     (0.001, {}, "0.001000"),
     (47.528, {"sig": 3}, "47.5"),
+    (373489.87, {"sig": 3}, "3.73×10⁵"),
+    (373.4, {"sig": 3}, "373"),
+    (1234.5, {}, "1234"),
     # Rounding up to the next power of ten keeps sig figures, not sig decimals.
     (9.9996, {}, "10.00"),
-    # Outside 1e-3 .. 1e6: mantissa times a power of ten, with a real minus sign.
+    # Outside 1e-3 .. 10**sig: mantissa times a power of ten, with a real minus sign.
     (-2.44e9, {"sig": 3}, "−2.44×10⁹"),
     (2.77e17, {"sig": 3}, "2.77×10¹⁷"),
     (0.00099, {"sig": 2}, "9.9×10⁻⁴"),

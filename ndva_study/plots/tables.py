@@ -52,8 +52,10 @@ def _number(v: float, sig: int, decimals: int | None) -> str:
         # The exponent after rounding to sig figures: 9.9996 to 4 figures is 10.00.
         mantissa, exp = f"{v:.{sig - 1}e}".split("e")
         e = int(exp)
-        if -3 <= e < 6:
-            text = f"{v:.{max(0, sig - 1 - e)}f}"
+        # Plain only while every digit shown is significant: 373490 to 3 figures is
+        # 3.73×10⁵, not 373490.
+        if -3 <= e < sig:
+            text = f"{v:.{sig - 1 - e}f}"
         else:
             text = f"{mantissa}×10{str(e).translate(_SUPERSCRIPT)}"
     if re.fullmatch(r"-[0.]+", text):
@@ -66,7 +68,7 @@ def format_value(value: Any, sig: int = 4, decimals: int | None = None, *,
     """A value as a reader reads it.
 
     A real number to ``sig`` significant figures, in plain notation from 0.001 to below
-    10⁶ and as ``m×10ᵉ`` outside (or to ``decimals`` fixed decimals); negative numbers
+    ``10**sig`` and as ``m×10ᵉ`` outside (or to ``decimals`` fixed decimals); negative numbers
     with a minus sign (U+2212); integers whole; NaN and None as ``missing``; booleans as
     ``"yes"`` / ``"no"``; a pair of numbers as ``"lo – hi"``; other sequences as their
     formatted items joined by ``"; "`` (``missing`` when empty or every item is missing);
