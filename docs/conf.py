@@ -108,6 +108,9 @@ html_theme_options = {
     "use_edit_page_button": False,
     "navigation_with_keys": False,
 }
+# The study's own stylesheet: the display tables of ndva_study.plots.tables (docs/_static).
+html_static_path = ["_static"]
+html_css_files = ["ndva.css"]
 html_copy_source = False
 html_show_sourcelink = False
 html_last_updated_fmt = None
