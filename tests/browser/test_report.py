@@ -5,7 +5,8 @@ each image must have loaded, each equation must have been typeset by the bundled
 MathJax, no resource may come from anywhere but the report itself, no script may log an
 error, and every internal link must reach an existing file and, for ``#anchor`` links,
 an element with that id. The landing page's screenshot is saved as
-``build/report_landing.png``.
+``build/report_landing.png``. On a 1280 px window every table must fit its page without a
+horizontal scroll bar, and a column that wraps its text must give it at least 200 px.
 """
 
 from __future__ import annotations
@@ -125,3 +126,77 @@ def test_pages_show_the_stored_figures(page):
     _pages()
     html = (REPORT / page).read_text(encoding="utf-8")
     assert html.count("<img") >= 4, f"{page}: expected the study's figures"
+
+
+#: The window a reader on a laptop has (px): tables must fit its content column.
+READER_WINDOW = (1280, 900)
+#: Narrowest a column may be once its text wraps (px): narrower, a row grows to a tower.
+MIN_TEXT_COLUMN = 200
+
+_TABLE_LAYOUT = """
+const canvas = document.createElement('canvas').getContext('2d');
+function natural(cell) {
+  // The cell's width (px) if its text ran on one line per explicit line break.
+  const cs = getComputedStyle(cell);
+  canvas.font = cs.font;
+  const lines = cell.innerText.split('\\n');
+  const text = Math.max(0, ...lines.map(l => canvas.measureText(l.trim()).width));
+  return text + parseFloat(cs.paddingLeft) + parseFloat(cs.paddingRight);
+}
+const article = document.querySelector('article') || document.body;
+return Array.from(article.querySelectorAll('table')).filter(t => t.offsetParent).map((t, k) => {
+  const box = t.getBoundingClientRect();
+  const hidden = [];
+  for (let e = t.parentElement; e && e !== article.parentElement; e = e.parentElement) {
+    if (e.scrollWidth > e.clientWidth + 1) hidden.push(
+        `${e.tagName.toLowerCase()}.${e.className} scrolls ${e.scrollWidth}/${e.clientWidth} px`);
+  }
+  const art = article.getBoundingClientRect();
+  const squeezed = [];
+  const rows = Array.from(t.tBodies).flatMap(b => Array.from(b.rows));
+  const heads = Array.from(t.tHead ? t.tHead.rows[t.tHead.rows.length - 1].cells : []);
+  const columns = new Map();
+  for (const row of rows) {
+    let x = 0;
+    for (const cell of row.cells) {
+      const c = columns.get(x) || {width: 0, need: 0, sample: ''};
+      const need = natural(cell);
+      c.width = Math.max(c.width, cell.getBoundingClientRect().width);
+      if (need > c.need) { c.need = need; c.sample = cell.innerText.slice(0, 40); }
+      columns.set(x, c);
+      x += cell.colSpan;
+    }
+  }
+  for (const [x, c] of columns) {
+    // A column may be narrower than its text only if it still gives the text 200 px.
+    if (c.width + 1 < Math.min(c.need, MIN_TEXT_COLUMN)) squeezed.push(
+        `column ${x} (${heads[x] ? heads[x].innerText.trim() : ''}) ${Math.round(c.width)} px `
+        + `for text of ${Math.round(c.need)} px, e.g. "${c.sample}"`);
+  }
+  return {index: k, width: Math.round(box.width), right: Math.round(box.right),
+          limit: Math.round(art.right), hidden: hidden, squeezed: squeezed,
+          head: heads.map(h => h.innerText.trim()).join(' | ').slice(0, 80)};
+});
+""".replace("MIN_TEXT_COLUMN", str(MIN_TEXT_COLUMN))
+
+
+def test_tables_fit_the_page_and_give_text_columns_room(chrome):
+    """On a 1280 px window no table is cut off at the right or hidden behind a
+    horizontal scroll bar, and no column wraps its text into less than 200 px."""
+    pages = _pages()
+    chrome.set_window_size(*READER_WINDOW)
+    problems: list[str] = []
+    n_tables = 0
+    for page in pages:
+        name = page.relative_to(REPORT)
+        chrome.get(page.as_uri())
+        for t in chrome.execute_script(_TABLE_LAYOUT):
+            n_tables += 1
+            where = f"{name}: table {t['index']} [{t['head']}]"
+            if t["right"] > t["limit"] + 1:
+                problems.append(f"{where}: {t['width']} px wide, its right edge at "
+                                f"{t['right']} px, past the page's {t['limit']} px")
+            problems += [f"{where}: {h}" for h in t["hidden"]]
+            problems += [f"{where}: {s}" for s in t["squeezed"]]
+    assert n_tables >= 10, f"expected the chapters' tables, found {n_tables}"
+    assert not problems, "\n".join(problems)
