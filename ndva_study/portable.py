@@ -111,7 +111,9 @@ def _power(x: float, p: float) -> float:
 # then the correctly rounded double, whatever the computation's last bits were.
 
 _U2 = 2.0**-106
-_EXP_TERMS = 12     # Taylor terms of expm1 on |r| <= ln2/128: remainder below 2^-120 |r|
+_STEPS = 256        # table steps per octave of exp: |r| <= ln2/512 < 0.00136
+_EXP_TERMS = 10     # Taylor terms of expm1(r): remainder below 2^-120 |r|
+_DD_TERMS = 6       # in double-double; the terms r^6/7! on (below 2^-69) in doubles
 _EXP_MAX_ARG = 700.0  # |t| of exp(t) on the fast path: the result stays a normal double
 
 
@@ -135,14 +137,14 @@ def _constants() -> NDArray:
     with _MP.workprec(320):
         ln2, ln10 = _MP.log(2), _MP.log(10)
         rows = [
-            *_split(ln2 / 64, 36),      # _LN2_64: |n| < 2^17, so n c1 is exact
+            *_split(ln2 / _STEPS, 34),  # _LN2_STEP: |n| < 2^19, so n c1 is exact
             *_split(ln2, 42),           # _LN2: |e| < 2^11, so e c1 is exact
             *_split(ln10, 53),          # _LN10
             *_dd(1 / ln10),             # _INV_LN10
-            float(64 / ln2),            # _N_PER_UNIT: only picks n
+            float(_STEPS / ln2),        # _N_PER_UNIT: only picks n
         ]
-        for j in range(64):             # _TABLE: 2^(j/64)
-            rows += _dd(_MP.power(2, _MP.mpf(j) / 64))
+        for j in range(_STEPS):         # _TABLE: 2^(j/256)
+            rows += _dd(_MP.power(2, _MP.mpf(j) / _STEPS))
         for k in range(_EXP_TERMS + 1):  # _FACT: 1/k!
             rows += _dd(1 / _MP.factorial(k))
     out = np.array(rows)
@@ -151,7 +153,8 @@ def _constants() -> NDArray:
 
 
 # Offsets into _C (compile-time constants of the kernels).
-_LN2_64, _LN2, _LN10, _INV_LN10, _N_PER_UNIT, _TABLE, _FACT = 0, 3, 6, 9, 11, 12, 140
+_LN2_STEP, _LN2, _LN10, _INV_LN10, _N_PER_UNIT, _TABLE = 0, 3, 6, 9, 11, 12
+_FACT = _TABLE + 2 * _STEPS
 _C = _constants()
 
 
@@ -203,34 +206,41 @@ def _dd_mul_d(ah, al, b):
 
 @njit(cache=True)
 def _expm1_taylor(rh, rl, C):
-    """``exp(r) - 1`` for ``|r| <= 0.0055``, relative error below 14 U2."""
-    k = _EXP_TERMS
-    ph, pl = C[_FACT + 2 * k], C[_FACT + 1 + 2 * k]
-    for k in range(_EXP_TERMS - 1, 0, -1):
-        ph, pl = _dd_mul(ph, pl, rh, rl)
+    """``exp(r) - 1`` for ``|r| <= 0.00136``, relative error below 14 U2.
+
+    ``r (1/1! + r (1/2! + ... r (1/6! + r q)))``, Horner in double-doubles, with
+    ``q = 1/7! + r (1/8! + ...)`` in doubles: ``r q`` is below 2^-69 of the sum, so its
+    few rounding errors stay below 2^-120 of it.
+    """
+    q = C[_FACT + 2 * _EXP_TERMS]
+    for k in range(_EXP_TERMS - 1, _DD_TERMS, -1):
+        q = q * rh + C[_FACT + 2 * k]
+    ph, pl = _two_prod(q, rh)
+    for k in range(_DD_TERMS, 0, -1):
         ph, pl = _dd_add(ph, pl, C[_FACT + 2 * k], C[_FACT + 1 + 2 * k])
-    return _dd_mul(ph, pl, rh, rl)
+        ph, pl = _dd_mul(ph, pl, rh, rl)
+    return ph, pl
 
 
 @njit(cache=True)
 def _exp_dd(th, tl, C):
     """``exp(t) = 2^k (zh + zl) (1 + θ)`` with ``|θ| <= 8 U2`` for ``|t| <= 700``.
 
-    ``t = n ln2/64 + r``, ``|r| <= ln2/128``: ``exp(t) = 2^(n // 64) 2^((n mod 64)/64)
-    exp(r)``, the table from mpmath, ``r`` exact to within 0.1 U2 (ln2/64 in three parts,
+    ``t = n ln2/256 + r``, ``|r| <= ln2/512``: ``exp(t) = 2^(n // 256) 2^((n mod 256)/256)
+    exp(r)``, the table from mpmath, ``r`` exact to within 0.1 U2 (ln2/256 in three parts,
     ``n c1`` exact).
     """
     n = math.floor(th * C[_N_PER_UNIT] + 0.5)
-    rh, rl = _dd_add(th, tl, -n * C[_LN2_64], 0.0)
-    p2, e2 = _two_prod(n, C[_LN2_64 + 1])
+    rh, rl = _dd_add(th, tl, -n * C[_LN2_STEP], 0.0)
+    p2, e2 = _two_prod(n, C[_LN2_STEP + 1])
     rh, rl = _dd_add(rh, rl, -p2, -e2)
-    rh, rl = _dd_add(rh, rl, -n * C[_LN2_64 + 2], 0.0)
+    rh, rl = _dd_add(rh, rl, -n * C[_LN2_STEP + 2], 0.0)
     ph, pl = _expm1_taylor(rh, rl, C)
-    j = int(n) % 64
+    j = int(n) % _STEPS
     Th, Tl = C[_TABLE + 2 * j], C[_TABLE + 1 + 2 * j]
     qh, ql = _dd_mul(Th, Tl, ph, pl)
     zh, zl = _dd_add(Th, Tl, qh, ql)
-    return (int(n) - j) // 64, zh, zl
+    return (int(n) - j) // _STEPS, zh, zl
 
 
 @njit(cache=True)
@@ -494,11 +504,19 @@ def harmonic_sum(amplitudes: ArrayLike, orders: ArrayLike, n: int) -> NDArray:
     if F0.shape != h.shape or F0.ndim != 1:
         raise ValueError(f"amplitudes, orders: expected two vectors of one length, got "
                          f"shapes {F0.shape} and {h.shape}")
+    # Every simulation of a scenario asks for the same force: computed once (0.35 ms).
+    return _harmonic_sum(F0.tobytes(), h.tobytes(), n).copy()
+
+
+@functools.lru_cache(maxsize=16)
+def _harmonic_sum(F0_bytes: bytes, h_bytes: bytes, n: int) -> NDArray:
+    F0, h = np.frombuffer(F0_bytes), np.frombuffer(h_bytes, dtype=np.int64)
     cos = cos_sin_2pi(n).cos
     j = np.arange(n, dtype=np.int64)
     F = np.zeros(n)
     for Fi, hi in zip(F0, h, strict=True):
         F = F + Fi * cos[(hi * j) % n]
+    F.setflags(write=False)
     return F
 
 

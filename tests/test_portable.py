@@ -210,6 +210,10 @@ def test_fast_path_error_bounds_hold():
         k, zh, zl = P._exp_dd(float(t), 0.0, P._C)
         true = _TRUTH.exp(_TRUTH.mpf(float(t))) / _TRUTH.mpf(2) ** k
         assert abs((_TRUTH.mpf(zh) + zl) / true - 1) < 8 * u2
+    for r in np.concatenate([rng.uniform(-0.00136, 0.00136, 300), [0.00136, -0.00136]]):
+        ph, pl = P._expm1_taylor(float(r), 0.0, P._C)
+        true = _TRUTH.expm1(_TRUTH.mpf(float(r)))
+        assert abs((_TRUTH.mpf(ph) + pl) / true - 1) < 14 * u2
     for x in np.concatenate([np.exp(rng.uniform(-700, 700, 400)),
                              1.0 + rng.uniform(-1e-9, 1e-9, 200)]):
         lh, ll, err, ok = P._ln_dd(float(x), P._C)
@@ -263,6 +267,10 @@ def test_harmonic_sum_is_eq9_on_the_grid(reference):
     F = harmonic_sum(reference.F0, reference.harmonics, n)
     np.testing.assert_allclose(F, excitation(t, reference.f, reference.F0), rtol=0,
                                atol=1e-12 * float(np.sum(reference.F0)))
+    # Computed once per force: a caller's copy can be changed without changing the next.
+    F[:] = 0.0
+    assert harmonic_sum(reference.F0, reference.harmonics, n).tolist() == \
+        harmonic_sum(list(reference.F0), list(reference.harmonics), n).tolist() != F.tolist()
 
 
 def test_slowest_decay_matches_the_eigenvalues():
