@@ -100,3 +100,22 @@ def test_penalty_logarithm_is_log1p_without_numpys_simd_loop():
     np.testing.assert_allclose(got, np.log1p(x), rtol=1e-15, atol=0)
     order = np.argsort(x, kind="stable")
     assert np.all(np.diff(got[order]) >= 0)  # monotone: the ranking of violations kept
+
+
+def test_seeds_within_counts_by_hand():
+    import pandas as pd
+
+    runs = pd.DataFrame({"optimiser": ["GA", "GA", "GA", "DE", "DE", "CMA-ES"],
+                         "seed": [0, 1, 2, 0, 1, 0],
+                         "best_fitness": [1.0005e-5, 1.0011e-5, math.nan, 1.0e-5, 2e-5, 0.9e-5],
+                         "feasible": [True, True, False, True, True, True], "n_evals": 500})
+    comp = optimisers.OptimiserComparison(runs=runs, traces=pd.DataFrame(), settings={})
+    # 1e-5 (1 + 1e-3) = 1.001e-5: 1.0005e-5 in, 1.0011e-5 out, NaN (no design) out.
+    assert comp.seeds_within(1e-5) == {"GA": 1, "DE": 1, "CMA-ES": 1}
+    assert list(comp.seeds_within(1e-5)) == list(comp.summary.index)
+    assert comp.seeds_within(1e-5, rtol=0.0) == {"GA": 0, "DE": 1, "CMA-ES": 1}
+    assert comp.seeds_within(2e-5, rtol=0.0) == {"GA": 2, "DE": 2, "CMA-ES": 1}
+    with pytest.raises(ValueError, match="target: expected a positive finite"):
+        comp.seeds_within(math.nan)
+    with pytest.raises(ValueError, match=r"rtol: expected a finite tolerance >= 0, got -0\.1"):
+        comp.seeds_within(1e-5, rtol=-0.1)

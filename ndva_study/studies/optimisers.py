@@ -391,6 +391,39 @@ class OptimiserComparison:
     wall_time: float = math.nan
     n_batches: int = 0
 
+    def seeds_within(self, target: float, rtol: float = 1e-3) -> dict[str, int]:
+        """Per optimiser, how many of its seeds came within ``rtol`` of ``target``.
+
+        A seed counts when its best Eq. (12) is at most ``target (1 + rtol)``: it found
+        (nearly) the design of a longer run. Seeds without a feasible design never count.
+
+        Parameters
+        ----------
+        target : float
+            The Eq. (12) value to reach (m), e.g. the best of the long GA runs.
+        rtol : float
+            Relative tolerance (-), at least 0.
+
+        Returns
+        -------
+        dict of str to int
+            Optimiser to its number of seeds, in the order of :attr:`summary`.
+
+        Raises
+        ------
+        ValueError
+            For a ``target`` that is not a positive finite number or a negative or
+            non-finite ``rtol``.
+        """
+        if not (math.isfinite(target) and target > 0):
+            raise ValueError(f"target: expected a positive finite Eq. (12) value (m), got "
+                             f"{target!r}")
+        if not (math.isfinite(rtol) and rtol >= 0):
+            raise ValueError(f"rtol: expected a finite tolerance >= 0, got {rtol!r}")
+        limit = target * (1 + rtol)
+        return {name: int((g["best_fitness"] <= limit).sum())
+                for name, g in self.runs.groupby("optimiser", sort=False)}
+
     @property
     def summary(self) -> pd.DataFrame:
         """Per optimiser: min, median, max of the best Eq. (12) (m) and of evaluations."""
