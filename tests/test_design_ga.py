@@ -17,8 +17,8 @@ from pymoo.core.population import Population
 from ndva_study import design as O
 from ndva_study import io as R
 from ndva_study.model import Absorber
-from ndva_study.periodic import solve_periodic
 from ndva_study.paths import RESULTS, GAFile, ga_result, ga_seed_results
+from ndva_study.periodic import solve_periodic
 from ndva_study.status import Status
 from ndva_study.steady import settle_periods, steady_state
 
