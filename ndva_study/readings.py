@@ -10,6 +10,11 @@ the BPF fixes ``m2 = a1 / (2π BPF)²``, Table 1's mass ratio ``m1 = m2 / μ``, 
 frequency ratio ``k1 = m1 (2π BPF / r)²``, the DVA on the BPF ``k2 = m2 (2π BPF)²``.
 ``python -m ndva_study.readings`` writes ``data/scenarios/<name>.toml``;
 ``--check`` says whether the committed files are what the readings give.
+
+Each reading also carries a plausibility ``weight`` (≥ 0, relative to the others' and
+dimensionless) with its ``weight_reason``: a rotorcraft engineer's judgement of how
+likely the reading is to be the paper's own set-up. :func:`plausibility_weights` collects
+them for :mod:`ndva_study.studies.ensemble`, which weighs each claim's verdicts with them.
 """
 
 from __future__ import annotations
@@ -42,6 +47,7 @@ __all__ = [
     "Reading",
     "load_readings",
     "main",
+    "plausibility_weights",
     "reading_scenario",
     "scenario_document",
     "write_scenario_files",
@@ -96,11 +102,18 @@ class Reading:
         What it assumes, in a sentence or two.
     changes : mapping of str to Change
         The assumptions it changes (keys of :data:`CHANGES`); empty for the reference.
+    weight : float or None
+        Its plausibility weight (-, ≥ 0, relative to the other readings' weights; 0 leaves
+        it out of the ensemble), None when the file gives none.
+    weight_reason : str
+        Why it weighs what it does (empty without a weight).
     """
 
     name: str
     statement: str
     changes: Mapping[str, Change] = field(default_factory=dict)
+    weight: float | None = None
+    weight_reason: str = ""
 
     @property
     def scenario_path(self) -> Path:
@@ -120,17 +133,22 @@ def load_readings(path: str | Path = READINGS) -> dict[str, Reading]:
     ------
     DataError
         Naming the reading and the key for a missing statement, an unknown change, a
-        change without a reason, or a file whose first reading is not the reference.
+        change without a reason, a weight that is not a finite number ≥ 0 or that comes
+        without its reason (or a reason without a weight), or a file whose first reading
+        is not the reference.
     """
     doc = read_toml(path, DataError, "readings file")
     out: dict[str, Reading] = {}
     for name, rec in doc.items():
         if not isinstance(rec, dict) or not str(rec.get("statement", "")).strip():
             raise DataError(f"{path}: [{name}] needs a 'statement'")
-        extra = sorted(set(rec) - {"statement", "changes", "search"})
+        extra = sorted(set(rec) - {"statement", "changes", "search", "weight",
+                                   "weight_reason"})
         if extra:
             raise DataError(f"{path}: [{name}] has an unknown key {extra[0]!r}; expected "
-                            f"'statement', 'changes' and 'search'")
+                            f"'statement', 'changes', 'search', 'weight' and "
+                            f"'weight_reason'")
+        weight, weight_reason = _weight(path, name, rec)
         raw = dict(rec.get("changes", {}))
         if "search" in rec:
             raw.update(_searched_changes(Path(path), name, str(rec["search"])))
@@ -142,9 +160,60 @@ def load_readings(path: str | Path = READINGS) -> dict[str, Reading]:
             if not isinstance(ch, dict) or "value" not in ch or not str(ch.get("reason", "")):
                 raise DataError(f"{path}: [{name}.changes.{key}] needs 'value' and 'reason'")
             changes[key] = Change(ch["value"], str(ch["reason"]))
-        out[name] = Reading(name, str(rec["statement"]), MappingProxyType(changes))
+        out[name] = Reading(name, str(rec["statement"]), MappingProxyType(changes), weight,
+                            weight_reason)
     if next(iter(out), None) != REFERENCE or out[REFERENCE].changes:
         raise DataError(f"{path}: expected [{REFERENCE}] first, with no changes")
+    return out
+
+
+def _weight(path: str | Path, name: str, rec: Mapping[str, Any]) -> tuple[float | None, str]:
+    """A reading's plausibility weight and its reason, checked; (None, "") without one."""
+    if "weight" not in rec:
+        if "weight_reason" in rec:
+            raise DataError(f"{path}: [{name}] has a 'weight_reason' but no 'weight'; "
+                            "expected both or neither")
+        return None, ""
+    w = rec["weight"]
+    if (isinstance(w, bool) or not isinstance(w, (int, float)) or not math.isfinite(w)
+            or w < 0):
+        raise DataError(f"{path}: [{name}] weight = {w!r}; expected a finite number >= 0 "
+                        "(the reading's plausibility relative to the others')")
+    why = rec.get("weight_reason")
+    if not isinstance(why, str) or not why.strip():
+        raise DataError(f"{path}: [{name}] weight = {w!r} needs a 'weight_reason' (a "
+                        f"non-empty string), got {why!r}")
+    return float(w), why
+
+
+def plausibility_weights(readings: Mapping[str, Reading]) -> dict[str, float]:
+    """Every reading's plausibility weight (-), in the readings' order.
+
+    Parameters
+    ----------
+    readings : mapping of str to Reading
+        As :func:`load_readings` gives them.
+
+    Returns
+    -------
+    dict of str to float
+        By reading name; relative weights, not normalised.
+
+    Raises
+    ------
+    DataError
+        Naming the first reading without a weight, or when every weight is 0 (nothing
+        to weigh the verdicts with).
+    """
+    out = {}
+    for name, r in readings.items():
+        if r.weight is None:
+            raise DataError(f"reading {name!r} has no 'weight'; expected a plausibility "
+                            "weight >= 0 with its 'weight_reason' (data/readings.toml)")
+        out[name] = r.weight
+    if out and not any(out.values()):
+        raise DataError(f"every weight is 0 (readings {list(out)}); expected at least one "
+                        "reading with a positive weight")
     return out
 
 

@@ -97,6 +97,76 @@ def test_a_missing_readings_file_is_a_data_error(tmp_path):
         readings.load_readings(tmp_path / "absent.toml")
 
 
+# -- plausibility weights ---------------------------------------------------------------------
+
+
+def test_every_committed_reading_has_a_weight_with_its_reason():
+    raw = tomllib.loads(READINGS.read_text(encoding="utf-8"))
+    got = readings.load_readings()
+    weights = readings.plausibility_weights(got)
+    assert list(weights) == NAMES
+    for name, rec in raw.items():
+        assert weights[name] == rec["weight"] >= 0
+        assert got[name].weight_reason == rec["weight_reason"] and rec["weight_reason"].strip()
+    assert sum(weights.values()) > 0
+
+
+def test_a_weight_and_its_reason_are_read_as_given(tmp_path):
+    path = _write(tmp_path, _REF + 'weight = 1\nweight_reason = "why"\n'
+                                   '[b]\nstatement = "b"\nweight = 0.0\nweight_reason = "out"\n')
+    got = readings.load_readings(path)
+    assert (got["reference"].weight, got["reference"].weight_reason) == (1.0, "why")
+    assert isinstance(got["reference"].weight, float)
+    assert (got["b"].weight, got["b"].weight_reason) == (0.0, "out")
+    assert readings.plausibility_weights(got) == {"reference": 1.0, "b": 0.0}
+
+
+@pytest.mark.parametrize(("weight", "match"), [
+    ("-0.1", r"\[b\] weight = -0.1; expected a finite number >= 0"),
+    ('"heavy"', r"\[b\] weight = 'heavy'; expected a finite number >= 0"),
+    ("true", r"\[b\] weight = True; expected a finite number >= 0"),
+    ("nan", r"\[b\] weight = nan; expected a finite number >= 0"),
+    ("inf", r"\[b\] weight = inf; expected a finite number >= 0"),
+    ("[0.5]", r"\[b\] weight = \[0.5\]; expected a finite number >= 0"),
+])
+def test_a_weight_that_is_not_a_finite_number_at_least_0_names_the_reading(
+        tmp_path, weight, match):
+    path = _write(tmp_path, _REF + f'[b]\nstatement = "b"\nweight = {weight}\n'
+                                   'weight_reason = "r"\n')
+    with pytest.raises(DataError, match=match):
+        readings.load_readings(path)
+
+
+@pytest.mark.parametrize(("lines", "match"), [
+    ("weight = 0.5\n", r"\[b\] weight = 0.5 needs a 'weight_reason' \(a non-empty string\), "
+                       r"got None"),
+    ('weight = 0.5\nweight_reason = "  "\n', r"\[b\] weight = 0.5 needs a 'weight_reason'.*"
+                                             r"got '  '"),
+    ("weight = 0.5\nweight_reason = 3\n", r"\[b\] weight = 0.5 needs a 'weight_reason'.*got 3"),
+    ('weight_reason = "r"\n', r"\[b\] has a 'weight_reason' but no 'weight'"),
+    ("wieght = 0.5\n", r"\[b\] has an unknown key 'wieght'; expected .*'weight' and "
+                       r"'weight_reason'"),
+])
+def test_a_weight_without_its_reason_or_a_reason_without_a_weight_is_refused(
+        tmp_path, lines, match):
+    path = _write(tmp_path, _REF + '[b]\nstatement = "b"\n' + lines)
+    with pytest.raises(DataError, match=match):
+        readings.load_readings(path)
+
+
+def test_the_weights_need_one_for_every_reading_and_one_above_0(tmp_path):
+    some = readings.load_readings(_write(tmp_path, _REF + 'weight = 1\nweight_reason = "r"\n'
+                                                          '[b]\nstatement = "b"\n'))
+    with pytest.raises(DataError, match=r"reading 'b' has no 'weight'; expected a "
+                                        r"plausibility weight >= 0"):
+        readings.plausibility_weights(some)
+    zero = readings.load_readings(_write(tmp_path, _REF + 'weight = 0\nweight_reason = "r"\n',
+                                         "zero.toml"))
+    with pytest.raises(DataError, match=r"every weight is 0 \(readings \['reference'\]\); "
+                                        "expected at least one"):
+        readings.plausibility_weights(zero)
+
+
 # -- `search = "<json>"` ---------------------------------------------------------------------
 
 
