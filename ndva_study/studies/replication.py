@@ -69,7 +69,7 @@ def dva_bpf_attenuation_exact(scenario: Scenario) -> float:
     return float(attenuation_ratio(A, A0)[scenario.bpf_index])
 
 
-def dva_damping_for_attenuation(scenario: Scenario, target: float = REPORTED["dva_bpf"]) -> float:
+def dva_damping_for_attenuation(scenario: Scenario, target: float | None = None) -> float:
     """The absorber damping ratio zeta2 at which the BPF-tuned DVA attenuates ``target`` %.
 
     Attenuation at the tuned frequency falls monotonically with zeta2 (the notch fills
@@ -80,8 +80,9 @@ def dva_damping_for_attenuation(scenario: Scenario, target: float = REPORTED["dv
     ----------
     scenario : Scenario
         Supplies the primary and the DVA (m2, k2); its own zeta2 is replaced.
-    target : float
-        Attenuation at the BPF (%); default the paper's 67.1 %.
+    target : float, optional
+        Attenuation at the BPF (%); default the paper's 67.1 % (read when called: an
+        installed package without ``data/paper.toml`` still imports).
 
     Returns
     -------
@@ -90,8 +91,10 @@ def dva_damping_for_attenuation(scenario: Scenario, target: float = REPORTED["dv
     """
     from scipy.optimize import brentq
 
+    goal = REPORTED["dva_bpf"] if target is None else target
+
     def gap(z: float) -> float:
-        return dva_bpf_attenuation_exact(dataclasses.replace(scenario, zeta2=z)) - target
+        return dva_bpf_attenuation_exact(dataclasses.replace(scenario, zeta2=z)) - goal
 
     lo, hi = 1e-6, 1.0
     if gap(lo) * gap(hi) > 0:
