@@ -174,7 +174,13 @@ def test_write_ga_summary_refuses_runs_of_two_readings_and_a_bad_variant(tiny_ru
     assert not list(tmp_path.iterdir())
 
 
-@pytest.mark.parametrize("variant", _VARIANTS)
+# From rest on DOP853: the paper's equal-mass optimum and the wide box's (the study's best
+# NDVA). The free-mass and relative-weight optima, minutes more of make test, are checked
+# by the periodic test below with every seed.
+_FROM_REST = ("equal", "wide")
+
+
+@pytest.mark.parametrize("variant", _FROM_REST)
 def test_each_variants_best_design_is_a_reproducible_steady_state_under_dop853(ref, variant):
     # Independent of the fast RK4 path the GA used: scipy's DOP853 at rtol 1e-10 through
     # the same procedure from rest (settling, windows, one-period return, twin run from a

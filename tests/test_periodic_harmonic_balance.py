@@ -3,8 +3,6 @@ two routes that share no code."""
 
 from __future__ import annotations
 
-import dataclasses
-
 import numpy as np
 import pytest
 
@@ -27,14 +25,14 @@ def test_harmonic_balance_of_the_linear_dva_is_the_exact_frf(ref):
 
 
 def test_harmonic_balance_of_the_ndva_agrees_with_time_integration_and_shooting(
-        dop853_steady_state, ref):
+        dop853_periodic, ref):
     hb = solve_harmonic_balance(ref, "nonlinear")
     assert hb.converged and hb.residual < 1e-9
-    # Two routes that share no code: frequency domain against DOP853 in time.
-    # The steady state converged far tighter than the study needs, to see how close.
-    tight = dataclasses.replace(ref, steady_rtol=1e-9, steady_atol=1e-15)
-    long = dop853_steady_state(tight, "nonlinear")
-    np.testing.assert_allclose(hb.amplitudes, long.amplitudes, rtol=1e-7)
+    # Two routes that share no code: frequency domain against DOP853 in time (Newton on
+    # its one-period map from the balance's state, closed to 1e-9 of the orbit's range).
+    orbit = dop853_periodic(ref, "nonlinear", hb.y0)
+    assert orbit.residual <= 1e-9
+    np.testing.assert_allclose(hb.amplitudes, orbit.amplitudes, rtol=1e-7)
     shot = solve_periodic(ref, "nonlinear")
     np.testing.assert_allclose(hb.amplitudes, shot.amplitudes, rtol=2e-4)
     assert hb.stable == shot.stable
