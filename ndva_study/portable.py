@@ -118,7 +118,7 @@ _EXP_MAX_ARG = 700.0  # |t| of exp(t) on the fast path: the result stays a norma
 
 
 def _dd(v) -> tuple[float, float]:
-    """The double-double nearest an mpmath number (or an exact Fraction)."""
+    """The double-double nearest an mpmath number."""
     hi = float(v)
     return hi, float(v - _MP.mpf(hi))
 
