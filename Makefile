@@ -9,7 +9,7 @@ export PYDEVD_DISABLE_FILE_VALIDATION := 1
 NOTEBOOKS := $(sort $(wildcard notebooks/[0-9][0-9]_*.ipynb)) notebooks/reading_chain.ipynb
 SWEEP ?= rotor_speed
 
-.PHONY: env figures readings test unit nbval lint bench sweep lab explore report browser clean
+.PHONY: env figures readings ensemble test unit nbval lint bench sweep lab explore report browser clean
 
 env: $(STAMP)
 
@@ -24,13 +24,15 @@ $(STAMP): environment.txt pyproject.toml etc/ipython_kernel_config.py
 	touch $(STAMP)
 
 # Everything the study computes: the readings (from scratch), the best linear absorber of
-# each, then every notebook in order, then the README's findings table from the results.
+# each, then every notebook in order, then the README's findings table from the results,
+# then the claims' probabilities over the readings.
 figures: $(STAMP)
 	rm -rf build/sweeps/readings
 	$(MAKE) --no-print-directory readings
 	$(PY) -m ndva_study.studies.linear_baseline
 	$(PY) -m ndva_study.pipeline.notebooks $(NOTEBOOKS)
 	$(PY) -m ndva_study.studies.readings_report --update-readme
+	$(MAKE) --no-print-directory ensemble
 
 # The paper-consistent reading (a search), every reading's scenario file, and the whole
 # chain per reading (a sweep, resumable: rerun after an interruption; SWEEP_ARGS passes
@@ -39,6 +41,11 @@ readings: $(STAMP)
 	$(PY) -m ndva_study.studies.consistency
 	$(PY) -m ndva_study.readings
 	$(PY) -m ndva_study.pipeline.sweep data/sweeps/readings.toml $(SWEEP_ARGS)
+
+# The probability of each claim over the readings, weighted by their plausibility
+# (data/readings.toml), from the saved results: data/results/claim_probability.csv.
+ensemble: $(STAMP)
+	$(PY) -m ndva_study.studies.ensemble
 
 test: unit nbval lint browser
 
