@@ -16,6 +16,7 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
+from .. import portable
 from ..paper import table1_absorber
 from ..periodic import solve_periodic
 from ..scenario import load_scenario, reference_scenario_path
@@ -33,8 +34,9 @@ def warm_up() -> dict[str, float]:
     dict of str to float
         Seconds taken by ``steady_state_batch`` (the batched steady state and the settling
         decay, with and without an absorber), ``simulate`` (the recorded time history)
-        and ``solve_periodic`` (shooting and its variational equations). Compiles where
-        the cache is cold, loads where it is warm.
+        ``solve_periodic`` (shooting and its variational equations) and ``portable``
+        (the correctly rounded ``exp10``, ``log10`` and ``power`` of the GA's genes).
+        Compiles where the cache is cold, loads where it is warm.
     """
     s = load_scenario(reference_scenario_path())
     t1 = table1_absorber(s)
@@ -45,6 +47,8 @@ def warm_up() -> dict[str, float]:
                                                           has_absorber=False)),
         "simulate": lambda: simulate(s, "linear", t_end=4.0 / s.f_rot),
         "solve_periodic": lambda: solve_periodic(s, t1, guess="linear"),
+        "portable": lambda: (portable.exp10(np.array([0.5])), portable.log10(np.array([2.0])),
+                             portable.power(np.array([2.0]), np.array([0.5]))),
     }
     seconds = {}
     for name, call in parts.items():
