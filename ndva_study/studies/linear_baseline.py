@@ -166,7 +166,8 @@ def best_linear_absorber(scenario: Scenario, r_bounds: tuple[float, float] = R_B
                           method="bounded", options={"xatol": 1e-10})
     r = float(res.x) if res.fun <= I[j] else float(grid[j])
     eq12 = float(linear_eq12(scenario, r))
-    k2 = scenario.m2 * (2.0 * math.pi * scenario.BPF * r) ** 2
+    wr = 2.0 * math.pi * scenario.BPF * r
+    k2 = scenario.m2 * (wr * wr)   # a product, not libm's pow: the same bits on every CPU
     edge = min(abs(r - lo), abs(r - hi)) <= 1e-6 * r
     return LinearBaseline(reading=reading or scenario.name, r=r, k2=k2, eq12=eq12,
                           m2=scenario.m2, zeta2=scenario.zeta2, r_bounds=(lo, hi),
