@@ -20,7 +20,7 @@ from ..scenario import Scenario, load_scenario
 from ..spectrum import Measurement
 from .comparison import evaluate_table1
 from .ga import GA_MAX_WINDOWS, run_ga, write_ga_result, write_ga_summary
-from .genes import GABounds, load_bounds
+from .genes import GABounds, load_bounds, with_fixed_mass_ratio
 from .objective import Policy, validate_weights
 
 __all__ = [
@@ -67,6 +67,9 @@ def _checked(a: argparse.Namespace) -> tuple[Scenario, GABounds]:
         bounds = load_bounds(a.bounds)
     except BoundsError as exc:
         raise _Refused(f"--bounds: {exc}") from None
+    if a.variant == "equal":
+        # The paper's comparison: the NDVA has the DVA's mass (notebook 03's equal-mass GA).
+        bounds = with_fixed_mass_ratio(bounds, scenario.mu)
     if a.weights is not None:
         try:
             validate_weights(a.weights, scenario)
@@ -122,7 +125,9 @@ def main(argv: Sequence[str] | None = None) -> int:
                    help="w_i of Eq. (12), one per harmonic (default 1/n, Eq. (13))")
     p.add_argument("--variant", default="equal",
                    help="the GA variant in file names: ga_<scenario>_seed<n>.json for "
-                        "'equal', ga_<scenario>_<variant>_seed<n>.json otherwise")
+                        "'equal' (the mass ratio pinned to the scenario's m2/m1, as the "
+                        "paper compares), ga_<scenario>_<variant>_seed<n>.json otherwise "
+                        "(the mass free within --bounds)")
     p.add_argument("--out", default="data/results/")
     p.add_argument("--max-windows", type=int, default=GA_MAX_WINDOWS,
                    help="steady-state windows before a candidate counts as not periodic")
