@@ -12,7 +12,7 @@ import pytest
 
 from ndva_study.errors import DataError
 from ndva_study.paths import READINGS, READINGS_RESULTS, README, RESULTS
-from ndva_study.readings import load_readings
+from ndva_study.readings import load_readings, plausibility_weights
 from ndva_study.studies import across_readings as A
 from ndva_study.studies import consistency as C
 from ndva_study.studies import readings_report as R
@@ -152,8 +152,8 @@ def test_update_readme_rewrites_only_its_block(tmp_path):
     assert readme.read_text(encoding="utf-8") == before          # check writes nothing
     assert R.update_readme(readme, folder) is False
     loaded = A.read_reading_results(folder, NAMES)
-    table = R.findings_markdown(loaded, search, linear)
-    assert "A linear absorber beats" in table
+    table = R.findings_markdown(loaded, search, linear, plausibility_weights(load_readings()))
+    assert "A linear absorber beats" in table and "Weighted by plausibility" in table
     assert readme.read_text(encoding="utf-8") == (
         f"# Study\n\nIntro.\n\n{R.FINDINGS_START}\n{table}\n{R.FINDINGS_END}\n\nTail.\n")
     assert R.update_readme(readme, folder, check=True) is True
@@ -170,8 +170,12 @@ def test_the_readme_findings_are_generated_from_the_saved_results():
     results = A.read_reading_results(READINGS_RESULTS, load_readings())
     search = json.loads((RESULTS / "paper_consistent.json").read_text(encoding="utf-8"))
     linear = pd.read_csv(RESULTS / "linear_baseline.csv")
-    assert block == "\n" + R.findings_markdown(results, search, linear) + "\n"
+    weights = plausibility_weights(load_readings())
+    assert block == "\n" + R.findings_markdown(results, search, linear, weights) + "\n"
     assert R.update_readme(check=True) is True
+    # Its line on the probabilities is the committed table's.
+    table = pd.read_csv(RESULTS / "claim_probability.csv").set_index("claim")
+    assert R.probability_bullet(table) in block
 
 
 def test_the_saved_robustness_text_lists_every_claim_exactly_once():
@@ -191,3 +195,56 @@ def test_linear_against_ga_compares_each_reading_with_its_best_seed():
         assert cmp.loc[name, "ga_um"] == pytest.approx(1e6 * best)
         lu = linear.set_index("reading").loc[name, "eq12_um"]
         assert cmp.loc[name, "linear_wins"] == (lu < 0.995 * 1e6 * best)
+
+
+def _probability_table():
+    """A hand-made table of claim probabilities (the columns of ensemble.COLUMNS)."""
+    zero = {"p_reproduced": 0.0, "p_partly": 0.0, "p_undecided": 0.0, "p_not_reproduced": 0.0,
+            "p_not_checkable": 0.0, "p_reproduced_low": 0.0, "p_reproduced_high": 0.0,
+            "driver": "", "driver_shift": 0.0, "n_readings": 3, "n_effective": 2.4}
+    rows = {
+        "F5": {**zero, "p_reproduced": 1.0, "p_reproduced_low": 1.0, "p_reproduced_high": 1.0},
+        "F6": {**zero, "p_reproduced": 0.25, "p_not_reproduced": 0.75, "p_reproduced_low": 0.1,
+               "p_reproduced_high": 0.5, "driver": "b", "driver_shift": -0.25},
+        "C1": {**zero, "p_reproduced": 0.5, "p_partly": 0.5, "p_reproduced_low": 0.2,
+               "p_reproduced_high": 0.998, "driver": "c", "driver_shift": 0.1},
+        "C2": {**zero, "p_partly": 0.6, "p_not_reproduced": 0.4},
+        "C3": {**zero, "p_undecided": 0.004, "p_not_reproduced": 0.996},
+        "C4": {**zero, "p_not_checkable": 1.0},
+    }
+    return pd.DataFrame.from_dict(rows, orient="index").rename_axis("claim")
+
+
+def test_probability_text_puts_each_claim_in_its_group():
+    text = R.probability_text(_probability_table())
+    names = {c: CLAIMS[c].statement for c in CLAIMS}
+    assert text.splitlines() == [
+        "* **The 3 readings count as 2.4** once weighted by their plausibility (Kish's "
+        "effective number).",
+        f"* **Reproduced in every reading:** F5 ({names['F5']}).",
+        f"* **F6** ({names['F6']}): reproduced with P = 25 % (10–50 % with every weight off "
+        "by a factor of 2 either way); it rests on b alone (leaving it out gives 0 %).",
+        f"* **C1** ({names['C1']}): reproduced with P = 50 % (20 % to >99 % with every weight off "
+        "by a factor of 2 either way); leaving out c moves it by +10 points.",
+        "* **Reproduced in no reading**, with the likeliest verdict: C2 (partly, 60 %), "
+        "C3 (not reproduced, >99 %).",
+        "* **Not checkable in any reading:** C4.",
+    ]
+
+
+def test_probability_bullet_counts_the_groups_and_names_the_ranges():
+    line = R.probability_bullet(_probability_table(), factor=3)
+    assert line == (
+        "- **Weighted by plausibility, 1 of the 5 checkable claims holds in every reading and "
+        "2 more in some.** With the weights of data/readings.toml (each with its reason; the 3 "
+        "readings count as 2.4), F5 is reproduced in every reading, F6 with P = 25 % (10–50 % "
+        "with every weight off by a factor of 3 either way) and C1 with P = 50 % (20 % to >99 %), "
+        "and the other 2 in none (data/results/claim_probability.csv).")
+
+
+def test_findings_carry_the_probability_line_only_with_weights(three):
+    plain = R.findings_markdown(three)
+    weighted = R.findings_markdown(three, weights={"reference": 1.0, "b": 1.0, "c": 2.0})
+    assert "Weighted by plausibility" not in plain
+    first, rest = weighted.split("\n", 1)
+    assert first.startswith("- **Weighted by plausibility") and rest == "\n" + plain

@@ -4,7 +4,9 @@ Every number in them comes from the saved results of
 :mod:`ndva_study.studies.across_readings`; nothing here computes physics. The README's
 findings table is :func:`findings_markdown`, kept between two markers and rewritten by
 ``python -m ndva_study.studies.readings_report --update-readme`` (``make figures`` runs
-it), and a test holds the committed README to it.
+it), and a test holds the committed README to it. The claims' probabilities over the
+readings (:mod:`ndva_study.studies.ensemble`) are put in words by
+:func:`probability_text` (notebook 07) and :func:`probability_bullet` (the README).
 """
 
 from __future__ import annotations
@@ -32,6 +34,7 @@ from .across_readings import (
     verdict_matrix,
 )
 from .consistency import agreement
+from .ensemble import WEIGHT_FACTOR, verdict_probability
 from .verdicts import Outcome, load_claims
 
 __all__ = [
@@ -44,6 +47,8 @@ __all__ = [
     "ga_spread_table",
     "key_numbers_markdown",
     "linear_against_ga",
+    "probability_bullet",
+    "probability_text",
     "robustness_text",
     "signature_table",
     "update_readme",
@@ -409,9 +414,123 @@ def key_numbers_markdown(results: Mapping[str, ReadingResult],
     return "\n".join(bullets)
 
 
+def _percent(p: float) -> str:
+    """A probability in %, never rounded to 0 or 100 unless it is exactly that."""
+    if p == 0 or p == 1:
+        return f"{100 * p:.0f} %"
+    return "<1 %" if p < 0.005 else ">99 %" if p > 0.995 else f"{100 * p:.0f} %"
+
+
+def _and(items: Sequence[str]) -> str:
+    """``a``, ``a and b``, ``a, b and c``."""
+    items = list(items)
+    return items[0] if len(items) == 1 else ", ".join(items[:-1]) + " and " + items[-1]
+
+
+def _range(row: pd.Series) -> str:
+    """P(reproduced)'s range of a row of the probability table, ``8–58 %``."""
+    lo, hi = (_percent(row[k]) for k in ("p_reproduced_low", "p_reproduced_high"))
+    if lo[0].isdigit() and hi[0].isdigit():
+        return f"{lo.removesuffix(' %')}–{hi}"
+    return f"{lo} to {hi}"
+
+
+def _split(table: pd.DataFrame) -> tuple[list[str], list[str], list[str], list[str]]:
+    """Claims always reproduced, sometimes, never (but checkable somewhere), never checkable."""
+    always = [c for c in table.index if table.loc[c, "p_reproduced"] == 1]
+    some = [c for c in table.index if 0 < table.loc[c, "p_reproduced"] < 1]
+    unchecked = [c for c in table.index if table.loc[c, "p_not_checkable"] == 1]
+    never = [c for c in table.index if table.loc[c, "p_reproduced"] == 0 and c not in unchecked]
+    return always, some, never, unchecked
+
+
+def _likeliest(row: pd.Series) -> tuple[str, float]:
+    """The most probable verdict of a claim's row of the probability table, and its P."""
+    p = {v: float(row["p_" + v.value.replace(" ", "_")]) for v in Outcome}
+    v = max(p, key=p.__getitem__)
+    return v.value, p[v]
+
+
+def probability_text(table: pd.DataFrame, factor: float = WEIGHT_FACTOR) -> str:
+    """The claims' probabilities over the readings, in words (notebook 07).
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        :func:`~ndva_study.studies.ensemble.verdict_probability`.
+    factor : float
+        The factor (-, ≥ 1) by which each weight was varied for the table's range.
+
+    Returns
+    -------
+    str
+        Markdown bullets: the claims reproduced in every reading, those reproduced in some
+        (with P(reproduced), its range and the reading that carries it most), those in
+        none with their likeliest verdict, and those never checkable.
+    """
+    names = _claim_names()
+    always, some, never, unchecked = _split(table)
+    n = int(table["n_readings"].max())
+    lines = [f"* **The {n} readings count as {table['n_effective'].iloc[0]:.1f}** once "
+             "weighted by their plausibility (Kish's effective number)."]
+    lines.append("* **Reproduced in every reading:** "
+                 + (_and([f"{c} ({names[c]})" for c in always]) if always else "no claim")
+                 + ".")
+    for c in some:
+        r = table.loc[c]
+        shift = 100 * float(r["driver_shift"])
+        carried = (f"it rests on {r['driver']} alone (leaving it out gives 0 %)"
+                   if shift == -100 * float(r["p_reproduced"]) else
+                   f"leaving out {r['driver']} moves it by {shift:+.0f} points")
+        lines.append(
+            f"* **{c}** ({names[c]}): reproduced with P = {_percent(r['p_reproduced'])} "
+            f"({_range(r)} with every weight off by a factor of {factor:g} either way); "
+            f"{carried}.")
+    if never:
+        lines.append("* **Reproduced in no reading**, with the likeliest verdict: " + ", ".join(
+            f"{c} ({v}, {_percent(p)})" for c in never for v, p in [_likeliest(table.loc[c])])
+            + ".")
+    if unchecked:
+        lines.append("* **Not checkable in any reading:** " + ", ".join(unchecked) + ".")
+    return "\n".join(lines)
+
+
+def probability_bullet(table: pd.DataFrame, factor: float = WEIGHT_FACTOR) -> str:
+    """The README's line on the claims' probabilities over the readings.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        :func:`~ndva_study.studies.ensemble.verdict_probability`.
+    factor : float
+        The factor (-, ≥ 1) by which each weight was varied for the table's range.
+
+    Returns
+    -------
+    str
+        One Markdown bullet.
+    """
+    always, some, never, unchecked = _split(table)
+    checkable = len(table) - len(unchecked)
+    parts = [f"{c} with P = {_percent(table.loc[c, 'p_reproduced'])} ({_range(table.loc[c])}"
+             + (f" with every weight off by a factor of {factor:g} either way" if k == 0
+                else "") + ")" for k, c in enumerate(some)]
+    held = (f"{_and(always)} {'is' if len(always) == 1 else 'are'} reproduced in every "
+            "reading" if always else "no claim is reproduced in every reading")
+    return (
+        f"- **Weighted by plausibility, {len(always)} of the {checkable} checkable claims "
+        f"{'holds' if len(always) == 1 else 'hold'} in every reading and {len(some)} more in "
+        "some.** With the weights of "
+        f"data/readings.toml (each with its reason; the {int(table['n_readings'].max())} "
+        f"readings count as {table['n_effective'].iloc[0]:.1f}), {held}"
+        + (", " + _and(parts) if parts else "")
+        + f", and the other {len(never)} in none (data/results/claim_probability.csv).")
+
+
 def findings_markdown(results: Mapping[str, ReadingResult],
                       search: Mapping[str, Any] | None = None,
-                      linear: pd.DataFrame | None = None) -> str:
+                      linear: pd.DataFrame | None = None,
+                      weights: Mapping[str, float] | None = None) -> str:
     """The README's findings: key numbers (with ``search``), then each claim across readings.
 
     Parameters
@@ -423,6 +542,9 @@ def findings_markdown(results: Mapping[str, ReadingResult],
         first.
     linear : pandas.DataFrame, optional
         The best linear absorbers, for :func:`key_numbers_markdown`.
+    weights : mapping of str to float, optional
+        The readings' plausibility weights (-); with them, :func:`probability_bullet`
+        after the key numbers.
 
     Returns
     -------
@@ -434,8 +556,11 @@ def findings_markdown(results: Mapping[str, ReadingResult],
     rob = robustness(matrix)
     n = len(results)
     lines = []
-    if search is not None:
-        lines += [key_numbers_markdown(results, search, linear), ""]
+    bullets = [] if search is None else [key_numbers_markdown(results, search, linear)]
+    if weights is not None:
+        bullets.append(probability_bullet(verdict_probability(results, weights)))
+    if bullets:
+        lines += ["\n".join(bullets), ""]
     lines += ["| claim | paper | reference reading | across the readings |",
               "|---|---|---|---|"]
     for cid, row in rob.iterrows():
@@ -470,13 +595,14 @@ def update_readme(readme: str | Path = README, results_dir: str | Path = READING
     DataError
         If the README lacks the markers.
     """
-    from ..readings import load_readings
+    from ..readings import load_readings, plausibility_weights
 
     def table() -> str:
         search = read_json(Path(results_dir).parent / "paper_consistent.json")
         linear = pd.read_csv(Path(results_dir).parent / "linear_baseline.csv")
-        return findings_markdown(read_reading_results(results_dir, load_readings()), search,
-                                 linear)
+        defined = load_readings()
+        return findings_markdown(read_reading_results(results_dir, defined), search,
+                                 linear, plausibility_weights(defined))
 
     return update_marked_block(readme, FINDINGS_START, FINDINGS_END, table, check)
 
