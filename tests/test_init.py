@@ -44,3 +44,20 @@ def test_simulate_stays_the_function_after_its_module_is_imported():
     assert ndva_study.simulate is simulate and callable(ndva_study.simulate)
     assert ndva_study.TimeHistory is TimeHistory
     assert sys.modules["ndva_study.simulate"].simulate is simulate
+
+
+def test_every_plot_is_the_object_of_its_module_and_loads_on_first_use():
+    import ndva_study.plots as plots
+
+    assert sorted(plots.__all__) == sorted(plots._HOME_OF)
+    for name in plots.__all__:
+        home = importlib.import_module(f"ndva_study.plots.{plots._HOME_OF[name]}")
+        assert getattr(plots, name) is getattr(home, name), name
+    with pytest.raises(AttributeError, match=r"'ndva_study\.plots' has no attribute 'plot'"):
+        plots.plot  # noqa: B018
+    # One plot module, not the studies every other one draws.
+    code = ("import sys; from ndva_study.plots import use_style; "
+            "print('ndva_study.studies.verdicts' in sys.modules, 'scipy' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout
+    assert out.split() == ["False", "False"]
