@@ -12,9 +12,9 @@ import pytest
 from ndva_study import design as O
 from ndva_study.frf import linear_amplitudes
 from ndva_study.model import Absorber
+from ndva_study.periodic import solve_periodic
 from ndva_study.spectrum import attenuation_ratio
 from ndva_study.status import Status
-from ndva_study.steady import steady_state
 from ndva_study.studies import pareto
 from ndva_study.studies.replication import dva_bpf_attenuation_exact
 
@@ -38,17 +38,21 @@ def test_nsga2_front_is_feasible_and_non_dominated(front):
             assert not dominates, (i, j)
 
 
-def test_the_ends_of_the_front_hold_on_dop853_against_the_exact_primary(front):
-    # Independent of the fast path on both sides: each end design's steady state on
-    # solve_ivp's DOP853 (rtol 1e-10), the primary alone from the exact FRF.
+def test_the_ends_of_the_front_hold_on_dop853_against_the_exact_primary(front,
+                                                                         dop853_periodic):
+    # Independent of the fast path on both sides: each end design's periodic orbit on
+    # solve_ivp's DOP853 (rtol 1e-10; Newton on its one-period map, stable), the primary
+    # alone from the exact FRF.
     s = front.scenario
     A0 = linear_amplitudes(s, None)
     b = s.bpf_index
     for _, row in front.front.iloc[[0, -1]].iterrows():
         ab = Absorber.from_design_row(row[["m2", "a1", "a3", "a5"]], s.zeta2)
-        st = steady_state(s, ab, method="reference", solver="DOP853", rtol=1e-10, atol=1e-14)
-        assert st.status is Status.OK
-        att = attenuation_ratio(st.amplitudes, A0)
+        guess = solve_periodic(s, ab, steps_per_period=2 * s.steps_per_period)
+        assert guess.converged, guess.message
+        orbit = dop853_periodic(s, ab, guess.y0)
+        assert orbit.residual <= 1e-9 and np.max(np.abs(orbit.multipliers)) < 1.0
+        att = attenuation_ratio(orbit.amplitudes, A0)
         assert att[b] == pytest.approx(row.att_bpf, abs=0.05)
         assert np.mean(np.delete(att, b)) == pytest.approx(row.att_mean_other, abs=0.05)
 
