@@ -50,14 +50,19 @@ ensemble: $(STAMP)
 test: unit nbval lint browser
 
 unit: $(STAMP)
-	$(PY) -m pytest -q -n auto tests --ignore=tests/browser --doctest-modules ndva_study/paths.py ndva_study/scenario.py ndva_study/tuning.py ndva_study/frf.py ndva_study/steady.py ndva_study/design/objective.py
+	$(PY) -m pytest -q -n auto --dist worksteal tests --ignore=tests/browser --doctest-modules ndva_study/paths.py ndva_study/scenario.py ndva_study/tuning.py ndva_study/frf.py ndva_study/steady.py ndva_study/design/objective.py
 
 # Two notebooks at a time, each whole on one worker (loadscope keeps a notebook's cells in
 # order), each kernel on one numba thread: results do not depend on the thread count.
+# The longest first (the GA runs of 03, the reading chain, 06's studies), so that the two
+# workers finish together.
+NBVAL_ORDER := notebooks/03_ga_optimisation.ipynb notebooks/reading_chain.ipynb \
+  notebooks/06_beyond.ipynb $(filter-out notebooks/03_ga_optimisation.ipynb \
+  notebooks/reading_chain.ipynb notebooks/06_beyond.ipynb,$(NOTEBOOKS))
 nbval: $(STAMP)
 	NUMBA_NUM_THREADS=1 OMP_WAIT_POLICY=PASSIVE $(PY) -m pytest -q -n 2 --dist loadscope \
 	  -p no:cacheprovider -p tests.nbval.ipc_kernels --nbval \
-	  --nbval-current-env --nbval-sanitize-with tests/nbval/sanitize.cfg $(NOTEBOOKS)
+	  --nbval-current-env --nbval-sanitize-with tests/nbval/sanitize.cfg $(NBVAL_ORDER)
 
 lint: $(STAMP)
 	$(VENV)/bin/ruff check ndva_study tests benchmarks notebooks docs/conf.py
