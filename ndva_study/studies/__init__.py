@@ -8,7 +8,10 @@
   found by differential evolution;
 * :mod:`~ndva_study.studies.across_readings` — the whole chain in every reading, and
   which verdicts survive them all; :mod:`~ndva_study.studies.readings_report` its tables
-  and prose;
+  and prose; :mod:`~ndva_study.studies.ensemble` the probability of each verdict over
+  the readings, weighted by their plausibility;
+* :mod:`~ndva_study.studies.linear_baseline` — the best linear absorber of each reading,
+  the bar an NDVA has to clear;
 * :mod:`~ndva_study.studies.robustness` — rotor-speed drift and excitation level;
 * :mod:`~ndva_study.studies.pareto` — the trade-off as an NSGA-II front;
 * :mod:`~ndva_study.studies.optimisers` — the GA against differential evolution and CMA-ES.
