@@ -57,6 +57,14 @@ def test_robust_rows_get_a_bullet(matrix):
     assert [t.get_text() for t in ax.get_legend().get_texts()] == ORDER
 
 
+def test_rows_carry_the_short_names_given(matrix):
+    robust = pd.Series({"C3": True})
+    ax = verdict_matrix_plot(matrix, robust, names={"C1": "beats the DVA",
+                                                    "C3": "no help below"}).axes[0]
+    assert [t.get_text() for t in ax.get_yticklabels()] == [
+        "C1 beats the DVA", "C2", "C3 no help below •"]
+
+
 def test_an_unknown_verdict_is_a_value_error(matrix):
     bad = matrix.copy()
     bad.iat[1, 2] = "maybe"

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+
 import pandas as pd
 from matplotlib.colors import ListedColormap
 from matplotlib.figure import Figure
@@ -22,7 +24,8 @@ _INITIALS = {Outcome.REPRODUCED: "R", Outcome.PARTLY: "P", Outcome.UNDECIDED: "U
              Outcome.NOT_REPRODUCED: "N", Outcome.NOT_CHECKABLE: "–"}
 
 
-def verdict_matrix_plot(matrix: pd.DataFrame, robust: pd.Series | None = None) -> Figure:
+def verdict_matrix_plot(matrix: pd.DataFrame, robust: pd.Series | None = None,
+                        names: Mapping[str, str] | None = None) -> Figure:
     """The verdict on every claim (rows) in every reading (columns), as coloured cells.
 
     Parameters
@@ -33,6 +36,9 @@ def verdict_matrix_plot(matrix: pd.DataFrame, robust: pd.Series | None = None) -
     robust : pandas.Series of bool, optional
         By claim id: the verdict is the same in every reading; such rows are marked with
         a bullet after their id.
+    names : mapping of str to str, optional
+        By claim id: a short name written after the id on its row, so that the figure
+        reads without the claims table.
 
     Returns
     -------
@@ -57,7 +63,9 @@ def verdict_matrix_plot(matrix: pd.DataFrame, robust: pd.Series | None = None) -
     for i in range(n_rows):
         for j in range(n_cols):
             ax.text(j, i, _INITIALS[order[codes[i, j]]], ha="center", va="center", fontsize=8)
-    labels = [f"{cid} •" if robust is not None and bool(robust.get(cid, False)) else cid
+    names = names or {}
+    labels = [(f"{cid} {names[cid]}" if cid in names else cid)
+              + (" •" if robust is not None and bool(robust.get(cid, False)) else "")
               for cid in matrix.index]
     ax.set_yticks(range(n_rows), labels)
     ax.set_xticks(range(n_cols), list(matrix.columns), rotation=45, ha="right")
