@@ -1,0 +1,122 @@
+"""The paper's claims and how each is judged, as ``data/claims.toml`` holds them.
+
+A :class:`Claim` is one statement of the paper: what the study measures for it, when it
+counts as reproduced, and the thresholds that criterion names (data, not code).
+:func:`load_claims` reads the file and checks that every claim has a judging function in
+:data:`~ndva_study.studies.verdicts.judges.JUDGES`; :func:`claims_table` puts the claims
+in a table for the reader.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from types import MappingProxyType
+
+import pandas as pd
+
+from ...errors import DataError
+from ...io import read_toml
+from ...paths import CLAIMS
+from .judges import JUDGES
+
+__all__ = ["Claim", "claims_table", "load_claims"]
+
+
+@dataclass(frozen=True)
+class Claim:
+    """One statement of the paper and how the study judges it (``data/claims.toml``).
+
+    Parameters
+    ----------
+    id : str
+        Short identifier (``"R-dva-bpf"``, ``"C1"``, ...).
+    statement : str
+        What the paper says, in brief.
+    paper : str
+        The paper's value or "yes".
+    metric : str
+        What the study measures for it.
+    criterion : str
+        When it counts as reproduced, in words.
+    thresholds : mapping of str to float
+        The numbers the criterion names (``close``, ``near``, ``effect``, ``lead``,
+        ``effective``; units as the metric's).
+    unit : str
+        The unit of the verdict's margin and uncertainty ("" for a claim that is never
+        checkable).
+    uncertainty : str
+        What the uncertainty is made of, in words.
+    rationale : str
+        Why the thresholds are where they are, where the criterion does not say.
+    """
+
+    id: str
+    statement: str
+    paper: str
+    metric: str
+    criterion: str
+    thresholds: Mapping[str, float]
+    unit: str = ""
+    uncertainty: str = ""
+    rationale: str = ""
+
+
+_TEXTS = ("statement", "paper", "metric", "criterion")
+_OPTIONAL_TEXTS = ("unit", "uncertainty", "rationale")
+
+
+def load_claims(path: str | Path = CLAIMS) -> dict[str, Claim]:
+    """The claims of ``data/claims.toml``, in file order.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The claims file.
+
+    Raises
+    ------
+    DataError
+        Naming the claim for a missing text field, a non-numeric threshold, or a claim
+        without a judging function in :data:`JUDGES`.
+    """
+    doc = read_toml(path, DataError, "claims file")
+    out = {}
+    for cid, rec in doc.items():
+        if not isinstance(rec, dict):
+            raise DataError(f"{path}: [{cid}] = {rec!r}; expected a table with "
+                            f"{', '.join(_TEXTS)} and its thresholds")
+        missing = [k for k in _TEXTS if not str(rec.get(k, "")).strip()]
+        if missing:
+            raise DataError(f"{path}: [{cid}] needs {missing[0]!r}")
+        th = {k: v for k, v in rec.items() if k not in _TEXTS + _OPTIONAL_TEXTS}
+        bad = [k for k, v in th.items() if isinstance(v, bool) or not isinstance(v, (int, float))]
+        if bad:
+            raise DataError(f"{path}: [{cid}] {bad[0]} = {th[bad[0]]!r}; expected a number")
+        notext = [k for k in _OPTIONAL_TEXTS if k in rec and not isinstance(rec[k], str)]
+        if notext:
+            raise DataError(f"{path}: [{cid}] {notext[0]} = {rec[notext[0]]!r}; expected "
+                            "a string")
+        if cid not in JUDGES:
+            raise DataError(f"{path}: [{cid}]: no judging function; expected one of "
+                            f"{sorted(JUDGES)}")
+        out[cid] = Claim(cid, *(str(rec[k]) for k in _TEXTS),
+                         thresholds=MappingProxyType({k: float(v) for k, v in th.items()}),
+                         **{k: str(rec.get(k, "")) for k in _OPTIONAL_TEXTS})
+    return out
+
+
+def claims_table(claims: Mapping[str, Claim] | None = None) -> pd.DataFrame:
+    """What each claim measures and when it counts as reproduced, for the reader.
+
+    Parameters
+    ----------
+    claims : mapping of str to Claim, optional
+        Default :func:`load_claims`.
+    """
+    claims = load_claims() if claims is None else claims
+    return pd.DataFrame([{"id": c.id, "claim": c.statement, "paper": c.paper,
+                          "metric": c.metric, "criterion": c.criterion,
+                          "uncertainty": c.uncertainty}
+                         for c in claims.values()]).set_index("id")

@@ -1,0 +1,97 @@
+"""The verdict vocabulary: the five outcomes and the verdict on one claim.
+
+An :class:`Outcome` is what a verdict says ("reproduced", "partly", "undecided", "not
+reproduced", "not checkable"); :data:`VERDICTS` lists them from best to worst. A
+:class:`Verdict` is the study's verdict on one claim in one reading: the outcome, what we
+measure, why, and the margin and uncertainty that decide it (in the claim's unit).
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["VERDICTS", "Outcome", "Verdict", "verdict_for"]
+
+
+class Outcome(enum.StrEnum):
+    """A verdict's value; its string is what the tables and files hold."""
+
+    REPRODUCED = "reproduced"
+    PARTLY = "partly"
+    UNDECIDED = "undecided"
+    NOT_REPRODUCED = "not reproduced"
+    NOT_CHECKABLE = "not checkable"
+
+
+#: The verdict values, from best to worst, "not checkable" last.
+VERDICTS: tuple[Outcome, ...] = tuple(Outcome)
+
+
+def verdict_for(paper: float, ours: float, close: float = 2.0, near: float = 10.0) -> Outcome:
+    """Verdict on a number: within ``close`` of the paper reproduced, within ``near`` partly.
+
+    Parameters
+    ----------
+    paper : float
+        The paper's value.
+    ours : float
+        Ours, in the same unit; NaN gives "not checkable".
+    close, near : float
+        Largest differences (same unit) for "reproduced" and "partly".
+    """
+    if not np.isfinite(ours):
+        return Outcome.NOT_CHECKABLE
+    gap = abs(ours - paper)
+    return (Outcome.REPRODUCED if gap <= close else Outcome.PARTLY if gap <= near
+            else Outcome.NOT_REPRODUCED)
+
+
+@dataclass(frozen=True, kw_only=True)
+class Verdict:
+    """The study's verdict on one claim in one reading.
+
+    Parameters
+    ----------
+    id : str
+        The claim's identifier.
+    ours : str
+        What we measure, in words and numbers (GA numbers on the best seed, with the
+        seeds' range).
+    verdict : Outcome or str
+        One of :data:`VERDICTS` (a string is converted).
+    reason : str
+        Why, in a sentence or two.
+    free_mass : str
+        The free-mass GA's number, shown beside the verdict ("" where it does not apply).
+    spread : str
+        The spread over the equal-mass GA's seeds, min / median / max, of the number the
+        verdict rests on ("" where it rests on no GA number).
+    margin : float
+        Signed distance of the measured value from the threshold that decides the
+        verdict, positive on the passing side, in the claim's unit; NaN where no
+        threshold decides it (an input, advice).
+    uncertainty : float
+        How far a choice without physics (the median seed, the whole-record measurement,
+        the box edge) moves the value toward that threshold, same unit; NaN where the
+        evidence has no such choice.
+    """
+
+    id: str
+    ours: str
+    verdict: Outcome
+    reason: str
+    free_mass: str = ""
+    spread: str = ""
+    margin: float = math.nan
+    uncertainty: float = math.nan
+
+    def __post_init__(self) -> None:
+        try:
+            object.__setattr__(self, "verdict", Outcome(self.verdict))
+        except ValueError:
+            raise ValueError(f"verdict: {self.verdict!r}; expected one of "
+                             f"{[str(v) for v in VERDICTS]}") from None
