@@ -1,86 +1,19 @@
-"""Verdicts (ndva_study.studies.verdicts) follow their stated thresholds: every judge on a
-hand-built Evidence whose right verdict, margin and uncertainty are known by hand, with the
-thresholds of data/claims.toml; and "undecided" where a choice without physics (the median
-seed, the whole-record measurement, the box edge) moves the value across a threshold."""
+"""The judges (ndva_study.studies.verdicts.judges) follow their stated thresholds: every
+judge on a hand-built Evidence whose right verdict, margin and uncertainty are known by
+hand, with the thresholds of data/claims.toml; and "undecided" where a choice without
+physics (the median seed, the whole-record measurement, the box edge) moves the value
+across a threshold."""
 
 from __future__ import annotations
 
 import dataclasses
 import math
-import tomllib
 from types import MappingProxyType
 
-import numpy as np
-import pandas as pd
 import pytest
+from verdicts_evidence import A1, A3, A5, DVA, MU, T1, col, evidence, seed
 
-from ndva_study.errors import DataError
-from ndva_study.paths import CLAIMS
 from ndva_study.studies import verdicts
-from ndva_study.studies.verdicts import Condition, Evidence, Outcome, Spread
-
-DVA, T1 = "DVA", "Table 1 NDVA"
-H = list(range(1, 12))
-MU, A1, A3, A5 = 0.055, 2.21e5, -8.1e9, 2.45e14      # Table 1, written out here
-MEASURES = {"dva_exact": 52.0, "zeta_for_paper": 0.0032, "record_dva_bpf": 43.7,
-            "record_ndva_bpf": 15.8, "record_ndva_neighbour": -16.4, "peak_ratio": 1.06,
-            "side_ratio": 2.27, "side_f": 16.2, "side_ratio_below": 2.27,
-            "side_ratio_above": 0.9, "side_share": 0.004, "scan_peak": 55.9, "scan_peak_F": 112.5,
-            "fig6_peak_dva": 1.0, "fig6_peak_ndva": 1.0, "fig6_bpf_share_dva": 0.06,
-            "fig5_decay_dva": 1.26}
-
-
-def test_verdicts_follow_their_thresholds():
-    assert verdicts.verdict_for(67.1, 66.0) == "reproduced"
-    assert verdicts.verdict_for(67.1, 60.0) == "partly"
-    assert verdicts.verdict_for(67.1, 52.0) == "not reproduced"
-    assert verdicts.verdict_for(67.1, float("nan")) == "not checkable"
-    assert verdicts.verdict_for(10.0, 12.0, close=2.0) == "reproduced"     # bounds included
-    assert verdicts.verdict_for(10.0, 0.0, close=2.0, near=10.0) == "partly"
-    assert verdicts.verdict_for(10.0, 12.5, close=0.5, near=2.0) == "not reproduced"
-
-
-# -- hand-built evidence -------------------------------------------------------------------
-
-
-def _col(values=None, default=0.0):
-    """Attenuation (%) at harmonics 1..11: ``default`` except at the given orders."""
-    values = values or {}
-    return [float(values.get(h, default)) for h in H]
-
-
-def _seed(variant, k, m2=None, a1=A1, a3=A3, a5=A5, stroke=1e-3, fitness=None, bounds=()):
-    """A GA seed's row; by default seed k is the k-th best (Eq. (12) = (k + 1) 1e-5 m)."""
-    fitness = (k + 1) * 1e-5 if fitness is None else fitness
-    return f"{variant} seed{k}", {"m2": m2, "a1": a1, "a3": a3, "a5": a5, "fitness": fitness,
-                                  "status": "ok", "stroke": stroke, "variant": variant,
-                                  "bounds": tuple(bounds)}
-
-
-def _evidence(scenario, att, seeds=(), measures=None, record=None, crossings=()):
-    """An Evidence with the attenuation columns ``att`` (name -> list over H) and the GA
-    seed rows ``seeds`` ((name, row) pairs; a row's ``bounds`` are its active bounds)."""
-    idx = pd.Index(H, name="harmonic")
-    att = {DVA: _col(), T1: _col(), **att}
-    rows = {DVA: {"m2": scenario.m2, "a1": scenario.k2, "a3": 0.0, "a5": 0.0, "fitness": 3e-5,
-                  "status": "ok", "stroke": 1e-3, "variant": ""},
-            T1: {"m2": scenario.m2, "a1": A1, "a3": A3, "a5": A5, "fitness": 4e-5,
-                 "status": "ok", "stroke": 3e-3, "variant": ""}}
-    bounds = {}
-    for name, row in seeds:
-        rows[name] = {k: v for k, v in row.items() if k != "bounds"}
-        rows[name]["m2"] = scenario.m2 if row["m2"] is None else row["m2"]
-        bounds[name] = row["bounds"]
-        att.setdefault(name, _col())
-    designs = pd.DataFrame.from_dict(rows, orient="index").rename_axis("design")
-    record = record or {DVA: _col(), T1: _col()}
-    amps = pd.DataFrame({"none": np.full(11, 1e-5), **{k: np.full(11, 1e-6) for k in att}},
-                        index=idx)
-    return Evidence(scenario=scenario, attenuation=pd.DataFrame(att, index=idx),
-                    record_attenuation=pd.DataFrame(record, index=idx),
-                    amplitudes=amps, designs=designs,
-                    measures=MappingProxyType({**MEASURES, **(measures or {})}),
-                    crossings=tuple(crossings), active_bounds=MappingProxyType(bounds))
 
 
 @pytest.fixture(scope="module")
@@ -97,134 +30,12 @@ def _with(claim, **thresholds):
                                                                    **thresholds}))
 
 
-# -- the claims file ------------------------------------------------------------------------
-
-
-def test_every_claim_of_the_file_has_a_judge_and_its_thresholds(claims):
-    raw = tomllib.loads(CLAIMS.read_text(encoding="utf-8"))
-    assert list(claims) == list(raw)
-    assert set(claims) == set(verdicts.JUDGES)
-    texts = ("statement", "paper", "metric", "criterion")
-    optional = ("unit", "uncertainty", "rationale")
-    for cid, c in claims.items():
-        assert c.id == cid and all(getattr(c, k) == raw[cid][k] for k in texts)
-        assert all(getattr(c, k) == raw[cid].get(k, "") for k in optional)
-        assert dict(c.thresholds) == {k: v for k, v in raw[cid].items()
-                                      if k not in texts + optional}
-        # A claim with thresholds says in what unit its margin is, and what moves it.
-        assert bool(c.thresholds) == bool(c.unit) == bool(c.uncertainty), cid
-    assert claims["C1"].thresholds["lead"] == 1.0
-    assert claims["T1-a3"].thresholds["effect"] == 0.05
-    assert "both sides" in claims["F6"].rationale
-
-
-_GOOD = 'statement = "s"\npaper = "p"\nmetric = "m"\ncriterion = "c"\n'
-
-
-@pytest.mark.parametrize(("text", "match"), [
-    ('[C1]\nstatement = "s"\npaper = "p"\nmetric = "m"\n', r"\[C1\] needs 'criterion'"),
-    ('[C1]\nstatement = "s"\npaper = " "\nmetric = "m"\ncriterion = "c"\n',
-     r"\[C1\] needs 'paper'"),
-    ("[C1]\n" + _GOOD + 'lead = "one"\n', r"\[C1\] lead = 'one'; expected a number"),
-    ("[C1]\n" + _GOOD + "lead = true\n", r"\[C1\] lead = True; expected a number"),
-    ("[C1]\n" + _GOOD + "unit = 3\n", r"\[C1\] unit = 3; expected a string"),
-    ("[C9]\n" + _GOOD, r"\[C9\]: no judging function"),
-    ("[C1\n", "not valid TOML"),
-])
-def test_a_bad_claims_file_is_a_data_error_naming_the_claim(tmp_path, text, match):
-    path = tmp_path / "claims.toml"
-    path.write_text(text, encoding="utf-8")
-    with pytest.raises(DataError, match=match):
-        verdicts.load_claims(path)
-
-
-def test_a_claim_that_is_not_a_table_is_a_data_error(tmp_path):
-    path = tmp_path / "claims.toml"
-    path.write_text('C1 = "reproduced"\n', encoding="utf-8")
-    with pytest.raises(DataError, match="C1"):
-        verdicts.load_claims(path)
-
-
-def test_a_verdict_outside_the_five_is_refused_and_a_string_becomes_an_outcome():
-    with pytest.raises(ValueError, match=r"verdict: 'maybe'.*'undecided'"):
-        verdicts.Verdict(id="C1", ours="ours", verdict="maybe", reason="why")
-    v = verdicts.Verdict(id="C1", ours="ours", verdict="undecided", reason="why")
-    assert v.verdict is Outcome.UNDECIDED and math.isnan(v.margin)
-    assert [str(o) for o in verdicts.VERDICTS] == [
-        "reproduced", "partly", "undecided", "not reproduced", "not checkable"]
-
-
-# -- Spread ---------------------------------------------------------------------------------
-
-
-def test_spread_over_seeds_ignores_nan_and_formats():
-    assert Spread.of([3.0, math.nan, 1.0, 2.0]) == Spread(1.0, 2.0, 3.0)
-    assert Spread.of([4.0, 1.0]) == Spread(1.0, 2.5, 4.0)
-    for empty in ([], [math.nan, math.inf]):
-        sp = Spread.of(empty)
-        assert all(math.isnan(v) for v in (sp.min, sp.median, sp.max))
-        assert sp.triple() == ""
-    sp = Spread(1.0, 2.0, 3.0)
-    assert sp.text() == "2.0 (1.0..3.0)"
-    assert sp.text(".2f", " %") == "2.00 % (1.00..3.00)"
-    assert sp.triple(unit=" %") == "1.0 / 2.0 / 3.0 %"
-    assert Spread(1.01, 1.02, 1.04).text() == "1.0"      # one value at that precision
-    assert Spread(5.0, 5.0, 5.0).text(".0f", " N") == "5 N"
-
-
-# -- margins, uncertainty and "undecided" ----------------------------------------------------
-
-
-def _band_rule(flags):
-    return "reproduced" if flags[0] else "partly" if flags[1] else "not reproduced"
-
-
-def test_a_tests_uncertainty_is_how_far_its_alternatives_move_it_toward_the_threshold():
-    t = Condition.of(3.0, [1.0, 5.0])
-    assert t.passed and t.uncertainty == 2.0            # 1.0 is 2 closer; 5.0 moves away
-    t = Condition.of(-2.0, [1.0])
-    assert not t.passed and t.uncertainty == 3.0
-    assert Condition.of(-2.0, [-5.0]).uncertainty == 0.0     # further from passing
-    assert math.isnan(Condition.of(1.0).uncertainty)         # no alternative in the evidence
-    assert math.isnan(Condition.of(1.0, [math.nan]).uncertainty)
-    assert Condition.of(0.0).passed and not Condition.of(0.0, strict=True).passed
-    assert not Condition.of(math.nan).passed
-
-
-def test_settle_is_undecided_when_the_deciding_margin_is_below_its_uncertainty():
-    # Partly by 1 point, but the alternative is reproduced: 1.5 points move it across.
-    out, m, u = verdicts.settle(_band_rule, [Condition.of(-1.0, [0.5]), Condition.of(7.0, [8.5])])
-    assert (out, m, u) == ("undecided", -1.0, 1.5)
-    # Far from both thresholds: the nearer decides (near: 3 left, the alternative moves
-    # away), and it stands.
-    out, m, u = verdicts.settle(_band_rule, [Condition.of(-5.0, [-4.0]), Condition.of(3.0, [4.0])])
-    assert (out, m, u) == ("partly", 3.0, 0.0)
-    # A test whose flip alone changes nothing does not decide: reproduced by 4, whatever
-    # the "near" test says (its tiny margin and large uncertainty do not count).
-    out, m, u = verdicts.settle(_band_rule, [Condition.of(4.0), Condition.of(0.01, [-9.0])])
-    assert (out, m) == ("reproduced", 4.0) and math.isnan(u)
-    # No checkable test: the outcome, without a margin.
-    out, m, u = verdicts.settle(_band_rule, [Condition.of(math.nan), Condition.of(math.nan)])
-    assert out == "not reproduced" and math.isnan(m) and math.isnan(u)
-
-
-def test_best_seed_is_the_lowest_finite_eq12(ref):
-    ev = _evidence(ref, {}, [_seed("equal", 0, fitness=3e-5), _seed("equal", 1, fitness=1e-5),
-                             _seed("equal", 2, fitness=math.nan), _seed("free", 0)])
-    assert verdicts.best_seed(ev, "equal") == "equal seed1"
-    assert verdicts.best_seed(ev, "free") == "free seed0"
-    assert verdicts.best_seed(_evidence(ref, {}), "equal") is None
-
-
-# -- one test per judge ----------------------------------------------------------------------
-
-
 def test_t1_mu_is_an_input_with_the_free_mass_ratio_beside_it(ref, claims):
     c = claims["T1-mu"]
     m1 = ref.m1
 
     def ev(*factors):
-        return _evidence(ref, {}, [_seed("free", k, m2=f * MU * m1) for k, f in
+        return evidence(ref, {}, [seed("free", k, m2=f * MU * m1) for k, f in
                                    enumerate(factors)])
 
     for factors in ((1.0, 1.0, 1.0), (1.05, 1.08, 3.0), (0.2, 2.0, 3.0)):
@@ -233,11 +44,11 @@ def test_t1_mu_is_an_input_with_the_free_mass_ratio_beside_it(ref, claims):
     v = _judge(ev(1.0, 1.08, 1.2), c)
     assert v.ours.startswith(f"{MU:g}")
     assert v.free_mass.startswith(f"{1.08 * MU:.3f} ({MU:.3f}..{1.2 * MU:.3f})")
-    assert _judge(_evidence(ref, {}), c).free_mass == ""                 # no free-mass seeds
+    assert _judge(evidence(ref, {}), c).free_mass == ""                 # no free-mass seeds
 
 
 def test_table1_inputs_are_not_checkable(ref, claims):
-    ev = _evidence(ref, {})
+    ev = evidence(ref, {})
     r = _judge(ev, claims["T1-r"])
     assert r.verdict == "not checkable" and r.ours == f"{ref.omega_dva / ref.omega_n:.3f}"
     z = _judge(ev, claims["T1-zeta"])
@@ -246,7 +57,7 @@ def test_table1_inputs_are_not_checkable(ref, claims):
 
 def _a1_seeds(ref, *factors, bounds=()):
     """Equal-mass seeds with a1 = factor x Table 1's, the first the best."""
-    return _evidence(ref, {}, [_seed("equal", k, a1=f * A1, bounds=bounds if k == 0 else ())
+    return evidence(ref, {}, [seed("equal", k, a1=f * A1, bounds=bounds if k == 0 else ())
                                for k, f in enumerate(factors)])
 
 
@@ -267,7 +78,7 @@ def test_t1_a1_judges_the_best_seed_with_the_median_as_its_uncertainty(ref, clai
     assert v.verdict == "not reproduced"
     assert (v.margin, v.uncertainty) == (pytest.approx(-5.0), pytest.approx(0.0))
     assert _judge(_a1_seeds(ref, 1.03, 1.04, 1.05), _with(c, close=0.01)).verdict == "partly"
-    assert _judge(_evidence(ref, {}), c).verdict == "not checkable"
+    assert _judge(evidence(ref, {}), c).verdict == "not checkable"
 
 
 def test_t1_a1_at_the_box_edge_is_judged_against_the_edge(ref, claims):
@@ -285,7 +96,7 @@ def test_t1_a1_at_the_box_edge_is_judged_against_the_edge(ref, claims):
 
 
 def _a3_seeds(ref, a3, stroke, bounds=(), n=1):
-    return _evidence(ref, {}, [_seed("equal", k, a3=a3, stroke=stroke,
+    return evidence(ref, {}, [seed("equal", k, a3=a3, stroke=stroke,
                                      bounds=bounds if k == 0 else ()) for k in range(n)])
 
 
@@ -294,7 +105,7 @@ def test_t1_a3_is_not_checkable_when_the_cubic_force_does_nothing_at_the_stroke(
     a3 = 1.02 * A3
 
     def ev(*strokes):   # seed k is the k-th best
-        return _evidence(ref, {}, [_seed("equal", k, a3=a3, stroke=x)
+        return evidence(ref, {}, [seed("equal", k, a3=a3, stroke=x)
                                    for k, x in enumerate(strokes)])
 
     def stroke(effect):   # |a3| x^2 / a1 = effect
@@ -308,7 +119,7 @@ def test_t1_a3_is_not_checkable_when_the_cubic_force_does_nothing_at_the_stroke(
     loose = _with(c, effect=0.01)
     assert _judge(ev(stroke(0.02), stroke(0.9)), loose).verdict == "reproduced"
     assert _judge(ev(stroke(0.02), stroke(0.9)), _with(loose, close=0.01)).verdict == "partly"
-    far = _evidence(ref, {}, [_seed("equal", 0, a3=3.0 * A3, stroke=stroke(0.5))])
+    far = evidence(ref, {}, [seed("equal", 0, a3=3.0 * A3, stroke=stroke(0.5))])
     assert _judge(far, c).verdict == "not reproduced"
 
 
@@ -343,19 +154,19 @@ def test_t1_a5_weighs_the_quintic_force_by_the_fourth_power(ref, claims):
     def stroke(effect):   # a5 x^4 / a1 = effect
         return (effect * A1 / A5) ** 0.25
 
-    small = _evidence(ref, {}, [_seed("equal", 0, a5=1.3 * A5, stroke=stroke(0.04 / 1.3))])
+    small = evidence(ref, {}, [seed("equal", 0, a5=1.3 * A5, stroke=stroke(0.04 / 1.3))])
     assert _judge(small, c).verdict == "not checkable"
-    large = _evidence(ref, {}, [_seed("equal", 0, a5=1.3 * A5, stroke=stroke(0.06 / 1.3))])
+    large = evidence(ref, {}, [seed("equal", 0, a5=1.3 * A5, stroke=stroke(0.06 / 1.3))])
     v = _judge(large, c)
     assert v.verdict == "partly" and abs(v.margin) == pytest.approx(20.0)   # +30 %
     # At the upper edge in log_x5 an a5 twice Table 1's could still shrink onto it.
-    edge = _evidence(ref, {}, [_seed("equal", 0, a5=2.0 * A5, stroke=stroke(0.06 / 2.0),
+    edge = evidence(ref, {}, [seed("equal", 0, a5=2.0 * A5, stroke=stroke(0.06 / 2.0),
                                      bounds=["log_x5 = upper (1)"])])
     assert _judge(edge, c).verdict == "undecided"
 
 
 def _dva(ref, claims, exact, record):
-    return _judge(_evidence(ref, {}, measures={"dva_exact": exact, "record_dva_bpf": record}),
+    return _judge(evidence(ref, {}, measures={"dva_exact": exact, "record_dva_bpf": record}),
                   claims["R-dva-bpf"])
 
 
@@ -364,7 +175,7 @@ def test_r_dva_bpf_compares_the_exact_value_with_67_1(ref, claims):
     assert got == {66.0: "reproduced", 69.0: "reproduced", 60.0: "partly", 78.0: "not reproduced",
                    50.0: "not reproduced"}
     c = _with(claims["R-dva-bpf"], close=0.5)
-    assert _judge(_evidence(ref, {}, measures={"dva_exact": 66.0, "record_dva_bpf": 66.0}), c
+    assert _judge(evidence(ref, {}, measures={"dva_exact": 66.0, "record_dva_bpf": 66.0}), c
                   ).verdict == "partly"
 
 
@@ -389,14 +200,14 @@ def test_r_dva_bpf_is_undecided_where_the_papers_measurement_crosses_a_threshold
 ])
 def test_r_ndva_bpf_needs_the_papers_order(ref, claims, ndva, dva, verdict):
     # The whole record measures the same: nothing without physics moves it.
-    ev = _evidence(ref, {T1: _col({4: ndva})}, measures={
+    ev = evidence(ref, {T1: col({4: ndva})}, measures={
         "dva_exact": dva, "record_dva_bpf": dva, "record_ndva_bpf": ndva})
     assert _judge(ev, claims["R-ndva-bpf"]).verdict == verdict
 
 
 def test_r_ndva_bpf_is_undecided_where_the_record_flips_it(ref, claims):
     # Reproduced in the steady state by 1.6 points; the record (15.8 %) is 39.6 off.
-    ev = _evidence(ref, {T1: _col({4: 55.0})}, measures={
+    ev = evidence(ref, {T1: col({4: 55.0})}, measures={
         "dva_exact": 67.0, "record_dva_bpf": 43.7, "record_ndva_bpf": 15.8})
     v = _judge(ev, claims["R-ndva-bpf"])
     assert v.verdict == "undecided"
@@ -406,11 +217,11 @@ def test_r_ndva_bpf_is_undecided_where_the_record_flips_it(ref, claims):
 def test_r_ndva_bpf_names_the_forces_that_reach_55_4(ref, claims):
     c = claims["R-ndva-bpf"]
     same = {"record_ndva_bpf": 55.0, "record_dva_bpf": 67.0, "dva_exact": 67.0}
-    v = _judge(_evidence(ref, {T1: _col({4: 55.0})}, measures=same, crossings=(80.9, 139.4)), c)
+    v = _judge(evidence(ref, {T1: col({4: 55.0})}, measures=same, crossings=(80.9, 139.4)), c)
     assert "reached at F_BPF = 81 N and 139 N" in v.reason
-    v = _judge(_evidence(ref, {T1: _col({4: 55.0})}, measures=same), c)
+    v = _judge(evidence(ref, {T1: col({4: 55.0})}, measures=same), c)
     assert "no force level reaches 55.4 %" in v.reason
-    assert _judge(_evidence(ref, {T1: _col({4: 56.0})}, measures={**same,
+    assert _judge(evidence(ref, {T1: col({4: 56.0})}, measures={**same,
                                                                  "record_ndva_bpf": 56.0}),
                   _with(c, close=0.5)).verdict == "partly"
 
@@ -419,10 +230,10 @@ def test_r_ndva_next_takes_the_better_neighbour_and_the_best_seed(ref, claims):
     c = claims["R-ndva-next"]
 
     def ev(t1, *ga, record=None):
-        seeds = [_seed("equal", k) for k in range(len(ga))]
-        att = {T1: _col(t1), **{name: _col(g) for (name, _), g in zip(seeds, ga, strict=True)}}
+        seeds = [seed("equal", k) for k in range(len(ga))]
+        att = {T1: col(t1), **{name: col(g) for (name, _), g in zip(seeds, ga, strict=True)}}
         rec = _neighbour(t1) if record is None else record
-        return _evidence(ref, att, seeds, measures={"record_ndva_neighbour": rec})
+        return evidence(ref, att, seeds, measures={"record_ndva_neighbour": rec})
 
     assert _judge(ev({3: 66.0, 5: 10.0}), c).verdict == "reproduced"     # 67 - 2
     assert _judge(ev({3: 10.0, 5: 66.0}), c).verdict == "reproduced"
@@ -450,10 +261,10 @@ def test_f5_follows_its_threshold_with_its_margin(ref, claims):
     f5 = claims["F5"]
     for ratio, verdict, margin in ((1.1, "reproduced", 0.05), (0.9, "reproduced", 0.05),
                                    (1.2, "not reproduced", -0.05)):
-        v = _judge(_evidence(ref, {}, measures={"peak_ratio": ratio}), f5)
+        v = _judge(evidence(ref, {}, measures={"peak_ratio": ratio}), f5)
         assert v.verdict == verdict and v.margin == pytest.approx(margin)
         assert math.isnan(v.uncertainty)          # nothing in the evidence moves it
-    assert _judge(_evidence(ref, {}, measures={"peak_ratio": 1.1}), _with(f5, close=0.05)
+    assert _judge(evidence(ref, {}, measures={"peak_ratio": 1.1}), _with(f5, close=0.05)
                   ).verdict == "not reproduced"
 
 
@@ -461,7 +272,7 @@ def test_f6_takes_the_larger_side_of_the_bpf(ref, claims):
     f6 = claims["F6"]
 
     def ev(below, above):
-        return _evidence(ref, {}, measures={"side_ratio_below": below,
+        return evidence(ref, {}, measures={"side_ratio_below": below,
                                             "side_ratio_above": above,
                                             "side_ratio": max(below, above)})
 
@@ -473,32 +284,15 @@ def test_f6_takes_the_larger_side_of_the_bpf(ref, claims):
     assert _judge(ev(2.5, 1.0), _with(f6, close=3.0)).verdict == "not reproduced"
 
 
-def test_side_ratios_measure_both_sides_of_the_bpf_away_from_the_lines(ref):
-    s = ref                               # 4.3 Hz rotor, the BPF at 17.2 Hz
-    freq = np.arange(0.0, 50.0, 0.1)
-    dva = np.full(freq.size, 1e-6)
-    ndva = dva.copy()
-    line = np.isclose(freq, 17.2)
-    dva[line] = ndva[line] = 1e-3         # the BPF line itself: never counted
-    ndva[np.isclose(freq, 15.0)] = 3e-6   # 3 x below the BPF
-    ndva[np.isclose(freq, 19.0)] = 5e-6   # 5 x above it
-    ndva[np.isclose(freq, 21.5)] = 9e-6   # on the 5/rev line: not beside the BPF
-    got = verdicts.side_ratios(s, freq, ndva, dva)
-    assert got["side_ratio_below"] == pytest.approx(3.0)
-    assert got["side_ratio_above"] == pytest.approx(5.0)
-    assert got["side_ratio"] == pytest.approx(5.0) and got["side_f"] == pytest.approx(19.0)
-    assert got["side_share"] == pytest.approx(5e-6 / 1e-3)
-
-
 def test_c1_needs_both_ndvas_to_beat_the_dva_by_the_lead(ref, claims):
     c = claims["C1"]
-    dva = _col({3: 30.0, 4: 60.0, 5: 30.0})                               # mean 40 around
+    dva = col({3: 30.0, 4: 60.0, 5: 30.0})                               # mean 40 around
 
     def ev(t1, *ga):
-        seeds = [_seed("equal", k) for k in range(len(ga))]
-        att = {DVA: dva, T1: _col(t1),
-               **{name: _col(g) for (name, _), g in zip(seeds, ga, strict=True)}}
-        return _evidence(ref, att, seeds)
+        seeds = [seed("equal", k) for k in range(len(ga))]
+        att = {DVA: dva, T1: col(t1),
+               **{name: col(g) for (name, _), g in zip(seeds, ga, strict=True)}}
+        return evidence(ref, att, seeds)
 
     beats = {3: 33.0, 4: 60.0, 5: 31.5}                                   # mean 41.5
     on_lead = {3: 33.0, 4: 60.0, 5: 30.0}                                 # mean 41 = 40 + 1
@@ -526,10 +320,10 @@ def test_c2_asks_for_a_superset_of_the_dvas_harmonics_with_the_bpf(ref, claims):
     c = claims["C2"]
 
     def ev(dva, t1, *ga):
-        seeds = [_seed("equal", k) for k in range(len(ga))]
-        att = {DVA: _col(dva), T1: _col(t1),
-               **{name: _col(g) for (name, _), g in zip(seeds, ga, strict=True)}}
-        return _evidence(ref, att, seeds)
+        seeds = [seed("equal", k) for k in range(len(ga))]
+        att = {DVA: col(dva), T1: col(t1),
+               **{name: col(g) for (name, _), g in zip(seeds, ga, strict=True)}}
+        return evidence(ref, att, seeds)
 
     only_bpf = {4: 60.0, 3: 10.0, 5: 9.0}                 # 10 % itself is not "above 10 %"
     three = {3: 20.0, 4: 40.0, 5: 15.0}
@@ -565,10 +359,10 @@ def test_c3_judges_the_harmonics_up_to_half_the_bpf_order(ref, claims):
     c = claims["C3"]
 
     def ev(dva, t1, *ga, scenario=ref):
-        seeds = [_seed("equal", k) for k in range(len(ga))]
-        att = {DVA: _col(dva), T1: _col(t1),
-               **{name: _col(g) for (name, _), g in zip(seeds, ga, strict=True)}}
-        return _evidence(scenario, att, seeds, record={DVA: _col({1: -30.0}), T1: _col()})
+        seeds = [seed("equal", k) for k in range(len(ga))]
+        att = {DVA: col(dva), T1: col(t1),
+               **{name: col(g) for (name, _), g in zip(seeds, ga, strict=True)}}
+        return evidence(scenario, att, seeds, record={DVA: col({1: -30.0}), T1: col()})
 
     v = _judge(ev({1: 5.0, 3: 50.0}, {2: -8.0}, {1: 3.0}, {2: 4.0}, {1: 20.0}), c)
     assert v.verdict == "reproduced"
@@ -590,9 +384,9 @@ def test_c3_judges_the_harmonics_up_to_half_the_bpf_order(ref, claims):
 
 
 def test_c4_is_advice_and_reports_the_largest_amplification(ref, claims):
-    seeds = [_seed("equal", 0), _seed("equal", 1)]
-    ev = _evidence(ref, {T1: _col({9: -45.0}), "equal seed0": _col({10: -20.0}),
-                         "equal seed1": _col({2: -30.0})}, seeds)
+    seeds = [seed("equal", 0), seed("equal", 1)]
+    ev = evidence(ref, {T1: col({9: -45.0}), "equal seed0": col({10: -20.0}),
+                         "equal seed1": col({2: -30.0})}, seeds)
     v = _judge(ev, claims["C4"])
     assert v.verdict == "not checkable" and "Table 1 NDVA -45.0 %" in v.ours
     assert "-20.0 % (best seed; seeds -30.0..-20.0)" in v.ours
@@ -602,31 +396,6 @@ def test_c4_is_advice_and_reports_the_largest_amplification(ref, claims):
 def test_without_free_mass_seeds_no_claim_shows_a_free_mass_number(ref, claims):
     # Verdict.free_mass: "" where it does not apply; without free-mass seeds it applies
     # nowhere (C1 and R-ndva-next already leave it empty).
-    ev = _evidence(ref, {}, [_seed("equal", 0)])
+    ev = evidence(ref, {}, [seed("equal", 0)])
     shown = {v.id: v.free_mass for v in verdicts.judge(ev, claims) if v.free_mass}
     assert shown == {}
-
-
-# -- the table --------------------------------------------------------------------------------
-
-
-def test_verdict_table_has_one_row_per_claim_in_file_order(ref, claims):
-    seeds = [_seed("equal", 0), _seed("equal", 1), _seed("free", 0, m2=0.08 * ref.m1)]
-    ev = _evidence(ref, {T1: _col({3: 20.0, 4: 55.0, 5: 15.0}), DVA: _col({4: 60.0})}, seeds,
-                   measures={"dva_exact": 66.0, "record_dva_bpf": 66.5,
-                             "record_ndva_bpf": 55.0})
-    table = verdicts.verdict_table(ev, claims)
-    assert list(table.columns) == ["id", "claim", "paper", "ours", "verdict", "margin",
-                                   "uncertainty", "unit", "reason", "free_mass", "spread"]
-    assert list(table.id) == list(claims)
-    assert list(table.claim) == [c.statement for c in claims.values()]
-    assert list(table.paper) == [c.paper for c in claims.values()]
-    assert set(table.verdict) <= set(verdicts.VERDICTS)
-    assert all(type(v) is str for v in table.verdict)       # plain strings in files
-    got = table.set_index("id")
-    assert got.verdict["R-dva-bpf"] == "reproduced" and got.verdict["R-ndva-bpf"] == "reproduced"
-    assert got.verdict["C2"] == "reproduced" and got.verdict["T1-r"] == "not checkable"
-    # R-dva-bpf: 66.0 is 1.1 points off, 0.9 inside the 2; the record 0.6 off moves away.
-    assert (got.margin["R-dva-bpf"], got.uncertainty["R-dva-bpf"]) == (0.9, 0.0)
-    assert got.unit["R-dva-bpf"] == "points"
-    assert math.isnan(got.margin["T1-r"]) and got.unit["T1-r"] == ""

@@ -1,0 +1,53 @@
+"""The evidence (ndva_study.studies.verdicts.evidence): a number over the seeds, the best
+seed by Eq. (12), and the ratios of Fig. 6 beside the BPF, on hand-built inputs."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from verdicts_evidence import evidence, seed
+
+from ndva_study.studies import verdicts
+from ndva_study.studies.verdicts import Spread
+
+
+def test_spread_over_seeds_ignores_nan_and_formats():
+    assert Spread.of([3.0, math.nan, 1.0, 2.0]) == Spread(1.0, 2.0, 3.0)
+    assert Spread.of([4.0, 1.0]) == Spread(1.0, 2.5, 4.0)
+    for empty in ([], [math.nan, math.inf]):
+        sp = Spread.of(empty)
+        assert all(math.isnan(v) for v in (sp.min, sp.median, sp.max))
+        assert sp.triple() == ""
+    sp = Spread(1.0, 2.0, 3.0)
+    assert sp.text() == "2.0 (1.0..3.0)"
+    assert sp.text(".2f", " %") == "2.00 % (1.00..3.00)"
+    assert sp.triple(unit=" %") == "1.0 / 2.0 / 3.0 %"
+    assert Spread(1.01, 1.02, 1.04).text() == "1.0"      # one value at that precision
+    assert Spread(5.0, 5.0, 5.0).text(".0f", " N") == "5 N"
+
+
+def test_best_seed_is_the_lowest_finite_eq12(ref):
+    ev = evidence(ref, {}, [seed("equal", 0, fitness=3e-5), seed("equal", 1, fitness=1e-5),
+                             seed("equal", 2, fitness=math.nan), seed("free", 0)])
+    assert verdicts.best_seed(ev, "equal") == "equal seed1"
+    assert verdicts.best_seed(ev, "free") == "free seed0"
+    assert verdicts.best_seed(evidence(ref, {}), "equal") is None
+
+
+def test_side_ratios_measure_both_sides_of_the_bpf_away_from_the_lines(ref):
+    s = ref                               # 4.3 Hz rotor, the BPF at 17.2 Hz
+    freq = np.arange(0.0, 50.0, 0.1)
+    dva = np.full(freq.size, 1e-6)
+    ndva = dva.copy()
+    line = np.isclose(freq, 17.2)
+    dva[line] = ndva[line] = 1e-3         # the BPF line itself: never counted
+    ndva[np.isclose(freq, 15.0)] = 3e-6   # 3 x below the BPF
+    ndva[np.isclose(freq, 19.0)] = 5e-6   # 5 x above it
+    ndva[np.isclose(freq, 21.5)] = 9e-6   # on the 5/rev line: not beside the BPF
+    got = verdicts.side_ratios(s, freq, ndva, dva)
+    assert got["side_ratio_below"] == pytest.approx(3.0)
+    assert got["side_ratio_above"] == pytest.approx(5.0)
+    assert got["side_ratio"] == pytest.approx(5.0) and got["side_f"] == pytest.approx(19.0)
+    assert got["side_share"] == pytest.approx(5e-6 / 1e-3)
