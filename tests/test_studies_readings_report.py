@@ -67,21 +67,33 @@ def _row_of(text, cid):
 def test_findings_have_one_row_per_claim_with_the_reference_verdict(three):
     text = R.findings_markdown(three)
     lines = text.splitlines()
-    assert lines[:2] == ["| claim | paper | reference reading | across the readings |",
+    assert lines[:2] == ["| claim | paper | reference reading | readings agreeing |",
                          "|---|---|---|---|"]
-    assert len(lines) == 2 + len(IDS)
     ref = _verdicts_of(0)
+    hinging = [cid for cid in IDS if len({_verdicts_of(k)[cid] for k in range(3)}) > 1]
+    assert 0 < len(hinging) < len(IDS)
+    # The table, a blank line, the heading of the list, a blank line, one bullet per
+    # claim that hinges on the reading.
+    assert len(lines) == 2 + len(IDS) + 3 + len(hinging)
+    assert lines[2 + len(IDS):5 + len(IDS)] == [
+        "", "Where the other readings differ from the reference:", ""]
+    nbsp = "\u00a0"
     for cid in IDS:
         cells = [c.strip() for c in _row_of(text, cid).strip("|").split("|")]
         verdicts = [_verdicts_of(k)[cid] for k in range(3)]
-        assert cells[:3] == [f"{cid}: {CLAIMS[cid].statement}", CLAIMS[cid].paper, ref[cid]]
+        # Short entries keep their words together; the claim's words may wrap.
+        assert cells[:3] == [f"{cid}: {CLAIMS[cid].statement}",
+                             CLAIMS[cid].paper.replace(" ", nbsp), ref[cid].replace(" ", nbsp)]
+        bullets = [line for line in lines if line.startswith(f"- **{cid}**: ")]
         if len(set(verdicts)) == 1:
-            assert cells[3] == "the same in all 3"
+            assert cells[3] == f"all{nbsp}3"
+            assert bullets == []
         else:
             agree = sum(v == ref[cid] for v in verdicts)
             others = ", ".join(f"{n}: {v}" for n, v in zip(("b", "c"), verdicts[1:], strict=True)
                                if v != ref[cid])
-            assert cells[3] == f"{agree} of 3 agree; {others}"
+            assert cells[3] == f"{agree}{nbsp}of{nbsp}3"
+            assert bullets == [f"- **{cid}**: {others}"]
 
 
 def test_robustness_text_lists_every_claim_exactly_once(three):
@@ -157,7 +169,7 @@ def test_update_readme_rewrites_only_its_block(tmp_path):
     assert readme.read_text(encoding="utf-8") == (
         f"# Study\n\nIntro.\n\n{R.FINDINGS_START}\n{table}\n{R.FINDINGS_END}\n\nTail.\n")
     assert R.update_readme(readme, folder, check=True) is True
-    # The table ends the block: one row per claim after the key numbers.
+    # One table row per claim after the key numbers.
     rows = [line for line in table.splitlines() if line.startswith("| ") and ": " in line]
     assert [line.split(":")[0][2:] for line in rows] == IDS
 

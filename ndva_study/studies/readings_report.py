@@ -549,7 +549,9 @@ def findings_markdown(results: Mapping[str, ReadingResult],
     Returns
     -------
     str
-        Markdown: bullets, then a table with one row per claim.
+        Markdown: bullets, then a table with one row per claim (its entries but the
+        claim's words joined by non-breaking spaces), then a bullet per claim on which
+        the readings disagree, naming the readings that differ from the reference.
     """
     claims = load_claims()
     matrix = verdict_matrix(results)
@@ -561,15 +563,26 @@ def findings_markdown(results: Mapping[str, ReadingResult],
         bullets.append(probability_bullet(verdict_probability(results, weights)))
     if bullets:
         lines += ["\n".join(bullets), ""]
-    lines += ["| claim | paper | reference reading | across the readings |",
+    lines += ["| claim | paper | reference reading | readings agreeing |",
               "|---|---|---|---|"]
+    differ = []
     for cid, row in rob.iterrows():
         c = claims[cid]
-        across = (f"the same in all {n}" if row.robust else
-                  f"{int((matrix.loc[cid] == row.verdict).sum())} of {n} agree; "
-                  + row.hinges_on.replace("; ", ", "))
-        lines.append(f"| {cid}: {c.statement} | {c.paper} | {row.verdict} | {across} |")
+        agreeing = (f"all {n}" if row.robust else
+                    f"{int((matrix.loc[cid] == row.verdict).sum())} of {n}")
+        lines.append(f"| {cid}: {c.statement} | {_unbroken(c.paper)} | "
+                     f"{_unbroken(row.verdict)} | {_unbroken(agreeing)} |")
+        if not row.robust:
+            differ.append(f"- **{cid}**: {row.hinges_on.replace('; ', ', ')}")
+    if differ:
+        lines += ["", "Where the other readings differ from the reference:", "", *differ]
     return "\n".join(lines)
+
+
+def _unbroken(text: str) -> str:
+    """``text`` with non-breaking spaces: a short table entry (a number with its unit, a
+    verdict) stays on one line, and the report's page gives the claim's words the room."""
+    return text.replace(" ", "\u00a0")
 
 
 def update_readme(readme: str | Path = README, results_dir: str | Path = READINGS_RESULTS,
