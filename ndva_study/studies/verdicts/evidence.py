@@ -158,7 +158,7 @@ class Evidence:
         -); ``scan_peak`` (%), ``scan_peak_F`` (N); for what the paper's figures would
         show (figure_signature of :mod:`ndva_study.studies.across_readings`), the tallest
         line of each whole-record spectrum (``fig6_peak_dva``, ``fig6_peak_ndva``, f/f_n)
-        and the BPF line over it (``fig6_bpf_share_dva``, -), and the largest |x1| in the
+        and the BPF line over it (``fig6_bpf_share_dva``, -), and the largest ``|x1|`` in the
         record's first quarter over its last quarter (``fig5_decay_dva``, -).
     crossings : tuple of float
         Forces at the BPF (N) at which the Table 1 NDVA reaches the paper's 55.4 %.

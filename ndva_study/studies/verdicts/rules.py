@@ -1,16 +1,17 @@
 """How a claim's rule turns its conditions into an outcome, a margin and an uncertainty.
 
-A claim's thresholds give it one or more :class:`Condition` s, each a signed margin of the
-measured value from a threshold (positive on the passing side, in the claim's unit) and
-the same margin under choices without physics (the median seed instead of the best, the
-paper's whole-record measurement instead of the steady state, the edge of the GA's box).
-A rule maps the conditions' passed flags to an :class:`~.outcome.Outcome`; the claims use
-three shapes of rule (:func:`all_or_some`, :func:`close_or_near`, :func:`passes`), and most
-of their conditions are one of two shapes, a value at least or at most a threshold
-(:meth:`Condition.at_least`, :meth:`Condition.at_most`), or the pair of "within close,
-partly within near" (:func:`band`). :func:`settle` applies the rule, picks the condition
-that decides it and calls the verdict :attr:`~.outcome.Outcome.UNDECIDED` when that
-condition's margin is smaller than its uncertainty.
+A claim's thresholds give it one or more conditions (:class:`Condition`), each a signed
+margin of the measured value from a threshold (positive on the passing side, in the
+claim's unit) and the same margin under choices without physics (the median seed instead
+of the best, the paper's whole-record measurement instead of the steady state, the edge of
+the GA's box). A rule maps the conditions' passed flags to an :class:`~.outcome.Outcome`;
+the claims use three shapes of rule (:func:`all_or_some`, :func:`close_or_near`,
+:func:`passes`), and most of their conditions are one of two shapes, a value at least or
+at most a threshold (:meth:`Condition.at_least`, :meth:`Condition.at_most`), or the pair
+of "within close, partly within near" (:func:`band`). :func:`settle` applies the rule,
+picks the condition that decides it and calls the verdict
+:attr:`~.outcome.Outcome.UNDECIDED` when that condition's margin is smaller than its
+uncertainty.
 """
 
 from __future__ import annotations
