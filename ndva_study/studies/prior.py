@@ -97,6 +97,9 @@ _PROFILE_PARAMETERS = {ForceProfile.ROTOR: ("second", "other"),
                        ForceProfile.GEOMETRIC: ("decay",), ForceProfile.FLAT: ()}
 #: Harmonics of the paper's excitation, Eq. (9).
 _N_HARMONICS = 11
+#: Draws per block of the generator: fixed, so that the stream of draws of a seed does not
+#: depend on how many readings are asked for (a smaller sample is the start of a larger).
+_BLOCK = 256
 
 
 @dataclass(frozen=True)
@@ -576,9 +579,10 @@ def sample_readings(prior: Prior, n: int, seed: int, *, max_draws: int | None = 
                     ) -> ReadingSample:
     """``n`` plausible readings drawn from ``prior``, and the draws that were not.
 
-    Blocks of ``n`` draws come from ``numpy.random.default_rng(seed)`` until ``n`` pass the
+    Blocks of draws come from ``numpy.random.default_rng(seed)`` until ``n`` pass the
     plausibility condition (P4); the first ``n`` that pass are kept, and every draw up to
-    the last of them is recorded. The same seed gives the same bits every run.
+    the last of them is recorded. The same seed gives the same bits every run, and the
+    sample of a smaller ``n`` is the start of a larger one's.
 
     Parameters
     ----------
@@ -614,7 +618,7 @@ def sample_readings(prior: Prior, n: int, seed: int, *, max_draws: int | None = 
             raise DataError(f"{drawn} draws gave {len(scenarios)} plausible readings, fewer "
                             f"than n = {n}; expected the bound limit_g = {prior.limit_g:g} g "
                             "to leave more of the prior (or a larger max_draws)")
-        block = _draw_block(prior, rng, n)
+        block = _draw_block(prior, rng, _BLOCK)
         peak, order, names = [], [], []
         for k, values in enumerate(block.to_dict("records")):
             s = reading_scenario(prior, values, f"sample{drawn + k:05d}", reference)
