@@ -43,9 +43,13 @@ readings: $(STAMP)
 	$(PY) -m ndva_study.pipeline.sweep data/sweeps/readings.toml $(SWEEP_ARGS)
 
 # The probability of each claim over the readings, weighted by their plausibility
-# (data/readings.toml), from the saved results: data/results/claim_probability.csv.
+# (data/readings.toml), from the saved results: data/results/claim_probability.csv; and
+# of the claims that need no GA over 2000 plausible readings sampled from data/prior.toml
+# (some 6 minutes on 2 cores, resumable from build/ensemble/ after an interruption):
+# data/results/verdict_probability.csv.
 ensemble: $(STAMP)
 	$(PY) -m ndva_study.studies.ensemble
+	$(PY) -m ndva_study.studies.ensemble --sampled
 
 test: unit nbval lint browser
 
