@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import importlib
+import pkgutil
 import subprocess
 import sys
 
@@ -11,11 +12,23 @@ import pytest
 import ndva_study
 
 
+def _homes(package, name: str) -> list:
+    """The objects named ``name`` in the ``__all__`` of the package's modules."""
+    found = []
+    for info in pkgutil.walk_packages(package.__path__, package.__name__ + "."):
+        if info.name.endswith(".__main__"):
+            continue   # running it is the command line
+        module = importlib.import_module(info.name)
+        if name in getattr(module, "__all__", ()):
+            found.append(getattr(module, name))
+    return found
+
+
 def test_every_public_name_is_the_object_of_its_home_module():
-    assert sorted(ndva_study.__all__) == sorted(ndva_study._HOME_OF)
     for name in ndva_study.__all__:
-        home = importlib.import_module(f"ndva_study.{ndva_study._HOME_OF[name]}")
-        assert getattr(ndva_study, name) is getattr(home, name), name
+        homes = _homes(ndva_study, name)
+        assert homes, f"{name}: in no module's __all__"
+        assert all(getattr(ndva_study, name) is h for h in homes), name
     assert set(ndva_study.__all__) <= set(dir(ndva_study))
 
 
@@ -49,10 +62,9 @@ def test_simulate_stays_the_function_after_its_module_is_imported():
 def test_every_plot_is_the_object_of_its_module_and_loads_on_first_use():
     import ndva_study.plots as plots
 
-    assert sorted(plots.__all__) == sorted(plots._HOME_OF)
     for name in plots.__all__:
-        home = importlib.import_module(f"ndva_study.plots.{plots._HOME_OF[name]}")
-        assert getattr(plots, name) is getattr(home, name), name
+        homes = _homes(plots, name)
+        assert homes and all(getattr(plots, name) is h for h in homes), name
     with pytest.raises(AttributeError, match=r"'ndva_study\.plots' has no attribute 'plot'"):
         plots.plot  # noqa: B018
     # One plot module, not the studies every other one draws.
