@@ -21,7 +21,7 @@ def test_every_claim_of_the_file_has_a_judge_and_its_thresholds(claims):
     raw = tomllib.loads(CLAIMS.read_text(encoding="utf-8"))
     assert list(claims) == list(raw)
     assert set(claims) == set(verdicts.JUDGES)
-    texts = ("statement", "paper", "metric", "criterion")
+    texts = ("statement", "paper", "metric", "criterion", "short")
     optional = ("unit", "uncertainty", "rationale")
     for cid, c in claims.items():
         assert c.id == cid and all(getattr(c, k) == raw[cid][k] for k in texts)
@@ -33,13 +33,18 @@ def test_every_claim_of_the_file_has_a_judge_and_its_thresholds(claims):
     assert claims["C1"].thresholds["lead"] == 1.0
     assert claims["T1-a3"].thresholds["effect"] == 0.05
     assert "both sides" in claims["F6"].rationale
+    # A figure's row: a few words, each claim its own.
+    shorts = [c.short for c in claims.values()]
+    assert len(set(shorts)) == len(shorts) and max(map(len, shorts)) <= 32
 
 
-_GOOD = 'statement = "s"\npaper = "p"\nmetric = "m"\ncriterion = "c"\n'
+_GOOD = 'statement = "s"\npaper = "p"\nmetric = "m"\ncriterion = "c"\nshort = "w"\n'
 
 
 @pytest.mark.parametrize(("text", "match"), [
     ('[C1]\nstatement = "s"\npaper = "p"\nmetric = "m"\n', r"\[C1\] needs 'criterion'"),
+    ('[C1]\nstatement = "s"\npaper = "p"\nmetric = "m"\ncriterion = "c"\n',
+     r"\[C1\] needs 'short'"),
     ('[C1]\nstatement = "s"\npaper = " "\nmetric = "m"\ncriterion = "c"\n',
      r"\[C1\] needs 'paper'"),
     ("[C1]\n" + _GOOD + 'lead = "one"\n', r"\[C1\] lead = 'one'; expected a number"),

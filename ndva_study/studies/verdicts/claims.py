@@ -40,6 +40,8 @@ class Claim:
         What the study measures for it.
     criterion : str
         When it counts as reproduced, in words.
+    short : str
+        A few words for the claim's row of a figure (``"DVA at the BPF"``).
     thresholds : mapping of str to float
         The numbers the criterion names (``close``, ``near``, ``effect``, ``lead``,
         ``effective``; units as the metric's).
@@ -57,13 +59,14 @@ class Claim:
     paper: str
     metric: str
     criterion: str
+    short: str
     thresholds: Mapping[str, float]
     unit: str = ""
     uncertainty: str = ""
     rationale: str = ""
 
 
-_TEXTS = ("statement", "paper", "metric", "criterion")
+_TEXTS = ("statement", "paper", "metric", "criterion", "short")
 _OPTIONAL_TEXTS = ("unit", "uncertainty", "rationale")
 
 
