@@ -13,10 +13,12 @@ SWEEP ?= rotor_speed
 
 env: $(STAMP)
 
+# --no-compile: pip would byte-compile every module of every package (minutes of a fresh
+# clone's set-up); Python compiles the modules the study imports, once, when it imports them.
 $(STAMP): environment.txt pyproject.toml etc/ipython_kernel_config.py
 	@command -v $(PYTHON) >/dev/null || { echo "need $(PYTHON) on PATH" >&2; exit 1; }
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install --quiet --disable-pip-version-check -r environment.txt
+	$(PY) -m pip install --quiet --disable-pip-version-check --no-compile -r environment.txt
 	$(PY) -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation --config-settings editable_mode=compat -e .
 	$(PY) -m ipykernel install --sys-prefix --name python3 >/dev/null
 	install -D -m 644 etc/ipython_kernel_config.py $(VENV)/etc/ipython/ipython_kernel_config.py
