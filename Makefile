@@ -13,7 +13,7 @@ SWEEP ?= rotor_speed
 
 env: $(STAMP)
 
-# --no-compile: pip would byte-compile every module of every package (minutes of a fresh
+# --no-compile: pip would byte-compile all 10 900 modules of every package (a minute of a fresh
 # clone's set-up); Python compiles the modules the study imports, once, when it imports them.
 $(STAMP): environment.txt pyproject.toml etc/ipython_kernel_config.py
 	@command -v $(PYTHON) >/dev/null || { echo "need $(PYTHON) on PATH" >&2; exit 1; }
