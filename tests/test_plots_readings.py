@@ -9,7 +9,7 @@ import pytest
 from matplotlib.colors import to_rgba
 from matplotlib.figure import Figure
 
-from ndva_study.plots.readings import VERDICT_COLORS, verdict_matrix_plot
+from ndva_study.plots.readings import VERDICT_COLORS, verdict_matrix_plot, verdict_probability_plot
 from ndva_study.studies.verdicts import VERDICTS
 
 ORDER = ["reproduced", "partly", "undecided", "not reproduced", "not checkable"]
@@ -70,3 +70,38 @@ def test_an_unknown_verdict_is_a_value_error(matrix):
     bad.iat[1, 2] = "maybe"
     with pytest.raises(ValueError, match="verdict 'maybe'"):
         verdict_matrix_plot(bad)
+
+
+@pytest.fixture
+def shares():
+    return pd.DataFrame({
+        "claim": ["C3", "F6"], "measurement": ["steady", "record"],
+        "p_reproduced": [0.75, 0.2], "p_partly": [0.05, 0.0], "p_undecided": [0.0, 0.1],
+        "p_not_reproduced": [0.2, 0.7], "p_not_checkable": [0.0, 0.0],
+        "p_reproduced_low": [0.7, 0.15], "p_reproduced_high": [0.8, 0.25]})
+
+
+def test_each_bar_is_its_rows_shares_in_the_verdicts_colours(shares):
+    ax = verdict_probability_plot(shares, names={"C3": "no help"}).axes[0]
+    bars = [p for p in ax.patches]
+    assert len(bars) == 2 * 5
+    # barh draws the verdicts one after the other, each over both rows.
+    for k, column in enumerate(["p_reproduced", "p_partly", "p_undecided",
+                                "p_not_reproduced", "p_not_checkable"]):
+        for i in range(2):
+            bar = bars[2 * k + i]
+            assert bar.get_width() == pytest.approx(100 * shares[column][i])
+            assert bar.get_facecolor() == pytest.approx(to_rgba(VERDICT_COLORS[ORDER[k]]))
+    # The stacks end at 100 % and the interval brackets the reproduced share.
+    assert [bars[8 + i].get_x() + bars[8 + i].get_width() for i in range(2)] == \
+        pytest.approx([100.0, 100.0])
+    ends = sorted(tuple(np.round(s[:, 0], 9)) for s in ax.collections[0].get_segments())
+    assert ends == [(15.0, 25.0), (70.0, 80.0)]
+    assert [t.get_text() for t in ax.get_yticklabels()] == ["C3 no help (steady)",
+                                                            "F6 (record)"]
+
+
+def test_shares_that_do_not_sum_to_one_are_a_value_error(shares):
+    shares.loc[1, "p_partly"] = 0.3
+    with pytest.raises(ValueError, match=r"F6 \(record\) sum to 1.3; expected 1"):
+        verdict_probability_plot(shares)

@@ -20,7 +20,7 @@ from typing import TYPE_CHECKING, Any
 _HOMES = {
     "paper": ("attenuation_plot", "force_displacement_plot", "spectrum_plot",
               "time_history_plot"),
-    "readings": ("VERDICT_COLORS", "verdict_matrix_plot"),
+    "readings": ("VERDICT_COLORS", "verdict_matrix_plot", "verdict_probability_plot"),
     "studies": ("frf_plot", "ga_convergence_plot", "measurement_sensitivity_plot",
                 "optimiser_comparison_plot", "pareto_plot", "periodic_branches_plot",
                 "table1_force_plot"),
@@ -32,7 +32,7 @@ _HOME_OF = {name: module for module, names in _HOMES.items() for name in names}
 
 if TYPE_CHECKING:
     from .paper import attenuation_plot, force_displacement_plot, spectrum_plot, time_history_plot
-    from .readings import VERDICT_COLORS, verdict_matrix_plot
+    from .readings import VERDICT_COLORS, verdict_matrix_plot, verdict_probability_plot
     from .studies import (
         frf_plot,
         ga_convergence_plot,
@@ -72,6 +72,7 @@ __all__ = [
     "time_history_plot",
     "use_style",
     "verdict_matrix_plot",
+    "verdict_probability_plot",
 ]
 
 

@@ -1,4 +1,5 @@
-"""Figures across the readings of the paper: the verdict matrix."""
+"""Figures across the readings of the paper: the verdict matrix, and the verdicts' shares
+over sampled readings."""
 
 from __future__ import annotations
 
@@ -11,7 +12,7 @@ from matplotlib.patches import Patch
 
 from ..studies.verdicts import Outcome
 
-__all__ = ["VERDICT_COLORS", "verdict_matrix_plot"]
+__all__ = ["VERDICT_COLORS", "verdict_matrix_plot", "verdict_probability_plot"]
 
 #: One colour per verdict, in the order of :data:`~ndva_study.studies.verdicts.VERDICTS`,
 #: from green (reproduced) to grey (not checkable), "undecided" in sky blue, apart from the
@@ -79,4 +80,71 @@ def verdict_matrix_plot(matrix: pd.DataFrame, robust: pd.Series | None = None,
               title="• same verdict in\nevery reading" if robust is not None else None,
               title_fontsize=8)
     ax.set_title("Verdicts per reading")
+    return fig
+
+
+#: The columns of a verdict probability table, in the order of :data:`VERDICT_COLORS`.
+_SHARES = {Outcome.REPRODUCED: "p_reproduced", Outcome.PARTLY: "p_partly",
+           Outcome.UNDECIDED: "p_undecided", Outcome.NOT_REPRODUCED: "p_not_reproduced",
+           Outcome.NOT_CHECKABLE: "p_not_checkable"}
+
+
+def verdict_probability_plot(table: pd.DataFrame,
+                             names: Mapping[str, str] | None = None) -> Figure:
+    """How often each claim holds over sampled readings: one stacked bar per claim and
+    measurement, its segments the shares of the five verdicts.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        One row per claim and measurement, as
+        :func:`ndva_study.studies.ensemble.sampled_verdict_probability` writes to
+        ``data/results/verdict_probability.csv``: ``claim``, ``measurement``, the shares
+        ``p_reproduced`` ... ``p_not_checkable`` (fractions, each row summing to 1) and the
+        bootstrap interval ``p_reproduced_low``, ``p_reproduced_high``.
+    names : mapping of str to str, optional
+        By claim id: a short name written after the id.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        A figure outside pyplot's state; the caller saves it.
+
+    Raises
+    ------
+    ValueError
+        For a row whose shares do not sum to 1.
+    """
+    shares = table[list(_SHARES.values())].to_numpy(dtype=float)
+    sums = shares.sum(axis=1)
+    bad = [i for i, total in enumerate(sums) if abs(total - 1.0) > 1e-6]
+    if bad:
+        row = table.iloc[bad[0]]
+        raise ValueError(f"table: the shares of {row['claim']} ({row['measurement']}) sum to "
+                         f"{sums[bad[0]]:.6g}; expected 1")
+    names = names or {}
+    labels = [f"{c} {names[c]} ({m})" if c in names else f"{c} ({m})"
+              for c, m in zip(table["claim"], table["measurement"], strict=True)]
+    n = len(labels)
+    fig = Figure(figsize=(8.0, 1.2 + 0.3 * n), layout="constrained")
+    ax = fig.subplots()
+    y = list(range(n))
+    left = [0.0] * n
+    for k, verdict in enumerate(_SHARES):
+        width = 100.0 * shares[:, k]
+        ax.barh(y, width, left=left, color=VERDICT_COLORS[verdict], label=str(verdict),
+                height=0.7)
+        left = [a + w for a, w in zip(left, width, strict=True)]
+    lo = 100.0 * table["p_reproduced_low"].to_numpy(dtype=float)
+    hi = 100.0 * table["p_reproduced_high"].to_numpy(dtype=float)
+    ax.errorbar(100.0 * shares[:, 0], y, xerr=[100.0 * shares[:, 0] - lo,
+                                                hi - 100.0 * shares[:, 0]],
+                fmt="none", ecolor="black", elinewidth=1.0, capsize=2.5,
+                label="95 % interval of reproduced")
+    ax.set_yticks(y, labels)
+    ax.invert_yaxis()
+    ax.set_xlim(0.0, 100.0)
+    ax.set_xlabel("share of the sampled readings (%)")
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False, fontsize=8)
+    ax.set_title("Verdicts over the sampled readings")
     return fig
