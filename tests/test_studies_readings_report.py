@@ -157,6 +157,10 @@ def test_update_readme_rewrites_only_its_block(tmp_path):
                                                                   encoding="utf-8")
     linear = pd.DataFrame({"reading": NAMES, "r": 2.0, "k2": 1e6, "eq12_um": 1.0})
     linear.to_csv(tmp_path / "results" / "linear_baseline.csv", index=False)
+    sampled = pd.DataFrame({"claim": ["C3"], "measurement": ["both"], "n_drawn": [3],
+                            "n_accepted": [2], "p_reproduced": [1.0],
+                            "p_reproduced_low": [1.0], "p_reproduced_high": [1.0]})
+    sampled.to_csv(tmp_path / "results" / "verdict_probability.csv", index=False)
     readme = tmp_path / "README.md"
     before = f"# Study\n\nIntro.\n\n{R.FINDINGS_START}\nstale table\n{R.FINDINGS_END}\n\nTail.\n"
     readme.write_text(before, encoding="utf-8")
@@ -164,8 +168,10 @@ def test_update_readme_rewrites_only_its_block(tmp_path):
     assert readme.read_text(encoding="utf-8") == before          # check writes nothing
     assert R.update_readme(readme, folder) is False
     loaded = A.read_reading_results(folder, NAMES)
-    table = R.findings_markdown(loaded, search, linear, plausibility_weights(load_readings()))
+    table = R.findings_markdown(loaded, search, linear, plausibility_weights(load_readings()),
+                                sampled)
     assert "A linear absorber beats" in table and "Weighted by plausibility" in table
+    assert "Over 2 plausible readings" in table
     assert readme.read_text(encoding="utf-8") == (
         f"# Study\n\nIntro.\n\n{R.FINDINGS_START}\n{table}\n{R.FINDINGS_END}\n\nTail.\n")
     assert R.update_readme(readme, folder, check=True) is True
@@ -260,3 +266,20 @@ def test_findings_carry_the_probability_line_only_with_weights(three):
     assert "Weighted by plausibility" not in plain
     first, rest = weighted.split("\n", 1)
     assert first.startswith("- **Weighted by plausibility") and rest == "\n" + plain
+
+
+def test_the_sampled_bullet_judges_each_claim_by_both_measurements_where_it_has_both():
+    table = pd.DataFrame({
+        "claim": ["R-dva-bpf", "R-dva-bpf", "F6", "C3"],
+        "measurement": ["both", "steady", "record", "both"],
+        "n_drawn": [30] * 4, "n_accepted": [20] * 4,
+        "p_reproduced": [0.25, 0.5, 0.0, 1.0],
+        "p_reproduced_low": [0.1, 0.3, 0.0, 1.0], "p_reproduced_high": [0.45, 0.7, 0.0, 1.0]})
+    text = R.sampled_bullet(table)
+    assert text.startswith("- **Over 20 plausible readings drawn from data/prior.toml** "
+                           "(30 drawn,")
+    # R-dva-bpf by both (25 %, not the steady state's 50 %), F6 by its one measurement;
+    # an interval only where it has width.
+    assert text.endswith("R-dva-bpf in 25 % (10–45 %), F6 in 0 % and C3 in 100 % "
+                         "(data/results/verdict_probability.csv, with the unknown that "
+                         "moves each).")

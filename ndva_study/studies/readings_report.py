@@ -50,6 +50,7 @@ __all__ = [
     "probability_bullet",
     "probability_text",
     "robustness_text",
+    "sampled_bullet",
     "signature_table",
     "update_readme",
 ]
@@ -527,10 +528,39 @@ def probability_bullet(table: pd.DataFrame, factor: float = WEIGHT_FACTOR) -> st
         + f", and the other {len(never)} in none (data/results/claim_probability.csv).")
 
 
+def sampled_bullet(table: pd.DataFrame) -> str:
+    """The README's line on the claims that need no GA, over the sampled readings.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        The table ``make ensemble`` writes to ``data/results/verdict_probability.csv``: a
+        row per claim and measurement, with ``n_drawn``, ``n_accepted``,
+        ``p_reproduced`` and its interval ``p_reproduced_low``, ``p_reproduced_high``.
+
+    Returns
+    -------
+    str
+        One Markdown bullet, each claim as the study judges it (by both measurements where
+        it has both, else by its one).
+    """
+    both = set(table.claim[table.measurement.eq("both")])
+    judged = table[table.measurement.eq("both") | ~table.claim.isin(both)]
+    parts = [f"{row.claim} in {_percent(row.p_reproduced)}"
+             + ("" if row.p_reproduced_low == row.p_reproduced_high else f" ({_range(row)})")
+             for _, row in judged.iterrows()]
+    n, drawn = int(table.n_accepted.iloc[0]), int(table.n_drawn.iloc[0])
+    return (f"- **Over {n} plausible readings drawn from data/prior.toml** ({drawn} drawn, "
+            "the rest with a bare section above its vibration bound), the claims that need "
+            f"no GA are reproduced, as the study judges them: {_and(parts)} "
+            "(data/results/verdict_probability.csv, with the unknown that moves each).")
+
+
 def findings_markdown(results: Mapping[str, ReadingResult],
                       search: Mapping[str, Any] | None = None,
                       linear: pd.DataFrame | None = None,
-                      weights: Mapping[str, float] | None = None) -> str:
+                      weights: Mapping[str, float] | None = None,
+                      sampled: pd.DataFrame | None = None) -> str:
     """The README's findings: key numbers (with ``search``), then each claim across readings.
 
     Parameters
@@ -545,6 +575,8 @@ def findings_markdown(results: Mapping[str, ReadingResult],
     weights : mapping of str to float, optional
         The readings' plausibility weights (-); with them, :func:`probability_bullet`
         after the key numbers.
+    sampled : pandas.DataFrame, optional
+        The verdicts over sampled readings; with it, :func:`sampled_bullet` after those.
 
     Returns
     -------
@@ -561,6 +593,8 @@ def findings_markdown(results: Mapping[str, ReadingResult],
     bullets = [] if search is None else [key_numbers_markdown(results, search, linear)]
     if weights is not None:
         bullets.append(probability_bullet(verdict_probability(results, weights)))
+    if sampled is not None:
+        bullets.append(sampled_bullet(sampled))
     if bullets:
         lines += ["\n".join(bullets), ""]
     lines += ["| claim | paper | reference reading | readings agreeing |",
@@ -614,8 +648,9 @@ def update_readme(readme: str | Path = README, results_dir: str | Path = READING
         search = read_json(Path(results_dir).parent / "paper_consistent.json")
         linear = pd.read_csv(Path(results_dir).parent / "linear_baseline.csv")
         defined = load_readings()
+        sampled = pd.read_csv(Path(results_dir).parent / "verdict_probability.csv")
         return findings_markdown(read_reading_results(results_dir, defined), search,
-                                 linear, plausibility_weights(defined))
+                                 linear, plausibility_weights(defined), sampled)
 
     return update_marked_block(readme, FINDINGS_START, FINDINGS_END, table, check)
 
