@@ -189,11 +189,14 @@ def test_the_readme_findings_are_generated_from_the_saved_results():
     search = json.loads((RESULTS / "paper_consistent.json").read_text(encoding="utf-8"))
     linear = pd.read_csv(RESULTS / "linear_baseline.csv")
     weights = plausibility_weights(load_readings())
-    assert block == "\n" + R.findings_markdown(results, search, linear, weights) + "\n"
+    sampled = pd.read_csv(RESULTS / "verdict_probability.csv")
+    assert block == "\n" + R.findings_markdown(results, search, linear, weights,
+                                                sampled) + "\n"
     assert R.update_readme(check=True) is True
-    # Its line on the probabilities is the committed table's.
+    # Its lines on the probabilities are the committed tables'.
     table = pd.read_csv(RESULTS / "claim_probability.csv").set_index("claim")
     assert R.probability_bullet(table) in block
+    assert R.sampled_bullet(sampled) in block
 
 
 def test_the_saved_robustness_text_lists_every_claim_exactly_once():
