@@ -121,11 +121,14 @@ def test_every_notebook_is_a_chapter_and_the_record_pages_exist():
     assert "notebooks/05_replication.html" in index
 
 
-@pytest.mark.parametrize("page", ["index.html", "notebooks/04_figures.html"])
-def test_pages_show_the_stored_figures(page):
+@pytest.mark.parametrize(("page", "n_figures"), [
+    ("index.html", 4), ("notebooks/04_figures.html", 4),
+    # chapter 07: the verdict matrix and the verdicts over the sampled readings
+    ("notebooks/07_readings.html", 2)])
+def test_pages_show_the_stored_figures(page, n_figures):
     _pages()
     html = (REPORT / page).read_text(encoding="utf-8")
-    assert html.count("<img") >= 4, f"{page}: expected the study's figures"
+    assert html.count("<img") >= n_figures, f"{page}: expected the study's figures"
 
 
 #: The window a reader on a laptop has (px): tables must fit its content column.
