@@ -28,3 +28,9 @@ def test_a_verdict_outside_the_five_is_refused_and_a_string_becomes_an_outcome()
     assert v.verdict is Outcome.UNDECIDED and math.isnan(v.margin)
     assert [str(o) for o in verdicts.VERDICTS] == [
         "reproduced", "partly", "undecided", "not reproduced", "not checkable"]
+
+
+def test_each_verdict_has_its_probability_column_from_best_to_worst():
+    assert list(verdicts.PROBABILITY_COLUMNS) == list(verdicts.VERDICTS)
+    assert list(verdicts.PROBABILITY_COLUMNS.values()) == [
+        "p_reproduced", "p_partly", "p_undecided", "p_not_reproduced", "p_not_checkable"]

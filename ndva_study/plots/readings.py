@@ -98,7 +98,7 @@ def verdict_probability_plot(table: pd.DataFrame,
     ----------
     table : pandas.DataFrame
         One row per claim and measurement, as
-        :func:`ndva_study.studies.ensemble.sampled_verdict_probability` writes to
+        :func:`ndva_study.studies.sampled_verdicts.sampled_verdict_probability` writes to
         ``data/results/verdict_probability.csv``: ``claim``, ``measurement``, the shares
         ``p_reproduced`` ... ``p_not_checkable`` (fractions, each row summing to 1) and the
         bootstrap interval ``p_reproduced_low``, ``p_reproduced_high``.

@@ -9,8 +9,8 @@
 * :mod:`~ndva_study.studies.across_readings` — the whole chain in every reading, and
   which verdicts survive them all; :mod:`~ndva_study.studies.readings_report` its tables
   and prose; :mod:`~ndva_study.studies.ensemble` the probability of each verdict over
-  the readings, weighted by their plausibility, and over readings sampled from the prior
-  of :mod:`~ndva_study.studies.prior`;
+  the readings, weighted by their plausibility; :mod:`~ndva_study.studies.sampled_verdicts`
+  the verdicts over readings sampled from the prior of :mod:`~ndva_study.studies.prior`;
 * :mod:`~ndva_study.studies.linear_baseline` — the best linear absorber of each reading,
   the bar an NDVA has to clear;
 * :mod:`~ndva_study.studies.robustness` — rotor-speed drift and excitation level;

@@ -10,11 +10,12 @@ from __future__ import annotations
 
 import enum
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["VERDICTS", "Outcome", "Verdict", "verdict_for"]
+__all__ = ["PROBABILITY_COLUMNS", "VERDICTS", "Outcome", "Verdict", "verdict_for"]
 
 
 class Outcome(enum.StrEnum):
@@ -29,6 +30,11 @@ class Outcome(enum.StrEnum):
 
 #: The verdict values, from best to worst, "not checkable" last.
 VERDICTS: tuple[Outcome, ...] = tuple(Outcome)
+#: The column of each verdict's probability in the tables of probabilities
+#: (:mod:`~ndva_study.studies.ensemble`'s (E1), :mod:`~ndva_study.studies.sampled_verdicts`'
+#: (E5)): ``p_`` and the verdict, spaces as underscores.
+PROBABILITY_COLUMNS: Mapping[Outcome, str] = {
+    v: "p_" + v.value.replace(" ", "_") for v in VERDICTS}
 
 
 def verdict_for(paper: float, ours: float, close: float = 2.0, near: float = 10.0) -> Outcome:
