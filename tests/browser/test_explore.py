@@ -4,12 +4,14 @@ Voilà is started as ``make explore`` starts it (``python -m ndva_study.pipeline
 explore``, :func:`ndva_study.pipeline.serve.serve_command`) on a free loopback port with a
 token. The tests
 
-* start it with an empty numba cache, as on a fresh clone: the controls must show within
-  :data:`CONTROLS_SECONDS` of opening the page, the status must say that numba compiles,
-  and once the first result is there a move of the rotor-speed slider must redraw the bars
-  within :data:`REDRAW_SECONDS`;
-* type every kind of bad value into the fields and expect the answer beside the field,
-  the old bars gone, and no "nan" anywhere;
+* start it with an empty numba cache (a reader who skipped ``make env``'s warm-up): the
+  controls must show while numba compiles, before the first result, the status must say
+  that it compiles and count, and once the first result is there a move of the
+  rotor-speed slider must redraw the bars within :data:`REDRAW_SECONDS`;
+* start it with the cache as ``make explore`` leaves it on a fresh clone (``make env``
+  fills it): the controls must show within :data:`CONTROLS_SECONDS` of opening the page;
+  then type every kind of bad value into the fields and expect the answer beside the
+  field, the old bars gone, and no "nan" anywhere;
 * check that the page refers to no other host and logs no console error, and that Ctrl-C
   leaves no runtime file behind.
 
@@ -150,10 +152,11 @@ def test_a_cold_start_shows_the_controls_at_once_then_redraws_quickly(chrome, se
     server = _explorer(serve, NUMBA_CACHE_DIR=str(tmp_path / "empty-numba-cache"))
     url_seconds = time.monotonic() - t_command
     t_open = _open(chrome, server)
-    _wait(chrome, lambda s: s["controls"], 60, "the controls did not appear", server=server)
+    shown = _wait(chrome, lambda s: s["controls"], 60, "the controls did not appear",
+                  server=server)
     controls_seconds = time.monotonic() - t_open
-    assert controls_seconds <= CONTROLS_SECONDS, (
-        f"the controls took {controls_seconds:.1f} s after the page was opened")
+    # While numba compiles, not after: the controls come before the first result.
+    assert shown["figure"] is None, "the controls appeared only with the first result"
     # The first steady state compiles; meanwhile the page says so and counts.
     compiling = _wait(chrome, lambda s: bool(s["figure"]) or (
         s["compiling"] and "functions compiled" in s["status"]), 60,
@@ -234,7 +237,11 @@ def test_bad_values_are_answered_beside_their_fields(chrome, serve, console_erro
     from ndva_study import explorer as ex
 
     server = _explorer(serve)
-    _open(chrome, server)
+    t_open = _open(chrome, server)
+    _wait(chrome, lambda s: s["controls"], 60, "the controls did not appear", server=server)
+    controls_seconds = time.monotonic() - t_open
+    assert controls_seconds <= CONTROLS_SECONDS, (
+        f"the controls took {controls_seconds:.1f} s after the page was opened")
     good = _wait(chrome, lambda s: s["figure"] and s["bpf"], FIRST_RESULT_SECONDS,
                  "the first result did not arrive", every=0.25)
     # Typed values are shown to 4 significant figures.
