@@ -14,17 +14,19 @@ SWEEP ?= rotor_speed
 env: $(STAMP)
 
 # pip byte-compiles the environment's 10 900 modules one after another (a minute of a fresh
-# clone's set-up); compileall does it on every core (36 s on 2). Compiled here, not at first
-# import: a fresh clone's first JupyterLab or explorer page would otherwise wait for it.
+# clone's set-up); compileall does it on every core (36 s on 2), beside numba's warm-up.
+# Compiled here, not at first import: a fresh clone's first JupyterLab or explorer page
+# would otherwise wait for it.
+PURELIB = "$$($(PY) -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')"
 $(STAMP): environment.txt pyproject.toml etc/ipython_kernel_config.py
 	@command -v $(PYTHON) >/dev/null || { echo "need $(PYTHON) on PATH" >&2; exit 1; }
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --disable-pip-version-check --no-compile -r environment.txt
-	$(PY) -m compileall -q -j 0 "$$($(PY) -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')" >/dev/null
 	$(PY) -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation --config-settings editable_mode=compat -e .
 	$(PY) -m ipykernel install --sys-prefix --name python3 >/dev/null
 	install -D -m 644 etc/ipython_kernel_config.py $(VENV)/etc/ipython/ipython_kernel_config.py
-	$(PY) -m ndva_study.pipeline.warm
+	$(PY) -m compileall -q -j 0 $(PURELIB) >/dev/null & compiling=$$!; \
+	  $(PY) -m ndva_study.pipeline.warm && wait $$compiling
 	touch $(STAMP)
 
 # Everything the study computes: the readings (from scratch), the best linear absorber of
