@@ -18,7 +18,6 @@ from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.integrate import solve_ivp
 
 from ._kernels import OMEGA_DT_LIMIT
 from ._kernels import record_batch as kernel_record_batch
@@ -410,6 +409,9 @@ def solve_reference(scenario: Scenario, absorber: Absorber | None, t_eval: NDArr
     SimulationError
         If ``solve_ivp`` fails, or the response leaves :func:`divergence_limit`.
     """
+    # Imported here: the fast path, which most processes run alone, needs no scipy.integrate.
+    from scipy.integrate import solve_ivp
+
     ndof = 1 if absorber is None else 2
     y0 = np.zeros(2 * ndof) if y0 is None else y0
     sol = solve_ivp(equations_of_motion(scenario, absorber), (t_eval[0], t_eval[-1]), y0,

@@ -21,7 +21,6 @@ from typing import Literal
 import numpy as np
 import pandas as pd
 from numpy.typing import ArrayLike, NDArray
-from scipy.signal import get_window
 
 from .checks import check_choice
 from .model import Absorber, absorber_for
@@ -114,6 +113,10 @@ def amplitude_spectrum(x: ArrayLike, dt: float, window: str = "boxcar") -> tuple
     amp : numpy.ndarray, shape (n // 2 + 1,)
         Amplitude at each bin, in the units of ``x``.
     """
+    # Imported here: scipy.signal (with scipy.stats) costs a second at import, in every
+    # process that imports the package's measurements, most of which never window.
+    from scipy.signal import get_window
+
     x = np.asarray(x, dtype=float)
     w = get_window(window, x.size, fftbins=True)
     X = np.fft.rfft(x * w)
