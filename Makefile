@@ -63,7 +63,7 @@ test: unit nbval lint browser
 # subprocesses (sweeps, Dask, papermill, the emulated CPU levels), and the third worker
 # computes meanwhile. Work stealing: no worker idles behind a long test at the end.
 unit: $(STAMP)
-	$(PY) -m pytest -q -n 3 --dist worksteal tests --ignore=tests/browser --doctest-modules ndva_study/paths.py ndva_study/scenario.py ndva_study/tuning.py ndva_study/frf.py ndva_study/steady.py ndva_study/design/objective.py
+	$(PY) -m pytest -q -n 3 --dist worksteal tests --ignore=tests/browser --doctest-modules ndva_study/paths.py ndva_study/model.py ndva_study/scenario.py ndva_study/system.py ndva_study/tuning.py ndva_study/frf.py ndva_study/steady.py ndva_study/design/objective.py
 
 # Two notebooks at a time, each whole on one worker (loadscope keeps a notebook's cells in
 # order), each kernel on one numba thread: results do not depend on the thread count.

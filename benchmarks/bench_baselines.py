@@ -51,12 +51,12 @@ RTOL_LADDER = (1e-3, 3e-4, 1e-4, 3e-5, 1e-5, 3e-6, 1e-6)
 
 def _last_period_amplitudes(scenario, x_last: np.ndarray) -> np.ndarray:
     N = x_last.shape[-1]
-    return harmonic_amplitudes(x_last, 1.0 / (scenario.f_rot * N), scenario.f)
+    return harmonic_amplitudes(x_last, 1.0 / (scenario.system.f_rot * N), scenario.system.f)
 
 
 def truth(scenario, row: np.ndarray, n_periods: int) -> np.ndarray:
     """x1 amplitudes from DOP853 at rtol 1e-11, from rest over ``n_periods`` periods."""
-    T, N = 1.0 / scenario.f_rot, scenario.steps_per_period
+    T, N = 1.0 / scenario.system.f_rot, scenario.settings.steps_per_period
     t_eval = (n_periods - 1) * T + np.arange(N) * (T / N)
     sol = solve_ivp(equations_of_motion(scenario, Absorber(*row)), (0.0, n_periods * T),
                     np.zeros(4), method="DOP853", rtol=TRUTH_RTOL, atol=1e-16, t_eval=t_eval)
@@ -68,8 +68,8 @@ def truth(scenario, row: np.ndarray, n_periods: int) -> np.ndarray:
 def stacked_rhs(scenario, P: np.ndarray):
     """Vectorised Eq. (10)–(11) for rows ``P = (m2, zeta2, a1, a3, a5)``: ``y`` is
     ``(x1, v1, x2, v2)`` of every candidate, stacked."""
-    m1, k1, c1 = scenario.m1, scenario.k1, scenario.c1
-    w, F0 = 2.0 * np.pi * np.asarray(scenario.f), np.asarray(scenario.F0)
+    m1, k1, c1 = scenario.system.m1, scenario.system.k1, scenario.system.c1
+    w, F0 = 2.0 * np.pi * np.asarray(scenario.system.f), np.asarray(scenario.system.F0)
     m2, z, a1, a3, a5 = (P[:, j] for j in range(5))
     n = P.shape[0]
 
@@ -88,7 +88,7 @@ def stacked_rhs(scenario, P: np.ndarray):
 
 def stacked_dop853(scenario, P: np.ndarray, n_periods: int, rtol: float) -> np.ndarray:
     """Amplitudes (n, n_harmonics) of every row from one stacked DOP853 run."""
-    T, N = 1.0 / scenario.f_rot, scenario.steps_per_period
+    T, N = 1.0 / scenario.system.f_rot, scenario.settings.steps_per_period
     t_eval = (n_periods - 1) * T + np.arange(N) * (T / N)
     n = P.shape[0]
     sol = solve_ivp(stacked_rhs(scenario, P), (0.0, n_periods * T), np.zeros(4 * n),
@@ -100,7 +100,7 @@ def stacked_dop853(scenario, P: np.ndarray, n_periods: int, rtol: float) -> np.n
 
 def numpy_rk4(scenario, P: np.ndarray, n_periods: int) -> np.ndarray:
     """Amplitudes (n, n_harmonics): RK4 vectorised over rows, at the fast path's step."""
-    T, N = 1.0 / scenario.f_rot, scenario.steps_per_period
+    T, N = 1.0 / scenario.system.f_rot, scenario.settings.steps_per_period
     h = T / N
     f = stacked_rhs(scenario, P)
     y = np.zeros(4 * P.shape[0])
@@ -121,7 +121,7 @@ def numpy_rk4(scenario, P: np.ndarray, n_periods: int) -> np.ndarray:
 
 def loop_dop853(scenario, row: np.ndarray, n_periods: int, rtol: float) -> np.ndarray:
     """One candidate's amplitudes from its own DOP853 run (the per-candidate loop)."""
-    T, N = 1.0 / scenario.f_rot, scenario.steps_per_period
+    T, N = 1.0 / scenario.system.f_rot, scenario.settings.steps_per_period
     t_eval = (n_periods - 1) * T + np.arange(N) * (T / N)
     sol = solve_ivp(equations_of_motion(scenario, Absorber(*row)), (0.0, n_periods * T),
                     np.zeros(4), method="DOP853", rtol=rtol, atol=rtol * 1e-6, t_eval=t_eval)
@@ -162,7 +162,7 @@ def run(quick: bool = False) -> dict:
     first = steady_state_batch(s, P)
     keep = np.flatnonzero(first.status == Status.OK)[:n_keep]
     P = P[keep]
-    periods = (first.settle_periods + first.windows * s.window_periods)[keep].astype(int)
+    periods = (first.settle_periods + first.windows * s.settings.window_periods)[keep].astype(int)
     n_max = int(periods.max())
     cand_periods = float(periods.sum())
 
@@ -220,7 +220,7 @@ def run(quick: bool = False) -> dict:
     strongest = min(baselines, key=lambda k: methods[k]["s_per_candidate_period"])
     return {"scenario": s.name, "seed": SEED, "n_candidates": int(P.shape[0]),
             "n_truth": n_truth, "truth": f"solve_ivp DOP853 rtol {TRUTH_RTOL:g}, per candidate",
-            "steps_per_period": s.steps_per_period, "longest_periods": n_max,
+            "steps_per_period": s.settings.steps_per_period, "longest_periods": n_max,
             "methods": methods, "strongest": strongest,
             "speedup": methods[strongest]["ratio_to_fast"],
             "two_thread_scaling": (methods["fast"]["s_per_candidate_period"]

@@ -52,14 +52,14 @@ def run(quick: bool = False) -> dict:
     """
     s = load_scenario(reference_scenario_path())
     pop, n_gen = (16, 5) if quick else (50, 50)
-    fitness([[s.m2, TABLE1["a1"], TABLE1["a3"], TABLE1["a5"]]], s)  # warm-up: numba caches
+    fitness([[s.ndva.m2, TABLE1["a1"], TABLE1["a3"], TABLE1["a5"]]], s)  # warm-up: numba caches
 
     X = _random_feasible(s, 50, seed=0)
     t0 = time.perf_counter()
     fitness(X, s)
     t_batch = time.perf_counter() - t0
     t0 = time.perf_counter()
-    fitness([[s.m2, TABLE1["a1"], TABLE1["a3"], TABLE1["a5"]]], s)
+    fitness([[s.ndva.m2, TABLE1["a1"], TABLE1["a3"], TABLE1["a5"]]], s)
     t_one = time.perf_counter() - t0
 
     load_before = os.getloadavg()[0]

@@ -57,7 +57,7 @@ def run(quick: bool = False) -> dict:
     """
     repeats = 3 if quick else 10
     s = load_scenario(reference_scenario_path())
-    out: dict = {"scenario": s.name, "steps_per_period": s.steps_per_period,
+    out: dict = {"scenario": s.name, "steps_per_period": s.settings.steps_per_period,
                  "repeats": repeats}
 
     t_ss, ss = _median_time(lambda: steady_state(s, "nonlinear", method="fast"), repeats)
@@ -69,7 +69,8 @@ def run(quick: bool = False) -> dict:
     t_warm, p_warm = _median_time(lambda: solve_periodic(s, "nonlinear", near.y0), repeats)
     out.update({
         "steady_state_s": t_ss,
-        "steady_state_simulated_s": ss.t_settle + ss.windows * s.window_periods / s.f_rot,
+        "steady_state_simulated_s": (ss.t_settle
+                                     + ss.windows * s.settings.window_periods / s.system.f_rot),
         "periodic_from_rest_s": t_rest,
         "periodic_from_linear_s": t_lin,
         "periodic_warm_start_s": t_warm,

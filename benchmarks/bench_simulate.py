@@ -60,8 +60,8 @@ def straightforward(scenario, row: np.ndarray, n_periods: int) -> tuple[np.ndarr
 
     Returns the x1 amplitudes at each f_i and the number of right-hand-side evaluations.
     """
-    T = 1.0 / scenario.f_rot
-    N, M = scenario.steps_per_period, scenario.window_periods
+    T = 1.0 / scenario.system.f_rot
+    N, M = scenario.settings.steps_per_period, scenario.settings.window_periods
     t_end = n_periods * T
     t_eval = (n_periods - M) * T + np.arange(M * N + 1) * (T / N)
     t_eval[-1] = t_end
@@ -69,7 +69,7 @@ def straightforward(scenario, row: np.ndarray, n_periods: int) -> tuple[np.ndarr
                     method="RK45", rtol=RTOL, atol=ATOL, t_eval=t_eval)
     if not sol.success:
         raise RuntimeError(f"solve_ivp failed for {row.tolist()}: {sol.message}")
-    return harmonic_amplitudes(sol.y[0, :-1], T / N, scenario.f), int(sol.nfev)
+    return harmonic_amplitudes(sol.y[0, :-1], T / N, scenario.system.f), int(sol.nfev)
 
 
 def _timed(fn):
@@ -116,7 +116,7 @@ import numpy as np
 from ndva_study import load_scenario, reference_scenario_path
 from ndva_study.steady import steady_state_batch
 s = load_scenario(reference_scenario_path())
-P = np.array([[s.m2, s.zeta2, s.a1, s.a3, s.a5]])
+P = np.array([[s.ndva.m2, s.ndva.zeta2, s.ndva.a1, s.ndva.a3, s.ndva.a5]])
 t0 = time.perf_counter(); steady_state_batch(s, P); t1 = time.perf_counter()
 steady_state_batch(s, P); t2 = time.perf_counter()
 print(json.dumps({"first_call_s": t1 - t0, "second_call_s": t2 - t1}))
@@ -159,7 +159,7 @@ def run(quick: bool = False) -> dict:
         fast_times.append(t)
     t_fast = statistics.median(fast_times)
 
-    periods = batch.settle_periods + batch.windows * s.window_periods
+    periods = batch.settle_periods + batch.windows * s.settings.window_periods
     # Compare where a steady state exists: a row the fast path reports "not periodic" or
     # "not converged" has no T-periodic response, whose last-window amplitudes no two
     # integrators share.
@@ -175,7 +175,7 @@ def run(quick: bool = False) -> dict:
 
     mem_n = memory(s, P[:n_mem] if n_mem <= n_fast else random_candidates(s, n_mem, SEED))
     mem_10n = memory(s, random_candidates(s, 10 * n_mem, SEED))
-    steps = int(np.mean(periods)) * s.steps_per_period
+    steps = int(np.mean(periods)) * s.settings.steps_per_period
 
     out = {
         "scenario": s.name,
@@ -184,7 +184,7 @@ def run(quick: bool = False) -> dict:
                             "fast path's duration (settle + its windows), loop over candidates, "
                             "then harmonic_amplitudes (FFT) of the last window"),
         "fast": ("steady_state_batch on all candidates in one call (numba RK4, "
-                 f"{s.steps_per_period} steps/period, DFT of each window's last period, "
+                 f"{s.settings.steps_per_period} steps/period, DFT of each window's last period, "
                  "per-harmonic convergence and one-period return test), after a warm-up call"),
         "n_straightforward": int(shared.size),
         "straightforward_rows": shared.tolist(),
@@ -209,11 +209,11 @@ def run(quick: bool = False) -> dict:
         "fast_periods_mean": float(np.mean(periods)),
         "max_rel_diff": float(np.max(diffs)),
         "rel_diff_each": [float(d) for d in diffs],
-        "simulated_s_mean": float(np.mean(periods)) / s.f_rot,
+        "simulated_s_mean": float(np.mean(periods)) / s.system.f_rot,
         "settle_periods_mean": float(np.mean(batch.settle_periods)),
-        "window_periods_mean": float(np.mean(batch.windows * s.window_periods)),
+        "window_periods_mean": float(np.mean(batch.windows * s.settings.window_periods)),
         "windows_mean": float(np.mean(batch.windows)),
-        "check_share_of_periods": float(np.sum(batch.converged) * s.window_periods
+        "check_share_of_periods": float(np.sum(batch.converged) * s.settings.window_periods
                                         / np.sum(periods)),
         "status_counts": {str(k): int(v) for k, v in
                           zip(*np.unique(batch.status, return_counts=True), strict=True)},

@@ -7,8 +7,10 @@ The layout, from the bottom up:
   :mod:`~ndva_study.status` (one outcome enumeration), :mod:`~ndva_study.checks`
   (argument checks), :mod:`~ndva_study.io` (atomic files), :mod:`~ndva_study.paper`
   (Table 1 and the reported numbers);
-* the model — :mod:`~ndva_study.scenario` (every number, with provenance),
-  :mod:`~ndva_study.model` (Eq. (1)–(11)), :mod:`~ndva_study.frf` (exact linear truth),
+* the model — :mod:`~ndva_study.system` (the primary and its excitation),
+  :mod:`~ndva_study.model` (Eq. (1)–(11), the one :class:`Absorber`),
+  :mod:`~ndva_study.settings` (the solver), :mod:`~ndva_study.scenario` (a reading: one of
+  each, with provenance), :mod:`~ndva_study.frf` (exact linear truth),
   :mod:`~ndva_study.simulate` (time histories: fast and reference integrators),
   :mod:`~ndva_study.steady` (the periodic steady state, fast and reference paths),
   :mod:`~ndva_study.spectrum` (FFT, whole-record measurements, attenuation),
@@ -40,12 +42,14 @@ _HOMES = {
     "model": ("CONFIGURATIONS", "Absorber", "absorber_for"),
     "periodic": ("PeriodicSolution", "natural_continuation", "solve_periodic"),
     "scenario": ("Scenario", "load_scenario", "reference_scenario_path"),
+    "settings": ("SolverSettings",),
     "simulate": ("TimeHistory", "simulate"),
     "spectrum": ("attenuation", "attenuation_ratio", "harmonic_amplitudes",
                  "record_amplitudes"),
     "status": ("Status",),
     "steady": ("SteadyState", "steady_state", "steady_state_amplitudes",
                "steady_state_batch"),
+    "system": ("System",),
     "tuning": ("tuned_absorber", "tuned_scenario", "tuning_table"),
 }
 _HOME_OF = {name: module for module, names in _HOMES.items() for name in names}
@@ -57,10 +61,12 @@ if TYPE_CHECKING:
     from .model import CONFIGURATIONS, Absorber, absorber_for
     from .periodic import PeriodicSolution, natural_continuation, solve_periodic
     from .scenario import Scenario, load_scenario, reference_scenario_path
+    from .settings import SolverSettings
     from .simulate import TimeHistory, simulate
     from .spectrum import attenuation, attenuation_ratio, harmonic_amplitudes, record_amplitudes
     from .status import Status
     from .steady import SteadyState, steady_state, steady_state_amplitudes, steady_state_batch
+    from .system import System
     from .tuning import tuned_absorber, tuned_scenario, tuning_table
 
 __version__ = "0.1.0"
@@ -74,9 +80,11 @@ __all__ = [
     "ScenarioError",
     "ScenarioWarning",
     "SimulationError",
+    "SolverSettings",
     "Status",
     "SteadyState",
     "SteadyStateWarning",
+    "System",
     "TimeHistory",
     "absorber_for",
     "attenuation",

@@ -100,20 +100,20 @@ def receptance(scenario: Scenario, absorber: str | Absorber | None, omega: Array
     >>> import numpy as np
     >>> from ndva_study import load_scenario, reference_scenario_path
     >>> s = load_scenario(reference_scenario_path())
-    >>> H = receptance(s, None, np.array([0.0, 2 * np.pi * s.BPF]))
-    >>> bool(np.isclose(H[0], 1 / s.k1, rtol=1e-12))
+    >>> H = receptance(s, None, np.array([0.0, 2 * np.pi * s.system.BPF]))
+    >>> bool(np.isclose(H[0], 1 / s.system.k1, rtol=1e-12))
     True
     """
     ab = absorber_for(scenario, absorber)
     s = scenario
     if ab is None:
-        return receptance_1dof(omega, s.m1, s.k1, s.c1)
+        return receptance_1dof(omega, s.system.m1, s.system.k1, s.system.c1)
     if not ab.is_linear:
         raise ValueError(
             f"absorber: a3={ab.a3!r}, a5={ab.a5!r}; an exact FRF exists only for a3 = a5 = 0"
         )
     c2 = 2.0 * ab.zeta2 * np.sqrt(ab.a1 * ab.m2)
-    return receptance_2dof(omega, s.m1, s.k1, s.c1, ab.m2, ab.a1, c2)
+    return receptance_2dof(omega, s.system.m1, s.system.k1, s.system.c1, ab.m2, ab.a1, c2)
 
 
 def linear_amplitudes(scenario: Scenario, absorber: str | Absorber | None) -> NDArray:
@@ -129,7 +129,7 @@ def linear_amplitudes(scenario: Scenario, absorber: str | Absorber | None) -> ND
     Returns
     -------
     numpy.ndarray, shape (n_harmonics,)
-        The amplitudes (m), in the order of ``scenario.f``.
+        The amplitudes (m), in the order of ``scenario.system.f``.
 
     Raises
     ------
@@ -143,10 +143,11 @@ def linear_amplitudes(scenario: Scenario, absorber: str | Absorber | None) -> ND
     >>> from ndva_study import load_scenario, reference_scenario_path
     >>> s = load_scenario(reference_scenario_path())
     >>> dva, bare = linear_amplitudes(s, "linear"), linear_amplitudes(s, "none")
-    >>> round(float(100 * (1 - dva[s.bpf_index] / bare[s.bpf_index])), 2)
+    >>> round(float(100 * (1 - dva[s.system.bpf_index] / bare[s.system.bpf_index])), 2)
     52.05
     """
-    return scenario.F0 * np.abs(receptance(scenario, absorber, 2.0 * np.pi * scenario.f))
+    sy = scenario.system
+    return sy.F0 * np.abs(receptance(scenario, absorber, 2.0 * np.pi * sy.f))
 
 
 def verification_table(scenario: Scenario, configurations: tuple[str, ...] = ("none", "linear"),
@@ -175,12 +176,12 @@ def verification_table(scenario: Scenario, configurations: tuple[str, ...] = ("n
 
     rows = []
     cases = [(c, c, c) for c in configurations]
-    cases.append(("ndva(a3=a5=0)", Absorber(scenario.m2, scenario.zeta2, scenario.k2, 0.0, 0.0),
-                  "linear"))
+    cases.append(("ndva(a3=a5=0)", scenario.dva, "linear"))
     for label, sim_cfg, exact_cfg in cases:
         exact = linear_amplitudes(scenario, exact_cfg)
         sim = steady_state_amplitudes(scenario, sim_cfg, method=method)
-        for h, f, e, s_ in zip(scenario.harmonics, scenario.f, exact, sim, strict=True):
+        sy = scenario.system
+        for h, f, e, s_ in zip(sy.harmonics, sy.f, exact, sim, strict=True):
             rows.append({"configuration": label, "harmonic": int(h), "f_Hz": float(f),
                          "exact_um": e * 1e6, "simulated_um": s_ * 1e6,
                          "rel_error": abs(s_ / e - 1.0)})

@@ -86,6 +86,8 @@ class Absorber:
                 raise ScenarioError(f"{key}: expected a positive finite value, got {v!r}")
         if not (math.isfinite(self.zeta2) and self.zeta2 >= 0):
             raise ScenarioError(f"zeta2: expected a non-negative value, got {self.zeta2!r}")
+        if self.a5 < 0:  # 5 a5 x^4 would soften the spring without bound at large stroke
+            raise ScenarioError(f"a5: expected a non-negative value, got {self.a5!r}")
         check_spring(self.a1, self.a3, self.a5)
 
     @classmethod
@@ -145,6 +147,58 @@ class Absorber:
         """Smallest tangent stiffness over all strokes (N/m), Eq. (8)."""
         return k_eff_minimum(self.a1, self.a3, self.a5)
 
+    @property
+    def omega(self) -> float:
+        """Small-stroke natural frequency ``sqrt(a1/m2)`` (rad/s): Eq. (3) for the DVA."""
+        return math.sqrt(self.a1 / self.m2)
+
+    @property
+    def c2(self) -> float:
+        """Small-stroke damping coefficient ``2 zeta2 sqrt(a1 m2)`` (N s/m).
+
+        ``c2`` of Eq. (4) for the DVA (``a1 = k2``); Eq. (7) at zero stroke for the NDVA.
+        """
+        return 2.0 * self.zeta2 * math.sqrt(self.a1 * self.m2)
+
+    def k_eff(self, x_rel: ArrayLike) -> NDArray:
+        """Tangent stiffness of the spring ``a1 + 3 a3 x² + 5 a5 x⁴`` (N/m), Eq. (8).
+
+        Parameters
+        ----------
+        x_rel : array_like
+            Stroke ``x2 - x1`` (m), Eq. (1), any shape.
+
+        Returns
+        -------
+        numpy.ndarray
+            The stiffness (N/m), the shape of ``x_rel``; :func:`k_eff` of this spring.
+
+        Examples
+        --------
+        The Table 1 spring at rest, and at 3.15 mm, where it is softest (Eq. (8)):
+
+        >>> ab = Absorber(m2=18.9, zeta2=0.005, a1=2.21e5, a3=-8.1e9, a5=2.45e14)
+        >>> float(ab.k_eff(0.0)), round(float(ab.k_eff(3.1493e-3)) / ab.k_eff_min, 6)
+        (221000.0, 1.0)
+        """
+        return k_eff(x_rel, self.a1, self.a3, self.a5)
+
+    def c_eff(self, x_rel: ArrayLike) -> NDArray:
+        """Amplitude-dependent damping ``2 ζ sqrt(m2 k_eff)`` (N s/m), Eq. (7).
+
+        Parameters
+        ----------
+        x_rel : array_like
+            Stroke ``x2 - x1`` (m), Eq. (1), any shape.
+
+        Returns
+        -------
+        numpy.ndarray
+            The damping coefficient (N s/m), the shape of ``x_rel``; :func:`c_eff` of this
+            absorber, and :attr:`c2` at zero stroke.
+        """
+        return c_eff(x_rel, self.m2, self.zeta2, self.a1, self.a3, self.a5)
+
 
 def absorber_for(scenario: Scenario, configuration: str | Absorber | None) -> Absorber | None:
     """The absorber of a named configuration of ``scenario``.
@@ -153,8 +207,8 @@ def absorber_for(scenario: Scenario, configuration: str | Absorber | None) -> Ab
     ----------
     scenario : Scenario
     configuration : {"none", "linear", "nonlinear"} or Absorber or None
-        ``"linear"`` gives ``Absorber(m2, zeta2, a1=k2)``, Eq. (4); ``"nonlinear"`` gives
-        ``Absorber(m2, zeta2, a1, a3, a5)``, Eq. (5)–(8); ``"none"`` and None give None.
+        ``"linear"`` gives ``scenario.dva``, Eq. (4); ``"nonlinear"`` gives
+        ``scenario.ndva``, Eq. (5)–(8); ``"none"`` and None give None.
         An :class:`Absorber` is returned as is.
     """
     if configuration is None or isinstance(configuration, Absorber):
@@ -162,9 +216,9 @@ def absorber_for(scenario: Scenario, configuration: str | Absorber | None) -> Ab
     if configuration == "none":
         return None
     if configuration == "linear":
-        return Absorber(scenario.m2, scenario.zeta2, scenario.k2)
+        return scenario.dva
     if configuration == "nonlinear":
-        return Absorber(scenario.m2, scenario.zeta2, scenario.a1, scenario.a3, scenario.a5)
+        return scenario.ndva
     raise ValueError(
         f"absorber: unknown configuration {configuration!r}; expected one of "
         f"{list(CONFIGURATIONS)} or an Absorber"
@@ -209,7 +263,7 @@ def as_absorbers(scenario: Scenario, absorbers: Mapping[str, Any]) -> dict[str, 
             if row.size != 4:
                 raise ValueError(f"absorbers[{name!r}]: expected an Absorber, a configuration "
                                  f"name or a design (m2, a1, a3, a5), got {ab!r}")
-            out[str(name)] = Absorber.from_design_row(row, scenario.zeta2)
+            out[str(name)] = Absorber.from_design_row(row, scenario.ndva.zeta2)
     return out
 
 
@@ -415,9 +469,9 @@ def equations_of_motion(scenario: Scenario, absorber: Absorber | None):
         an absorber and ``(x1, ẋ1, x2, ẋ2)`` with one. Where ``k_eff <= 0`` the absorber's
         accelerations are NaN.
     """
-    m1, k1, c1 = scenario.m1, scenario.k1, scenario.c1
-    w = 2.0 * np.pi * scenario.f
-    F0 = scenario.F0
+    m1, k1, c1 = scenario.system.m1, scenario.system.k1, scenario.system.c1
+    w = 2.0 * np.pi * scenario.system.f
+    F0 = scenario.system.F0
 
     if absorber is None:
         def rhs_primary(t: float, y: NDArray) -> NDArray:
@@ -456,7 +510,7 @@ def mechanical_energy(scenario: Scenario, absorber: Absorber | None, y: NDArray)
         The energy (J) of each state.
     """
     y = np.asarray(y, dtype=float)
-    E = 0.5 * scenario.m1 * y[..., 1] ** 2 + 0.5 * scenario.k1 * y[..., 0] ** 2
+    E = 0.5 * scenario.system.m1 * y[..., 1] ** 2 + 0.5 * scenario.system.k1 * y[..., 0] ** 2
     if absorber is not None:
         xr = y[..., 2] - y[..., 0]
         E = E + 0.5 * absorber.m2 * y[..., 3] ** 2 + spring_potential(
@@ -488,8 +542,8 @@ def power_balance(scenario: Scenario, absorber: Absorber | None, t: NDArray,
         Input and dissipated power (W) at each state.
     """
     y = np.asarray(y, dtype=float)
-    P_in = excitation(t, scenario.f, scenario.F0) * y[..., 1]
-    P_diss = scenario.c1 * y[..., 1] ** 2
+    P_in = excitation(t, scenario.system.f, scenario.system.F0) * y[..., 1]
+    P_diss = scenario.system.c1 * y[..., 1] ** 2
     if absorber is not None:
         xr, vr = y[..., 2] - y[..., 0], y[..., 3] - y[..., 1]
         ce = c_eff(xr, *absorber.kernel_row)

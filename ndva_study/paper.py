@@ -89,4 +89,4 @@ def table1_absorber(scenario: Scenario) -> Absorber:
     Absorber
         ``Absorber(m2, zeta2, a1, a3, a5)`` with a1 (N/m), a3 (N/m³), a5 (N/m⁵) of Table 1.
     """
-    return Absorber(scenario.m2, scenario.zeta2, TABLE1["a1"], TABLE1["a3"], TABLE1["a5"])
+    return Absorber(scenario.ndva.m2, scenario.ndva.zeta2, TABLE1["a1"], TABLE1["a3"], TABLE1["a5"])

@@ -8,19 +8,26 @@ notation), a ``unit`` and a ``provenance`` that is one of
 * ``"assumed"`` — the paper is silent; ``reason`` says why this value, ``source`` a public
   reference where one exists.
 
-:func:`load_scenario` reads such a file into a frozen :class:`Scenario`; the same checks
-run on a :class:`Scenario` built in code, so ``dataclasses.replace`` cannot produce an
-inconsistent one.
+The file's keys are flat, in the paper's notation; :func:`load_scenario` reads them into a
+frozen :class:`Scenario` of three parts and the paper's two absorbers:
+
+* :class:`~ndva_study.system.System`: the primary (``m1, k1, zeta1``) and the
+  excitation (``f, F0, n_blades``, with the rotor frequency they share);
+* :class:`~ndva_study.model.Absorber`: the DVA (``m2, zeta2`` and ``k2``) and the NDVA
+  (``m2, zeta2`` and ``a1, a3, a5``), of one mass and one damping ratio;
+* :class:`~ndva_study.settings.SolverSettings`: the record length and the solver.
+
+The same checks run on a :class:`Scenario` built in code, so no change made through
+:meth:`Scenario.with_values` or ``dataclasses.replace`` can produce an inconsistent one.
 """
 
 from __future__ import annotations
 
 import dataclasses
-import functools
 import math
 import warnings
+from collections.abc import Mapping
 from dataclasses import dataclass, field
-from fractions import Fraction
 from pathlib import Path
 from typing import Any
 
@@ -29,21 +36,36 @@ import numpy as np
 from ._kernels import OMEGA_DT_LIMIT
 from .errors import ScenarioError, ScenarioWarning
 from .io import read_toml
-from .model import check_spring, k_eff_minimum
+from .model import Absorber
 from .paths import REFERENCE_SCENARIO, repo_relative
+from .settings import SolverSettings
+from .system import System, rotor_frequency
 
 __all__ = [
     "PROVENANCES",
+    "SCENARIO_KEYS",
     "Scenario",
     "load_scenario",
     "min_steps_per_period",
     "provenance_table",
     "reference_scenario_path",
     "scenario_from_dict",
+    "scenario_from_values",
 ]
 
 PROVENANCES = ("paper", "derived", "assumed")
 _PROVENANCE_FIELD = {"paper": "source", "derived": "formula", "assumed": "reason"}
+
+_SYSTEM_UNITS = {"m1": "kg", "k1": "N/m", "zeta1": "-", "f": "Hz", "F0": "N", "n_blades": "-"}
+_ABSORBER_UNITS = {"m2": "kg", "k2": "N/m", "zeta2": "-", "a1": "N/m", "a3": "N/m^3",
+                   "a5": "N/m^5"}
+_SETTINGS_KEYS = tuple(fl.name for fl in dataclasses.fields(SolverSettings))
+_UNITS = {**_SYSTEM_UNITS, **_ABSORBER_UNITS,
+          **{k: SolverSettings.unit(k) for k in _SETTINGS_KEYS}}
+#: The keys of a scenario file, each with its SI unit.
+SCENARIO_KEYS: Mapping[str, str] = _UNITS
+_REQUIRED = ("m1", "k1", "zeta1", "m2", "k2", "zeta2", "a1", "a3", "a5", "f", "F0")
+_INT_KEYS = ("n_blades", "steps_per_period", "window_periods", "max_windows")
 
 
 def reference_scenario_path() -> Path:
@@ -51,192 +73,129 @@ def reference_scenario_path() -> Path:
     return REFERENCE_SCENARIO
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, kw_only=True)
 class Scenario:
-    """Parameters of the primary, the absorbers, the excitation and the simulation.
+    """One reading of the paper: the system, its two absorbers and the solver settings.
 
     Parameters
     ----------
-    m1, k1, zeta1 : float
-        Primary (fuselage section) mass (kg), stiffness (N/m) and damping ratio (-);
-        ``c1 = 2 zeta1 sqrt(k1 m1)``, Eq. (10).
-    m2 : float
-        Absorber mass (kg), the same for the DVA and the NDVA.
-    k2 : float
-        Linear DVA stiffness (N/m), Eq. (4).
-    zeta2 : float
-        Absorber damping ratio (-): ``c2 = 2 zeta2 sqrt(k2 m2)`` for the DVA, Eq. (4), and
-        the ζ of Eq. (7) for the NDVA.
-    a1, a3, a5 : float
-        NDVA spring coefficients (N/m, N/m³, N/m⁵), Eq. (5).
-    f, F0 : numpy.ndarray
-        Frequencies (Hz) and amplitudes (N) of the excitation harmonics, Eq. (9). Every
-        ``f[i]`` must be a whole multiple of one fundamental (the rotor frequency), each
-        harmonic at most once (forces at one frequency would add, and Eq. (12) would
-        count it twice); ``F0 >= 0`` with at least one positive amplitude.
-    n_blades : int
-        Number of main-rotor blades; the blade-passing frequency ``n_blades * f_rot`` must
-        be one of ``f``.
-    t_end : float
-        Simulated duration (s) of a record started from rest (the paper's measurement): at
-        least one rotor period, since the FFT bins of a shorter record are more than
-        ``f_rot`` apart; :func:`load_scenario` warns when it is not a whole number of
-        rotor periods.
-    steps_per_period : int
-        Fixed time steps per fundamental period for the fast integrator and the sampling
-        of every record (``dt = 1 / (f_rot * steps_per_period)``).
-    settle_time_constants : float
-        Transient discarded before a steady-state window, in slowest-decay time constants.
-    window_periods : int
-        Fundamental periods in one steady-state analysis window.
-    max_windows : int
-        Windows tried before a steady state is declared not converged (at least 3: the
-        convergence test needs two successive changes).
-    steady_rtol, steady_atol : float
-        Per-harmonic convergence tolerances (-, m): two successive windows agree when the
-        complex x1 coefficient of every harmonic changes by at most
-        ``steady_rtol |X_i| + steady_atol``, and the geometric tail estimated from three
-        windows is within the same bound. ``0 < steady_rtol < 1``: at 1 a harmonic that
-        changes by its own size would count as converged.
-    periodic_tol : float
-        A converged response is T-periodic when its state returns after one rotor period
-        within this fraction of its range (positions and velocities scaled separately);
-        otherwise it is "not periodic" (subharmonic, quasi-periodic or chaotic).
-        ``0 < periodic_tol < 1``: at 1 a state that misses its return by its whole range
-        would count as T-periodic.
-    start_perturbation : float
-        Displacement of the absorber (m) at the start of the twin run that goes alongside
-        every nonlinear absorber's run from rest; from 1e-15 m (ten thousand times the
-        round-off of a millimetre stroke) to 1e-6 m (a thousandth of the smallest strokes,
-        0.1 mm), so that it probes the transient without changing it.
-    sensitivity_limit : float
-        A run whose twin's separation grows beyond this factor of ``start_perturbation``
-        has a chaotic start-up transient: the state it reaches is "sensitive" to its start
-        and not a reproducible steady state. Finite and above 1: the separation starts at
-        1 times ``start_perturbation``, so at 1 or less any twin that does not contract at
-        once would mark its run sensitive.
+    system : System
+        The primary and the rotor excitation, Eq. (2), (9), (10).
+    dva : Absorber
+        The linear DVA of Eq. (4): ``a1`` is its ``k2``, ``a3 = a5 = 0``.
+    ndva : Absorber
+        The Table 1 NDVA of Eq. (5)–(8), of the DVA's mass ``m2`` and damping ratio
+        ``zeta2`` (the paper compares the two at equal mass).
+    settings : SolverSettings
+        The record length and the solver.
     name : str
         A label for tables and plots.
     statement : str
         What the reading behind this scenario assumes, in a sentence (``[scenario]`` table).
     provenance : dict
         Per-key provenance records as read from the file (empty for scenarios built in code).
+
+    Raises
+    ------
+    ScenarioError
+        If the parts do not fit together: an NDVA of another mass or damping ratio than the
+        DVA, a DVA with a nonlinear spring, a record shorter than one rotor period, or too
+        few steps per period for the fastest harmonic or linear mode.
     """
 
-    m1: float
-    k1: float
-    zeta1: float
-    m2: float
-    k2: float
-    zeta2: float
-    a1: float
-    a3: float
-    a5: float
-    f: np.ndarray
-    F0: np.ndarray
-    n_blades: int = 4
-    t_end: float = 10.0
-    steps_per_period: int = 512
-    settle_time_constants: float = 12.0
-    window_periods: int = 8
-    max_windows: int = 20
-    steady_rtol: float = 1e-4
-    steady_atol: float = 1e-10
-    periodic_tol: float = 1e-3
-    start_perturbation: float = 1e-10
-    sensitivity_limit: float = 1e3
+    system: System
+    dva: Absorber
+    ndva: Absorber
+    settings: SolverSettings = field(default_factory=SolverSettings)
     name: str = "scenario"
-    statement: str = field(default="", repr=False)
-    provenance: dict[str, dict[str, Any]] = field(default_factory=dict, repr=False)
+    statement: str = field(default="", repr=False, compare=False)
+    provenance: dict[str, dict[str, Any]] = field(default_factory=dict, repr=False,
+                                                  compare=False)
 
     def __post_init__(self) -> None:
-        f = _as_vector("f", self.f)
-        F0 = _as_vector("F0", self.F0)
-        if f.shape != F0.shape:
-            raise ScenarioError(
-                f"f and F0 must have equal lengths: f has {f.size} values, F0 has {F0.size}"
-            )
-        object.__setattr__(self, "f", f)
-        object.__setattr__(self, "F0", F0)
+        for key, kind in (("system", System), ("dva", Absorber), ("ndva", Absorber),
+                          ("settings", SolverSettings)):
+            if not isinstance(getattr(self, key), kind):
+                raise ScenarioError(f"{key}: expected a {kind.__name__}, got "
+                                    f"{getattr(self, key)!r}")
         _validate(self)
-
-    # -- equality on values (numpy arrays make the dataclass default ambiguous) --
-    def __eq__(self, other: object) -> bool:
-        if not isinstance(other, Scenario):
-            return NotImplemented
-        return all(
-            np.array_equal(getattr(self, k), getattr(other, k))
-            for k in _VALUE_FIELDS
-        )
 
     __hash__ = None  # type: ignore[assignment]
 
-    # -- derived values --------------------------------------------------------
-    @property
-    def c1(self) -> float:
-        """Primary damping coefficient ``2 zeta1 sqrt(k1 m1)`` (N s/m)."""
-        return 2.0 * self.zeta1 * math.sqrt(self.k1 * self.m1)
-
-    @property
-    def c2(self) -> float:
-        """Linear DVA damping coefficient ``2 zeta2 sqrt(k2 m2)`` (N s/m), Eq. (4)."""
-        return 2.0 * self.zeta2 * math.sqrt(self.k2 * self.m2)
-
-    @property
-    def omega_n(self) -> float:
-        """Natural frequency of the primary alone ``sqrt(k1/m1)`` (rad/s), Eq. (2)."""
-        return math.sqrt(self.k1 / self.m1)
-
-    @property
-    def omega_dva(self) -> float:
-        """Natural frequency of the linear DVA ``sqrt(k2/m2)`` (rad/s), Eq. (3)."""
-        return math.sqrt(self.k2 / self.m2)
-
-    @property
-    def omega_ndva(self) -> float:
-        """Small-amplitude natural frequency of the NDVA ``sqrt(a1/m2)`` (rad/s)."""
-        return math.sqrt(self.a1 / self.m2)
-
+    # -- derived values that need two parts -------------------------------------
     @property
     def mu(self) -> float:
         """Mass ratio ``m2/m1`` (-), Table 1."""
-        return self.m2 / self.m1
-
-    @functools.cached_property
-    def f_rot(self) -> float:
-        """Fundamental frequency of the excitation, the rotor frequency (Hz)."""
-        # Cached: a rational reconstruction per call, and the batched paths ask often.
-        return _fundamental(self.f)
-
-    @property
-    def Omega(self) -> float:
-        """Main rotor speed Ω = 2π f_rot (rad/s)."""
-        return 2.0 * math.pi * self.f_rot
-
-    @property
-    def BPF(self) -> float:
-        """Blade-passing frequency ``n_blades * f_rot`` (Hz)."""
-        return self.n_blades * self.f_rot
-
-    @property
-    def harmonics(self) -> np.ndarray:
-        """Integer harmonic order of each ``f[i]`` (``f = harmonics * f_rot``)."""
-        return np.rint(self.f / self.f_rot).astype(np.int64)
-
-    @property
-    def bpf_index(self) -> int:
-        """Index into ``f`` of the blade-passing frequency (validation ensures there is one)."""
-        return int(np.flatnonzero(self.harmonics == self.n_blades)[0])
+        return self.dva.m2 / self.system.m1
 
     @property
     def dt(self) -> float:
         """Fixed time step and sampling interval (s)."""
-        return 1.0 / (self.f_rot * self.steps_per_period)
+        return 1.0 / (self.system.f_rot * self.settings.steps_per_period)
 
-    @property
-    def k_eff_min(self) -> float:
-        """Smallest tangent stiffness of the NDVA spring over all strokes (N/m), Eq. (8)."""
-        return k_eff_minimum(self.a1, self.a3, self.a5)
+    # -- the flat keys of a scenario file ---------------------------------------
+    def value(self, key: str) -> Any:
+        """The value of the scenario-file key ``key`` (see :data:`SCENARIO_KEYS`).
+
+        Parameters
+        ----------
+        key : str
+            A key of a scenario file: ``k2`` is the DVA's ``a1``; ``m2`` and ``zeta2`` are
+            the absorbers' shared mass and damping ratio; ``a1, a3, a5`` the NDVA's.
+
+        Returns
+        -------
+        float, int or numpy.ndarray
+
+        Raises
+        ------
+        KeyError
+            For a key that a scenario file does not have.
+        """
+        if key in _SYSTEM_UNITS:
+            return getattr(self.system, key)
+        if key == "k2":
+            return self.dva.a1
+        if key in _ABSORBER_UNITS:
+            return getattr(self.ndva, key)
+        if key in _SETTINGS_KEYS:
+            return getattr(self.settings, key)
+        raise KeyError(f"{key!r} is not a scenario key; expected one of {sorted(_UNITS)}")
+
+    def values(self) -> dict[str, Any]:
+        """Every scenario-file key with its value, as :meth:`with_values` takes them."""
+        return {key: self.value(key) for key in _UNITS}
+
+    def with_values(self, **changes: Any) -> Scenario:
+        """The same scenario with some scenario-file keys changed.
+
+        Parameters
+        ----------
+        **changes
+            Keys of a scenario file (:data:`SCENARIO_KEYS`) and their new values; a new
+            ``f`` gives a new rotor frequency, its harmonics' common divisor.
+
+        Returns
+        -------
+        Scenario
+            Named as this one, with its provenance records (which describe the file it was
+            read from, not the changes).
+
+        Raises
+        ------
+        ScenarioError
+            For an unknown key or any value that the parts reject.
+        """
+        unknown = sorted(set(changes) - set(_UNITS))
+        if unknown:
+            raise ScenarioError(f"unknown key {unknown[0]!r}; expected one of {sorted(_UNITS)}")
+        if not changes:
+            return self
+        values = self.values()
+        values.update(changes)
+        f_rot = self.system.f_rot if "f" not in changes else None
+        return scenario_from_values(values, name=self.name, statement=self.statement,
+                                    provenance=self.provenance, f_rot=f_rot)
 
     def with_rotor_speed(self, factor: float) -> Scenario:
         """The same scenario with every excitation frequency scaled by ``factor``.
@@ -260,7 +219,7 @@ class Scenario:
             validation: the linear modes do not scale, so below some speed
             ``steps_per_period`` no longer resolves them.
         """
-        return dataclasses.replace(self, f=self.f * _factor("factor", factor))
+        return dataclasses.replace(self, system=self.system.with_rotor_speed(factor))
 
     def with_force_scale(self, factor: float) -> Scenario:
         """The same scenario with every force amplitude ``F0`` scaled by ``factor``.
@@ -279,176 +238,96 @@ class Scenario:
         ScenarioError
             Unless ``factor`` is a positive finite number.
         """
-        return dataclasses.replace(self, F0=self.F0 * _factor("factor", factor))
+        return dataclasses.replace(self, system=self.system.with_force_scale(factor))
 
 
-_VALUE_FIELDS = tuple(
-    fl.name for fl in dataclasses.fields(Scenario)
-    if fl.name not in ("name", "statement", "provenance")
-)
-_FLOAT_FIELDS = (
-    "m1", "k1", "zeta1", "m2", "k2", "zeta2", "a1", "a3", "a5", "t_end",
-    "settle_time_constants", "steady_rtol", "steady_atol", "periodic_tol",
-    "start_perturbation", "sensitivity_limit",
-)
-_INT_FIELDS = ("n_blades", "steps_per_period", "window_periods", "max_windows")
-_POSITIVE = ("m1", "k1", "m2", "k2", "a1", "t_end", "settle_time_constants", "steady_rtol",
-             "steady_atol", "periodic_tol", "start_perturbation", "sensitivity_limit")
-_NONNEGATIVE = ("zeta1", "zeta2", "a5")
-_REQUIRED = ("m1", "k1", "zeta1", "m2", "k2", "zeta2", "a1", "a3", "a5", "f", "F0")
-_UNITS = {
-    "m1": "kg", "k1": "N/m", "zeta1": "-", "m2": "kg", "k2": "N/m", "zeta2": "-",
-    "a1": "N/m", "a3": "N/m^3", "a5": "N/m^5", "f": "Hz", "F0": "N", "n_blades": "-",
-    "t_end": "s", "steps_per_period": "-", "settle_time_constants": "-",
-    "window_periods": "-", "max_windows": "-", "steady_rtol": "-", "steady_atol": "m",
-    "periodic_tol": "-", "start_perturbation": "m", "sensitivity_limit": "-",
-}
+def scenario_from_values(values: Mapping[str, Any], *, name: str = "scenario",
+                         statement: str = "",
+                         provenance: Mapping[str, dict[str, Any]] | None = None,
+                         f_rot: float | None = None) -> Scenario:
+    """A :class:`Scenario` from the flat keys of a scenario file (no provenance checks).
+
+    Parameters
+    ----------
+    values : mapping of str to value
+        Every required key of :data:`SCENARIO_KEYS`; the settings and ``n_blades`` may be
+        left to their defaults.
+    name, statement : str
+        As in :class:`Scenario`.
+    provenance : mapping, optional
+        Per-key provenance records.
+    f_rot : float, optional
+        The rotor frequency (Hz); default the common divisor of ``values["f"]``
+        (:func:`ndva_study.system.rotor_frequency`).
+
+    Returns
+    -------
+    Scenario
+
+    Raises
+    ------
+    ScenarioError
+        For a missing or unknown key, or any value that the parts reject, naming the key.
+    """
+    unknown = sorted(set(values) - set(_UNITS))
+    if unknown:
+        raise ScenarioError(f"unknown key {unknown[0]!r}; expected one of {sorted(_UNITS)}")
+    missing = [k for k in _REQUIRED if k not in values]
+    if missing:
+        raise ScenarioError(f"missing key {missing[0]!r} ({_UNITS[missing[0]]})")
+    v = dict(values)
+    _check_number("k2", v["k2"], "N/m")
+    if not v["k2"] > 0:
+        raise ScenarioError(f"k2: expected a positive value (N/m), got {v['k2']!r}")
+    system = System(m1=v["m1"], k1=v["k1"], zeta1=v["zeta1"],
+                    f_rot=rotor_frequency(v["f"]) if f_rot is None else f_rot,
+                    f=v["f"], F0=v["F0"], n_blades=v.get("n_blades", 4))
+    dva = Absorber(v["m2"], v["zeta2"], v["k2"])
+    ndva = Absorber(v["m2"], v["zeta2"], v["a1"], v["a3"], v["a5"])
+    settings = SolverSettings(**{k: v[k] for k in _SETTINGS_KEYS if k in v})
+    return Scenario(system=system, dva=dva, ndva=ndva, settings=settings, name=name,
+                    statement=statement, provenance=dict(provenance or {}))
 
 
-def _factor(key: str, value: object) -> float:
-    try:
-        v = float(value)  # type: ignore[arg-type]
-    except (TypeError, ValueError):
-        v = math.nan
-    if not (math.isfinite(v) and v > 0):
-        raise ScenarioError(f"{key}: expected a positive finite scale factor, got {value!r}")
-    return v
-
-
-def _as_vector(key: str, value: Any) -> np.ndarray:
-    try:
-        arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ScenarioError(
-            f"{key}: expected a list of numbers, got {value!r}"
-        ) from None
-    if arr.ndim != 1 or arr.size == 0:
-        raise ScenarioError(f"{key}: expected a non-empty list of numbers, got {value!r}")
-    if not np.all(np.isfinite(arr)):
-        raise ScenarioError(f"{key}: expected finite numbers, got {arr.tolist()}")
-    arr = arr.copy()
-    arr.setflags(write=False)
-    return arr
-
-
-def _fundamental(f: np.ndarray) -> float:
-    """Greatest common divisor of the frequencies, to 1e-9 relative."""
-    ratios = [Fraction(float(x) / float(f.min())).limit_denominator(64) for x in f]
-    den = math.lcm(*(r.denominator for r in ratios))
-    num = math.gcd(*(int(r * den) for r in ratios))
-    f0 = float(f.min()) * num / den
-    if not np.allclose(f / f0, np.rint(f / f0), rtol=0, atol=1e-9):
-        raise ScenarioError(
-            f"f: expected whole multiples of one rotor frequency, got {f.tolist()}"
-        )
-    return f0
+def _check_number(key: str, v: Any, unit: str) -> None:
+    if isinstance(v, bool) or not isinstance(v, (int, float, np.floating, np.integer)):
+        raise ScenarioError(f"{key}: expected a number ({unit}), got {v!r}")
+    if not math.isfinite(v):
+        raise ScenarioError(f"{key}: expected a finite number, got {v!r}")
 
 
 def _validate(s: Scenario) -> None:
-    for key in _FLOAT_FIELDS:
-        v = getattr(s, key)
-        if isinstance(v, bool) or not isinstance(v, (int, float, np.floating, np.integer)):
-            raise ScenarioError(f"{key}: expected a number ({_UNITS[key]}), got {v!r}")
-        if not math.isfinite(v):
-            raise ScenarioError(f"{key}: expected a finite number, got {v!r}")
-    for key in _INT_FIELDS:
-        v = getattr(s, key)
-        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1:
-            raise ScenarioError(f"{key}: expected a positive whole number, got {v!r}")
-    for key in _POSITIVE:
-        v = getattr(s, key)
-        if not v > 0:
-            raise ScenarioError(f"{key}: expected a positive value ({_UNITS[key]}), got {v!r}")
-    for key in _NONNEGATIVE:
-        v = getattr(s, key)
-        if v < 0:
-            raise ScenarioError(f"{key}: expected a non-negative value, got {v!r}")
-    if np.any(s.f <= 0):
-        raise ScenarioError(f"f: expected positive frequencies (Hz), got {s.f.tolist()}")
-    if np.any(s.F0 < 0):
-        raise ScenarioError(f"F0: expected non-negative amplitudes (N), got {s.F0.tolist()}")
-    if not np.any(s.F0 > 0):
+    dva, ndva = s.dva, s.ndva
+    if not dva.is_linear:
         raise ScenarioError(
-            f"F0: expected at least one positive amplitude (N), got {s.F0.tolist()}: without "
-            f"a force the response is zero and every attenuation ratio 0/0"
+            f"dva: expected a linear spring (a3 = a5 = 0), the DVA of Eq. (4); got "
+            f"a3={dva.a3!r}, a5={dva.a5!r}"
         )
-    _validate_tolerances(s)
-    _validate_harmonics(s)
-    check_spring(s.a1, s.a3, s.a5)
-    if s.max_windows < 3:
-        raise ScenarioError(
-            f"max_windows: expected at least 3 (the convergence test compares two successive "
-            f"changes between windows), got {s.max_windows!r}"
-        )
-    need = min_steps_per_period(s)
-    if s.steps_per_period < need:
-        raise ScenarioError(
-            f"steps_per_period: {s.steps_per_period} puts omega*dt above {OMEGA_DT_LIMIT} for "
-            f"the highest harmonic or a linear mode of the primary with the DVA; expected at "
-            f"least {need}"
-        )
-
-
-#: Admissible start_perturbation (m): well above round-off (about 1e-19 m at millimetre
-#: strokes), well below the smallest strokes (0.1 mm).
-_START_PERTURBATION = (1e-15, 1e-6)
-
-
-def _validate_tolerances(s: Scenario) -> None:
-    """The steady-state tolerances within their meaningful ranges (see :class:`Scenario`)."""
-    if not s.steady_rtol < 1.0:
-        raise ScenarioError(
-            f"steady_rtol: expected a relative tolerance below 1 (-), got {s.steady_rtol!r}: "
-            f"at 1 or more a harmonic that changes by its own size between windows counts as "
-            f"converged"
-        )
-    if not s.periodic_tol < 1.0:
-        raise ScenarioError(
-            f"periodic_tol: expected a fraction of the state's range below 1 (-), got "
-            f"{s.periodic_tol!r}: at 1 or more a state that misses its return after one rotor "
-            f"period by its whole range counts as T-periodic"
-        )
-    if not s.sensitivity_limit > 1.0:
-        raise ScenarioError(
-            f"sensitivity_limit: expected a finite growth factor above 1 (-), got "
-            f"{s.sensitivity_limit!r}: the twin run starts 1 times start_perturbation away, "
-            f"so at 1 or less any twin that does not contract at once marks its run sensitive"
-        )
-    lo, hi = _START_PERTURBATION
-    if not lo <= s.start_perturbation <= hi:
-        raise ScenarioError(
-            f"start_perturbation: expected a displacement from {lo:g} m (well above the "
-            f"round-off of a millimetre stroke) to {hi:g} m (well below the smallest strokes, "
-            f"0.1 mm), got {s.start_perturbation!r}"
-        )
-
-
-def _validate_harmonics(s: Scenario) -> None:
-    """Each harmonic once, the BPF among them, and a record of at least one rotor period."""
-    f_rot = s.f_rot  # ScenarioError unless every f_i is a whole multiple of one frequency
-    order, count = np.unique(s.harmonics, return_counts=True)
-    if np.any(count > 1):
-        h = int(order[np.argmax(count > 1)])
-        raise ScenarioError(
-            f"f: harmonic {h} (f_rot = {f_rot:g} Hz) appears {int(count[order == h][0])} "
-            f"times in {s.f.tolist()}; expected each harmonic once (their forces would add, "
-            f"and Eq. (12) would count it twice)"
-        )
-    if s.n_blades not in order:
-        raise ScenarioError(
-            f"n_blades: {s.n_blades!r} puts the BPF at {s.n_blades} x f_rot = {s.BPF:g} Hz, "
-            f"which is not in f = {s.f.tolist()}; expected a blade count among the harmonic "
-            f"orders {order.tolist()}"
-        )
+    for key in ("m2", "zeta2"):
+        if getattr(dva, key) != getattr(ndva, key):
+            raise ScenarioError(
+                f"{key}: the DVA has {getattr(dva, key)!r} and the NDVA "
+                f"{getattr(ndva, key)!r}; expected one value for both (the paper compares "
+                f"its absorbers at equal mass and damping ratio)"
+            )
     n = _record_periods(s)
     if n < 1.0:
-        dc = np.rint(s.harmonics * n) == 0
+        harmonics = s.system.harmonics
+        dc = np.rint(harmonics * n) == 0
         where = ("; every harmonic reads the DC bin" if dc.all() else
-                 f"; harmonics {s.harmonics[dc].tolist()} read the DC bin" if dc.any() else "")
+                 f"; harmonics {harmonics[dc].tolist()} read the DC bin" if dc.any() else "")
         raise ScenarioError(
             f"t_end: expected a record of at least one rotor period (1/f_rot = "
-            f"{1.0 / f_rot:.6g} s), got {s.t_end!r} s ({n:.3g} periods): the FFT bins of a "
-            f"shorter record are more than f_rot apart and cannot resolve the harmonics{where}"
+            f"{1.0 / s.system.f_rot:.6g} s), got {s.settings.t_end!r} s ({n:.3g} periods): "
+            f"the FFT bins of a shorter record are more than f_rot apart and cannot resolve "
+            f"the harmonics{where}"
+        )
+    need = min_steps_per_period(s)
+    if s.settings.steps_per_period < need:
+        raise ScenarioError(
+            f"steps_per_period: {s.settings.steps_per_period} puts omega*dt above "
+            f"{OMEGA_DT_LIMIT} for the highest harmonic or a linear mode of the primary with "
+            f"the DVA; expected at least {need}"
         )
 
 
@@ -458,7 +337,7 @@ def _record_periods(s: Scenario) -> float:
     The record has ``round(t_end / dt)`` samples (:func:`ndva_study.simulate.record_batch`);
     its FFT puts every harmonic on a bin exactly when this is a whole number.
     """
-    return round(s.t_end / s.dt) / s.steps_per_period
+    return round(s.settings.t_end / s.dt) / s.settings.steps_per_period
 
 
 def min_steps_per_period(s: Scenario) -> int:
@@ -479,12 +358,13 @@ def min_steps_per_period(s: Scenario) -> int:
     int
         The smallest admissible ``steps_per_period``.
     """
-    w_harm = 2.0 * math.pi * float(s.f.max())
+    sy = s.system
+    m1, k1, m2, k2 = sy.m1, sy.k1, s.dva.m2, s.dva.a1
+    w_harm = 2.0 * math.pi * float(sy.f.max())
     # Undamped 2-DOF modes: the larger root of m1 m2 w^4 - (m1 k2 + m2 (k1 + k2)) w^2 + k1 k2.
-    b = s.m1 * s.k2 + s.m2 * (s.k1 + s.k2)
-    w_mode = math.sqrt((b + math.sqrt(b * b - 4.0 * s.m1 * s.m2 * s.k1 * s.k2))
-                       / (2.0 * s.m1 * s.m2))
-    return math.ceil(max(w_harm, w_mode) / (s.f_rot * OMEGA_DT_LIMIT) - 1e-9)
+    b = m1 * k2 + m2 * (k1 + k2)
+    w_mode = math.sqrt((b + math.sqrt(b * b - 4.0 * m1 * m2 * k1 * k2)) / (2.0 * m1 * m2))
+    return math.ceil(max(w_harm, w_mode) / (sy.f_rot * OMEGA_DT_LIMIT) - 1e-9)
 
 
 # -- file reading ---------------------------------------------------------------
@@ -516,7 +396,7 @@ def load_scenario(path: str | Path) -> Scenario:
         When the record ``t_end``, as sampled, is not a whole number of rotor periods: its
         FFT bins (the paper's measurement, :func:`ndva_study.spectrum.record_amplitudes`)
         then miss the harmonics, and each leaks into its neighbouring bins. Scenarios
-        built in code (:func:`scenario_from_dict`, :meth:`Scenario.with_rotor_speed`) are
+        built in code (:func:`scenario_from_dict`, :meth:`Scenario.with_values`) are
         not warned about: a search or a sweep may vary the record's periods on purpose.
 
     Examples
@@ -525,7 +405,7 @@ def load_scenario(path: str | Path) -> Scenario:
 
     >>> from ndva_study import load_scenario, reference_scenario_path
     >>> s = load_scenario(reference_scenario_path())
-    >>> s.name, s.n_blades, s.f_rot, s.BPF
+    >>> s.name, s.system.n_blades, s.system.f_rot, s.system.BPF
     ('reference', 4, 4.3, 17.2)
     """
     doc = read_toml(path, ScenarioError, "scenario file")
@@ -534,11 +414,12 @@ def load_scenario(path: str | Path) -> Scenario:
     if n != round(n):
         k = max(1, math.floor(n))
         warnings.warn(
-            f"t_end: {s.t_end!r} s in {repo_relative(path)} is {n:.6g} rotor periods "
-            f"(f_rot = {s.f_rot:.6g} Hz), not a whole number: the FFT bins of the record "
+            f"t_end: {s.settings.t_end!r} s in {repo_relative(path)} is {n:.6g} rotor periods "
+            f"(f_rot = {s.system.f_rot:.6g} Hz), not a whole number: the FFT bins of the record "
             f"(the paper's measurement) miss the harmonics, and each one's amplitude leaks "
             f"into its neighbouring bins; expected a whole number of periods, e.g. "
-            f"{k / s.f_rot:.6g} s ({k} periods) or {(k + 1) / s.f_rot:.6g} s ({k + 1} periods)",
+            f"{k / s.system.f_rot:.6g} s ({k} periods) or {(k + 1) / s.system.f_rot:.6g} s "
+            f"({k + 1} periods)",
             ScenarioWarning, stacklevel=2,
         )
     return s
@@ -603,15 +484,15 @@ def scenario_from_dict(doc: dict[str, Any], origin: str = "<dict>") -> Scenario:
             raise ScenarioError(f"{key}: unit {unit!r}; expected {_UNITS[key]!r}")
         values[key] = rec["value"]
         prov[key] = {k: v for k, v in rec.items() if k != "value"}
-    for key in _INT_FIELDS:
+    for key in _INT_KEYS:
         if key in values and isinstance(values[key], float) and values[key].is_integer():
             values[key] = int(values[key])
     unknown = sorted(set(meta) - {"name", "statement"})
     if unknown:
         raise ScenarioError(f"{origin}: [scenario] has an unknown key {unknown[0]!r}; expected "
                             f"'name' and 'statement'")
-    return Scenario(**values, name=str(meta.get("name", Path(origin).stem)),
-                    statement=str(meta.get("statement", "")), provenance=prov)
+    return scenario_from_values(values, name=str(meta.get("name", Path(origin).stem)),
+                                statement=str(meta.get("statement", "")), provenance=prov)
 
 
 def provenance_table(scenario: Scenario) -> list[dict[str, str]]:
@@ -630,7 +511,7 @@ def provenance_table(scenario: Scenario) -> list[dict[str, str]]:
     """
     rows = []
     for key, rec in scenario.provenance.items():
-        v = getattr(scenario, key)
+        v = scenario.value(key)
         value = (
             ", ".join(f"{x:g}" for x in v) if isinstance(v, np.ndarray) else f"{v:g}"
         )

@@ -93,8 +93,8 @@ def divergence_limit(scenario: Scenario) -> float:
     float
         The limit (m).
     """
-    zeta = max(scenario.zeta1, 1e-4)
-    return 1e3 * float(np.sum(scenario.F0)) / (2.0 * zeta * scenario.k1)
+    zeta = max(scenario.system.zeta1, 1e-4)
+    return 1e3 * float(np.sum(scenario.system.F0)) / (2.0 * zeta * scenario.system.k1)
 
 
 def candidate_params(X: ArrayLike, zeta2: float) -> NDArray:
@@ -200,14 +200,14 @@ def random_candidates(scenario: Scenario, n: int, seed: int) -> NDArray:
         Absorber rows (kg, -, N/m, N/m³, N/m⁵).
     """
     rng = np.random.default_rng(seed)
-    m2 = rng.uniform(0.02, 0.1, n) * scenario.m1
-    a1 = m2 * (2.0 * math.pi * scenario.BPF * rng.uniform(0.7, 1.3, n)) ** 2
+    m2 = rng.uniform(0.02, 0.1, n) * scenario.system.m1
+    a1 = m2 * (2.0 * math.pi * scenario.system.BPF * rng.uniform(0.7, 1.3, n)) ** 2
     x_soft = rng.uniform(0.7e-3, 3e-3, n)
     depth = rng.uniform(0.2, 0.9, n)
     # k_eff(x*) = a1 + 1.5 a3 x*² once a5 puts the minimum at x*.
     a3 = -(1.0 - depth) * a1 / (1.5 * x_soft**2)
     a5 = -3.0 * a3 / (10.0 * x_soft**2)
-    return np.column_stack([m2, np.full(n, scenario.zeta2), a1, a3, a5])
+    return np.column_stack([m2, np.full(n, scenario.ndva.zeta2), a1, a3, a5])
 
 
 def absorber_rows(absorber: Absorber | None) -> tuple[NDArray, bool]:
@@ -249,7 +249,7 @@ def force_table(scenario: Scenario, N: int) -> NDArray:
         The force (N) at ``t = j T / (2 N)``.
     """
     # Exact phases and a fixed order of summation: the same bits on every CPU (portable).
-    return harmonic_sum(scenario.F0, scenario.harmonics, 2 * N)
+    return harmonic_sum(scenario.system.F0, scenario.system.harmonics, 2 * N)
 
 
 def record_batch(scenario: Scenario, P: ArrayLike, t_end: float | None = None, *,
@@ -267,7 +267,7 @@ def record_batch(scenario: Scenario, P: ArrayLike, t_end: float | None = None, *
     P : array_like, shape (n, 5)
         Absorber rows ``(m2, zeta2, a1, a3, a5)`` (see :func:`candidate_params`).
     t_end : float, optional
-        Duration (s), rounded to whole steps; default ``scenario.t_end``.
+        Duration (s), rounded to whole steps; default ``scenario.settings.t_end``.
     has_absorber : bool
         False simulates the primary alone (P is then ignored except for its length).
 
@@ -288,9 +288,10 @@ def record_batch(scenario: Scenario, P: ArrayLike, t_end: float | None = None, *
         For malformed rows (wrong shape, non-finite, ``m2 <= 0`` or ``zeta2 < 0``).
     """
     P = check_rows(P, has_absorber)
-    t_end = scenario.t_end if t_end is None else float(t_end)
+    sy = scenario.system
+    t_end = scenario.settings.t_end if t_end is None else float(t_end)
     n_steps = round(t_end / scenario.dt)
-    N0 = scenario.steps_per_period
+    N0 = scenario.settings.steps_per_period
     X1 = np.zeros((P.shape[0], n_steps + 1))
     X2 = np.zeros_like(X1)
     status = np.zeros(P.shape[0], dtype=np.int64)
@@ -300,7 +301,7 @@ def record_batch(scenario: Scenario, P: ArrayLike, t_end: float | None = None, *
         N = N0 * k
         dt = scenario.dt / k
         x1, x2, st = kernel_record_batch(
-            scenario.m1, scenario.c1, scenario.k1, np.ascontiguousarray(P[todo]),
+            sy.m1, sy.c1, sy.k1, np.ascontiguousarray(P[todo]),
             has_absorber, force_table(scenario, N), N, dt, n_steps * k,
             divergence_limit(scenario),
         )
@@ -323,7 +324,8 @@ def _record_omega_dt(scenario: Scenario, P: NDArray, x_rel: NDArray, dt: float) 
     """Largest ω dt over a record: the fastest linearised mode at the stiffest stroke seen."""
     m2, a1, a3, a5 = P[:, 0:1], P[:, 2:3], P[:, 3:4], P[:, 4:5]
     ke = np.max(k_eff(x_rel, a1, a3, a5), axis=1)
-    w2 = np.maximum(ke, 0.0) * (1.0 / scenario.m1 + 1.0 / m2[:, 0]) + scenario.k1 / scenario.m1
+    sy = scenario.system
+    w2 = np.maximum(ke, 0.0) * (1.0 / sy.m1 + 1.0 / m2[:, 0]) + sy.k1 / sy.m1
     return np.sqrt(w2) * dt
 
 
@@ -339,7 +341,7 @@ def simulate(scenario: Scenario, absorber: str | Absorber | None = "nonlinear", 
     absorber : {"none", "linear", "nonlinear"} or Absorber
         Configuration of :func:`ndva_study.model.absorber_for`.
     t_end : float, optional
-        Duration (s); default ``scenario.t_end``.
+        Duration (s); default ``scenario.settings.t_end``.
     method : {"fast", "reference"}
         Compiled fixed-step RK4, or ``solve_ivp`` with ``solver``, ``rtol``, ``atol``.
     solver : str
@@ -364,7 +366,7 @@ def simulate(scenario: Scenario, absorber: str | Absorber | None = "nonlinear", 
     """
     check_choice(method, "method", IntegrationMethod)
     ab = absorber_for(scenario, absorber)
-    t_end = scenario.t_end if t_end is None else float(t_end)
+    t_end = scenario.settings.t_end if t_end is None else float(t_end)
     if not (math.isfinite(t_end) and t_end > 0):
         raise ScenarioError(f"t_end: expected a positive duration (s), got {t_end!r}")
     if method == "fast":

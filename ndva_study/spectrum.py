@@ -134,7 +134,7 @@ def record_amplitudes(scenario: Scenario, absorber: str | Absorber | None, *,
                       method: IntegrationMethod = "fast") -> NDArray:
     """The paper's measurement: FFT of x1 over a record simulated from rest.
 
-    The record covers ``[t_start, t_end]`` (default the whole of ``[0, scenario.t_end]``,
+    The record covers ``[t_start, t_end]`` (default the whole of ``[0, scenario.settings.t_end]``,
     start-up transient included, as in Fig. 6) and is multiplied by ``window``. The
     amplitude at ``f_i`` is read at the nearest FFT bin; with a record that is not a whole
     number of periods, or with a window other than boxcar, leakage changes it.
@@ -146,7 +146,7 @@ def record_amplitudes(scenario: Scenario, absorber: str | Absorber | None, *,
     absorber : {"none", "linear", "nonlinear"} or Absorber or None
         Configuration of :func:`ndva_study.model.absorber_for`.
     t_end : float, optional
-        End of the record and of the simulation (s); default ``scenario.t_end``.
+        End of the record and of the simulation (s); default ``scenario.settings.t_end``.
     t_start : float
         Start of the analysed part of the record (s); earlier samples are dropped.
     window : str
@@ -166,7 +166,7 @@ def record_amplitudes(scenario: Scenario, absorber: str | Absorber | None, *,
     SimulationError
         If the simulation fails (see :func:`ndva_study.simulate.simulate`).
     """
-    t_end = scenario.t_end if t_end is None else float(t_end)
+    t_end = scenario.settings.t_end if t_end is None else float(t_end)
     if not (0.0 <= t_start < t_end):
         raise ValueError(f"t_start: expected 0 <= t_start < t_end = {t_end!r} s, got "
                          f"{t_start!r}")
@@ -180,7 +180,7 @@ def _read_bins(t: NDArray, x1: NDArray, scenario: Scenario, t_start: float,
     # The sample at t_end closes the record; a periodic record of n samples excludes it.
     x = x1[keep][:-1]
     freq, amp = amplitude_spectrum(x, scenario.dt, window)
-    idx = np.rint(scenario.f / (freq[1] - freq[0])).astype(np.int64)
+    idx = np.rint(scenario.system.f / (freq[1] - freq[0])).astype(np.int64)
     return amp[idx]
 
 
@@ -196,7 +196,7 @@ def record_amplitudes_batch(scenario: Scenario, P: ArrayLike, *, t_end: float | 
     P : array_like, shape (n, 5)
         Absorber rows ``(m2, zeta2, a1, a3, a5)`` in kg, -, N/m, N/m³, N/m⁵ (Eq. (7)–(8)).
     t_end : float, optional
-        End of the record and of the simulation (s); default ``scenario.t_end``.
+        End of the record and of the simulation (s); default ``scenario.settings.t_end``.
     t_start : float
         Start of the analysed part of the record (s); 0 keeps the start-up transient.
     window : str
@@ -212,7 +212,7 @@ def record_amplitudes_batch(scenario: Scenario, P: ArrayLike, *, t_end: float | 
         :class:`ndva_study.status.Status` code of each row.
     """
     P = np.atleast_2d(np.asarray(P, dtype=float))
-    out = np.full((P.shape[0], scenario.f.size), np.nan)
+    out = np.full((P.shape[0], scenario.system.f.size), np.nan)
     status = np.zeros(P.shape[0], dtype=np.int64)
     for start in range(0, P.shape[0], chunk):
         rows = slice(start, start + chunk)
@@ -260,14 +260,14 @@ def subharmonic_amplitudes(scenario: Scenario, absorber: str | Absorber | None, 
     ab = absorber_for(scenario, absorber)
     P, has = absorber_rows(ab)
     n_settle = int(settle_periods(scenario, P, has)[0])
-    h = simulate(scenario, ab, t_end=(n_settle + periods) / scenario.f_rot)
-    n = periods * scenario.steps_per_period
+    h = simulate(scenario, ab, t_end=(n_settle + periods) / scenario.system.f_rot)
+    n = periods * scenario.settings.steps_per_period
     X1 = np.abs(np.fft.rfft(h.x1[-n - 1:-1])) * (2.0 / n)
     XR = (np.abs(np.fft.rfft(h.x2[-n - 1:-1] - h.x1[-n - 1:-1])) * (2.0 / n) if has
           else np.full(X1.size, np.nan))
-    j = np.array([j for j in range(1, order * int(scenario.harmonics.max())) if j % order])
+    j = np.array([j for j in range(1, order * int(scenario.system.harmonics.max())) if j % order])
     bins = j * periods // order
-    return pd.DataFrame({"per_rev": j / order, "f_Hz": j / order * scenario.f_rot,
+    return pd.DataFrame({"per_rev": j / order, "f_Hz": j / order * scenario.system.f_rot,
                          "x1": X1[bins], "stroke": XR[bins]})
 
 
@@ -368,7 +368,7 @@ def attenuation_summary(scenario: Scenario, att: ArrayLike) -> dict[str, float]:
     Parameters
     ----------
     scenario : Scenario
-        Locates the BPF among the harmonics (``scenario.bpf_index``).
+        Locates the BPF among the harmonics (``scenario.system.bpf_index``).
     att : array_like, shape (n_harmonics,)
         Attenuation ratio (%) at each ``f_i``, e.g. from :func:`attenuation`.
 
@@ -378,7 +378,7 @@ def attenuation_summary(scenario: Scenario, att: ArrayLike) -> dict[str, float]:
         ``bpf``, ``mean``, ``mean_other``, ``neighbours`` and ``worst`` (%).
     """
     a = np.asarray(att, dtype=float)
-    b = scenario.bpf_index
+    b = scenario.system.bpf_index
     other = np.delete(a, b)
     nb = [i for i in (b - 1, b + 1) if 0 <= i < a.size]
     return {"bpf": float(a[b]), "mean": float(np.mean(a)), "mean_other": float(np.mean(other)),

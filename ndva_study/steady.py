@@ -85,7 +85,7 @@ def settling_decay_rate(scenario: Scenario, P: NDArray, has_abs: bool = True) ->
     numpy.ndarray, shape (n,)
         The rates (1/s); about zero (of either sign) for an undamped mode.
     """
-    m1, k1, c1 = scenario.m1, scenario.k1, scenario.c1
+    m1, k1, c1 = scenario.system.m1, scenario.system.k1, scenario.system.c1
     if not has_abs:
         return np.full(P.shape[0], c1 / (2.0 * m1))
     m2, z2 = P[:, 0], P[:, 1]
@@ -104,7 +104,7 @@ def _settle_demand(scenario: Scenario, P: NDArray, has_abs: bool) -> NDArray:
     # Undamped modes have decay rates of +-roundoff: a negative one must not read as fast.
     sigma = np.maximum(settling_decay_rate(scenario, P, has_abs), 0.0)
     with np.errstate(divide="ignore"):
-        return scenario.settle_time_constants / sigma * scenario.f_rot
+        return scenario.settings.settle_time_constants / sigma * scenario.system.f_rot
 
 
 def _settle_capped(scenario: Scenario, P: NDArray, has_abs: bool) -> NDArray:
@@ -168,9 +168,9 @@ def window_change(X: ArrayLike, X_prev: ArrayLike, rtol: float, atol: float) -> 
         Complex x1 coefficients (m) of one rotor period at each harmonic, in the phase of
         Eq. (9), at the ends of this window and of the one before.
     rtol : float
-        Relative tolerance (-), ``scenario.steady_rtol``.
+        Relative tolerance (-), ``scenario.settings.steady_rtol``.
     atol : float
-        Absolute tolerance (m), ``scenario.steady_atol``.
+        Absolute tolerance (m), ``scenario.settings.steady_atol``.
 
     Returns
     -------
@@ -234,19 +234,19 @@ class SteadyState:
     t_settle : float
         Transient discarded (s).
     windows : int
-        Windows of ``scenario.window_periods`` periods analysed.
+        Windows of ``scenario.settings.window_periods`` periods analysed.
     stroke : float
         Largest ``|x2 - x1|`` (m) in the last window (NaN without absorber).
     return_residual : float
         How far the state missed its value one rotor period later, scaled by its range
-        (-); at most ``scenario.periodic_tol`` when converged.
+        (-); at most ``scenario.settings.periodic_tol`` when converged.
     change : float
         Change of the harmonics between the last two windows in units of their
         tolerance (-).
     growth : float
         Largest separation of the twin run (started with the absorber displaced by
-        ``scenario.start_perturbation``) from the main one, in units of that displacement
-        (-); above ``scenario.sensitivity_limit`` for ``Status.SENSITIVE``.
+        ``scenario.settings.start_perturbation``) from the main one, in units of that displacement
+        (-); above ``scenario.settings.sensitivity_limit`` for ``Status.SENSITIVE``.
     """
 
     amplitudes: NDArray
@@ -286,14 +286,15 @@ class BatchSteadyState:
         Time steps per period used (refined where the first try was under-resolved).
     return_residual : ndarray
         How far the state missed its own value one rotor period later, over the last
-        period, scaled by its range (-); at most ``scenario.periodic_tol`` for ``OK``.
+        period, scaled by its range (-); at most ``scenario.settings.periodic_tol`` for ``OK``.
     change : ndarray
         Change of the harmonics between the last two windows in units of their
         tolerance (-); at most 1 for ``OK``.
     growth : ndarray
         Largest separation of the twin run from the main one, in units of
-        ``scenario.start_perturbation`` (-); above ``scenario.sensitivity_limit`` for
-        ``SENSITIVE``, 1 where no twin ran (a linear system).
+        ``scenario.settings.start_perturbation`` (-); above
+        ``scenario.settings.sensitivity_limit`` for ``SENSITIVE``, 1 where no twin ran (a
+        linear system).
     """
 
     amplitudes: NDArray
@@ -386,7 +387,7 @@ def steady_state_batch(scenario: Scenario, P: ArrayLike, *, has_absorber: bool =
     check_count(chunk, "chunk")
     P = check_rows(P, has_absorber)
     n = P.shape[0]
-    nh = scenario.f.size
+    nh = scenario.system.f.size
     settle = settle_periods(scenario, P, has_absorber)
     capped = _settle_capped(scenario, P, has_absorber)
     amps = np.full((n, nh), np.nan)
@@ -398,7 +399,7 @@ def steady_state_batch(scenario: Scenario, P: ArrayLike, *, has_absorber: bool =
     growth = np.full(n, np.nan)
     spp = np.zeros(n, dtype=np.int64)
     todo = np.arange(n)
-    N = scenario.steps_per_period
+    N = scenario.settings.steps_per_period
     for attempt in range(MAX_REFINEMENTS + 1):
         for start in range(0, todo.size, chunk):
             rows = todo[start:start + chunk]
@@ -426,13 +427,14 @@ def _steady_kernel(scenario: Scenario, P: NDArray, settle: NDArray, has_absorber
     Rows P (checked) with their settling periods, at N steps per rotor period, split into
     ``n_pools`` pools; returns the kernel's arrays as they are, before any rerun.
     """
+    sy, st = scenario.system, scenario.settings
     return steady_batch(
-        scenario.m1, scenario.c1, scenario.k1, np.ascontiguousarray(P), has_absorber,
-        force_table(scenario, N), *cos_sin_2pi(N), N, 1.0 / (scenario.f_rot * N),
-        np.ascontiguousarray(settle), scenario.window_periods, scenario.max_windows,
-        scenario.steady_rtol, scenario.steady_atol, scenario.periodic_tol,
-        scenario.start_perturbation, scenario.sensitivity_limit, bool(stop_sensitive),
-        np.ascontiguousarray(scenario.harmonics), divergence_limit(scenario), n_pools)
+        sy.m1, sy.c1, sy.k1, np.ascontiguousarray(P), has_absorber,
+        force_table(scenario, N), *cos_sin_2pi(N), N, 1.0 / (sy.f_rot * N),
+        np.ascontiguousarray(settle), st.window_periods, st.max_windows,
+        st.steady_rtol, st.steady_atol, st.periodic_tol,
+        st.start_perturbation, st.sensitivity_limit, bool(stop_sensitive),
+        np.ascontiguousarray(sy.harmonics), divergence_limit(scenario), n_pools)
 
 
 def steady_state(scenario: Scenario, absorber: str | Absorber | None, *,
@@ -442,7 +444,7 @@ def steady_state(scenario: Scenario, absorber: str | Absorber | None, *,
 
     Both methods run the same procedure: the transient of
     :func:`settle_periods` is discarded, then windows of
-    ``scenario.window_periods`` rotor periods are integrated until the shared rule of
+    ``scenario.settings.window_periods`` rotor periods are integrated until the shared rule of
     :func:`ndva_study._kernels.window_status` decides. "ok" guarantees a T-periodic
     response (its state returns after one rotor period within ``periodic_tol``) whose
     harmonics have converged per harmonic to ``steady_rtol |X_i| + steady_atol``, and a
@@ -464,7 +466,7 @@ def steady_state(scenario: Scenario, absorber: str | Absorber | None, *,
         When the response is "not periodic" (its state does not return after one rotor
         period: subharmonic, quasi-periodic or chaotic), "sensitive" (T-periodic in this
         run, but reached through a chaotic start-up transient), "not converged" within
-        ``scenario.max_windows``, or "settling capped" (the settling stopped at its cap of
+        ``scenario.settings.max_windows``, or "settling capped" (the settling stopped at its cap of
         4000 rotor periods before the time constants it asked for, and the windows found
         no steady state: the warning names the cap, not a subharmonic).
 
@@ -481,7 +483,7 @@ def steady_state(scenario: Scenario, absorber: str | Absorber | None, *,
         code = int(b.status[0])
         res = SteadyState(amplitudes=b.amplitudes[0], converged=code == Status.OK,
                           status=Status(code),
-                          t_settle=int(b.settle_periods[0]) / scenario.f_rot,
+                          t_settle=int(b.settle_periods[0]) / scenario.system.f_rot,
                           windows=int(b.windows[0]),
                           stroke=float(b.stroke[0]) if has else float("nan"),
                           return_residual=float(b.return_residual[0]),
@@ -491,28 +493,29 @@ def steady_state(scenario: Scenario, absorber: str | Absorber | None, *,
     else:
         res = _steady_reference(scenario, ab, int(settle_periods(scenario, P, has)[0]),
                                 bool(_settle_capped(scenario, P, has)[0]), solver, rtol, atol)
+    st = scenario.settings
     if res.status is Status.SENSITIVE:
         warnings.warn(
             f"steady state of scenario {scenario.name!r} sensitive: a twin run started with "
-            f"the absorber displaced by {scenario.start_perturbation:g} m separated "
+            f"the absorber displaced by {st.start_perturbation:g} m separated "
             f"{res.growth:.3g} times from it (sensitivity_limit "
-            f"{scenario.sensitivity_limit:g}): a chaotic start-up transient, whose end state "
+            f"{st.sensitivity_limit:g}): a chaotic start-up transient, whose end state "
             f"is not reproducible; the amplitudes are this run's last period's",
             SteadyStateWarning, stacklevel=2,
         )
     elif res.status is Status.SETTLING_CAPPED:
         demand = float(_settle_demand(scenario, P, has)[0])
-        asked = (f"{demand:.0f} rotor periods ({demand / scenario.f_rot:.3g} s) for "
-                 f"settle_time_constants = {scenario.settle_time_constants:g} time constants "
+        asked = (f"{demand:.0f} rotor periods ({demand / scenario.system.f_rot:.3g} s) for "
+                 f"settle_time_constants = {st.settle_time_constants:g} time constants "
                  f"of the slowest decay" if np.isfinite(demand) else
                  "endless settling (a mode that does not decay)")
         warnings.warn(
             f"steady state of scenario {scenario.name!r} settling capped: the transient asks "
             f"for {asked}, but the settling stops at its cap of {_MAX_SETTLE_PERIODS} rotor "
             f"periods ({res.t_settle:.3g} s); the {res.windows} windows of "
-            f"{scenario.window_periods} periods that followed found no steady state (last "
+            f"{st.window_periods} periods that followed found no steady state (last "
             f"change of the harmonics {res.change:.3g} times their tolerance, return residual "
-            f"{res.return_residual:.3g} against periodic_tol {scenario.periodic_tol:g}), as "
+            f"{res.return_residual:.3g} against periodic_tol {st.periodic_tol:g}), as "
             f"a transient that has not decayed would, whatever response it leads to: no "
             f"steady state is established, and the amplitudes are the last period's",
             SteadyStateWarning, stacklevel=2,
@@ -520,16 +523,16 @@ def steady_state(scenario: Scenario, absorber: str | Absorber | None, *,
     elif res.status is Status.NOT_PERIODIC:
         warnings.warn(
             f"steady state of scenario {scenario.name!r} not periodic: after {res.windows} "
-            f"windows of {scenario.window_periods} periods the state misses its value one "
+            f"windows of {st.window_periods} periods the state misses its value one "
             f"rotor period later by {res.return_residual:.3g} of its range (periodic_tol "
-            f"{scenario.periodic_tol:g}): a subharmonic, quasi-periodic or chaotic response; "
+            f"{st.periodic_tol:g}): a subharmonic, quasi-periodic or chaotic response; "
             f"the amplitudes are the last period's",
             SteadyStateWarning, stacklevel=2,
         )
     elif not res.converged:
         warnings.warn(
             f"steady state of scenario {scenario.name!r} not converged after {res.windows} "
-            f"windows of {scenario.window_periods} periods ({res.status.label}); the amplitudes "
+            f"windows of {st.window_periods} periods ({res.status.label}); the amplitudes "
             f"are the last period's",
             SteadyStateWarning, stacklevel=2,
         )
@@ -541,12 +544,12 @@ def _steady_reference(scenario: Scenario, ab: Absorber | None, n_settle: int, ca
     """The procedure of the fast path on ``solve_ivp``, window by window, with its twin;
     ``capped`` says that ``n_settle`` is the cap of :func:`settle_periods`."""
     s = scenario
-    T = 1.0 / s.f_rot
-    N, M = s.steps_per_period, s.window_periods
-    harm = s.harmonics
+    T = 1.0 / s.system.f_rot
+    N, M = s.settings.steps_per_period, s.settings.window_periods
+    harm = s.system.harmonics
     twin = ab is not None and not ab.is_linear
     y = np.zeros(2 if ab is None else 4)
-    yt = np.array([0.0, 0.0, s.start_perturbation, 0.0])
+    yt = np.array([0.0, 0.0, s.settings.start_perturbation, 0.0])
     growth = 1.0
 
     def follow_twin(t_periods: NDArray, main: NDArray) -> None:
@@ -558,9 +561,9 @@ def _steady_reference(scenario: Scenario, ab: Absorber | None, n_settle: int, ca
         yt = Yt[:, -1]
         for k in range(1, t_periods.size):
             sep = max(abs(main[0, k] - Yt[0, k]), abs(main[2, k] - Yt[2, k]))
-            sep /= s.start_perturbation
+            sep /= s.settings.start_perturbation
             growth = max(growth, sep)
-            if sep > s.sensitivity_limit or sep < MERGED:
+            if sep > s.settings.sensitivity_limit or sep < MERGED:
                 twin = False
                 return
 
@@ -571,7 +574,7 @@ def _steady_reference(scenario: Scenario, ab: Absorber | None, n_settle: int, ca
     t0 = n_settle * T
     prev = np.full(harm.size, np.nan + 0j)
     change = change_prev = residual_first = np.inf
-    for w in range(s.max_windows):
+    for w in range(s.settings.max_windows):
         t = t0 + np.arange(M * N + 1) * (T / N)
         Y = solve_reference(s, ab, t, y, solver, rtol, atol)
         stroke = float(np.max(np.abs(Y[2] - Y[0]))) if ab is not None else float("nan")
@@ -582,14 +585,14 @@ def _steady_reference(scenario: Scenario, ab: Absorber | None, n_settle: int, ca
         Y4 = last if ab is not None else np.vstack([last, np.zeros_like(last)])
         residual = return_residual(Y4)
         change_prev = change
-        change = window_change(X, prev, s.steady_rtol, s.steady_atol)
+        change = window_change(X, prev, s.settings.steady_rtol, s.settings.steady_atol)
         if w == 0:
             residual_first = residual
         prev = X
         verdict = window_status(w, change, change_prev, residual, residual_first,
-                                  s.periodic_tol, s.max_windows)
+                                  s.settings.periodic_tol, s.settings.max_windows)
         if verdict >= 0:
-            if verdict == Status.OK and growth > s.sensitivity_limit:
+            if verdict == Status.OK and growth > s.settings.sensitivity_limit:
                 verdict = Status.SENSITIVE
             verdict = _settling_capped(np.array([verdict]), np.array([capped]))[0]
             return SteadyState(amplitudes=np.abs(X), converged=verdict == Status.OK,

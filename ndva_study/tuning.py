@@ -416,8 +416,8 @@ def bpf_tuning(scenario: Scenario, mu: float | None = None) -> DVAParameters:
     ValueError
         For a ``mu`` that is not a positive finite number.
     """
-    m2 = scenario.m2 if mu is None else _check_mu(mu) * scenario.m1
-    return DVAParameters(m2 * (2.0 * math.pi * scenario.BPF) ** 2, m2, scenario.zeta2)
+    m2 = scenario.ndva.m2 if mu is None else _check_mu(mu) * scenario.system.m1
+    return DVAParameters(m2 * (2.0 * math.pi * scenario.system.BPF) ** 2, m2, scenario.ndva.zeta2)
 
 
 def _dimensionless(method: str, mu: float, zeta1: float) -> Tuning:
@@ -461,9 +461,9 @@ def dva_parameters(scenario: Scenario, method: TuningMethod = "bpf",
     check_choice(method, "method", TuningMethod)
     if method == "bpf":
         return bpf_tuning(scenario, mu)
-    m2 = scenario.m2 if mu is None else _check_mu(mu) * scenario.m1
-    t = _dimensionless(method, m2 / scenario.m1, scenario.zeta1)
-    return DVAParameters(m2 * (t.f * scenario.omega_n) ** 2, m2, t.zeta2)
+    m2 = scenario.ndva.m2 if mu is None else _check_mu(mu) * scenario.system.m1
+    t = _dimensionless(method, m2 / scenario.system.m1, scenario.system.zeta1)
+    return DVAParameters(m2 * (t.f * scenario.system.omega_n) ** 2, m2, t.zeta2)
 
 
 def tuned_absorber(scenario: Scenario, method: TuningMethod = "bpf",
@@ -513,7 +513,7 @@ def tuned_scenario(scenario: Scenario, method: TuningMethod = "bpf",
                    mu: float | None = None) -> Scenario:
     """``scenario`` with its linear DVA retuned: ``k2``, ``zeta2`` and, if ``mu``, ``m2``.
 
-    Returns ``dataclasses.replace(scenario, k2=..., zeta2=..., m2=mu m1)``, so that
+    Returns ``scenario.with_values(k2=..., zeta2=..., m2=mu m1)``, so that
     ``"linear"`` names the tuned DVA everywhere. Caution: ``m2`` and ``zeta2`` are shared by
     the DVA and the NDVA (Eq. (7), Table 1). The classic optima carry ``zeta2 ≈ 0.1``, which
     then also damps the NDVA twenty times more than the paper's 0.005, and ``mu`` moves
@@ -554,10 +554,10 @@ def tuned_scenario(scenario: Scenario, method: TuningMethod = "bpf",
     }
     prov = dict(scenario.provenance)
     for key, value in changes.items():
-        if key in prov and not (key == "zeta2" and value == scenario.zeta2):
+        if key in prov and not (key == "zeta2" and value == scenario.ndva.zeta2):
             prov[key] = {"unit": prov[key]["unit"], "provenance": "derived",
                          "formula": formulas[key]}
-    return dataclasses.replace(scenario, **changes, provenance=prov)
+    return dataclasses.replace(scenario.with_values(**changes), provenance=prov)
 
 
 def tuning_table(scenario: Scenario, methods: tuple[str, ...] = METHODS,
@@ -590,14 +590,14 @@ def tuning_table(scenario: Scenario, methods: tuple[str, ...] = METHODS,
     ValueError
         For an unknown method or a bad ``mu``.
     """
-    w_bpf = 2.0 * math.pi * scenario.BPF
+    w_bpf = 2.0 * math.pi * scenario.system.BPF
     x_alone = abs(complex(receptance(scenario, None, w_bpf)))
     rows = []
     for method in methods:
         p = dva_parameters(scenario, method, mu)
         absorber = Absorber(m2=p.m2, zeta2=p.zeta2, a1=p.k2)
         x_dva = abs(complex(receptance(scenario, absorber, w_bpf)))
-        f = p.omega_dva / scenario.omega_n
+        f = p.omega_dva / scenario.system.omega_n
         rows.append({
             "method": method,
             "label": _METHOD_LABELS[method],
@@ -606,7 +606,8 @@ def tuning_table(scenario: Scenario, methods: tuple[str, ...] = METHODS,
             "f_dva": p.omega_dva / (2.0 * math.pi),
             "k2": p.k2,
             "c2": p.c2,
-            "peak": peak_magnification(p.m2 / scenario.m1, f, p.zeta2, scenario.zeta1)[0],
+            "peak": peak_magnification(p.m2 / scenario.system.m1, f, p.zeta2,
+                                       scenario.system.zeta1)[0],
             "attenuation_bpf": float(attenuation_ratio(x_dva, x_alone)),
         })
     return pd.DataFrame(rows)
@@ -648,6 +649,6 @@ def attenuation_table(scenario: Scenario, methods: tuple[str, ...] = METHODS,
         A = linear_amplitudes(scenario, tuned_absorber(scenario, method, mu))
         cols[method] = attenuation_ratio(A, A0)
         fit[method] = float(np.mean(A)) * 1e6
-    table = pd.DataFrame(cols, index=pd.Index(scenario.harmonics, name="harmonic"))
+    table = pd.DataFrame(cols, index=pd.Index(scenario.system.harmonics, name="harmonic"))
     table.loc["Eq. (12) (um)"] = fit
     return table

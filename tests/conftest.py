@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import os
 
 # Under pytest-xdist every worker is a process of its own: one numba thread each, and
@@ -11,7 +12,6 @@ if os.environ.get("PYTEST_XDIST_WORKER"):
     os.environ.setdefault("NUMBA_NUM_THREADS", "1")
     os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 
-import dataclasses
 import json
 import math
 from pathlib import Path
@@ -97,9 +97,10 @@ def ref(reference: Scenario) -> Scenario:
 def cheap(ref):
     """A cheaper steady-state procedure for GA runs (same physics; coarser step,
     shorter windows)."""
-    return dataclasses.replace(ref, steps_per_period=256,
-                               window_periods=4, max_windows=4, steady_rtol=1e-3,
-                               name="cheap")
+    return dataclasses.replace(
+        ref.with_values(steps_per_period=256, window_periods=4, max_windows=4,
+                        steady_rtol=1e-3),
+        name="cheap")
 
 
 @pytest.fixture(scope="session")
@@ -107,7 +108,8 @@ def absorbers(ref):
     """The BPF-tuned DVA, the Table 1 NDVA and a milder NDVA (not the shipped GA results,
     so the tests do not depend on a result file)."""
     return {"DVA": absorber_for(ref, "linear"), "Table 1 NDVA": table1_absorber(ref),
-            "mild NDVA": Absorber(1.2 * ref.m2, ref.zeta2, 1.1 * ref.k2, -2.0e9, 1.0e14)}
+            "mild NDVA": Absorber(1.2 * ref.ndva.m2, ref.ndva.zeta2, 1.1 * ref.dva.a1,
+                                  -2.0e9, 1.0e14)}
 
 
 @pytest.fixture(scope="session")
@@ -152,7 +154,7 @@ def _dop853_periodic_fixture():
     amplitudes the fast path measured (the guess only picks the orbit Newton lands on).
 
     ``(scenario, absorber, y0) -> SimpleNamespace(y0, amplitudes, multipliers, residual,
-    iterations)``: ``amplitudes`` (m) at each ``scenario.f``, ``multipliers`` the Floquet
+    iterations)``: ``amplitudes`` (m) at each ``scenario.system.f``, ``multipliers`` the Floquet
     multipliers largest first, ``residual`` the last scaled ``|y(T) - y0|``.
     """
     from types import SimpleNamespace
@@ -165,7 +167,7 @@ def _dop853_periodic_fixture():
     def periodic(scenario, absorber, y0, *, tol=1e-9, max_iter=8, samples=2048):
         ab = absorber_for(scenario, absorber)
         rhs = equations_of_motion(scenario, ab)
-        T = 1.0 / scenario.f_rot
+        T = 1.0 / scenario.system.f_rot
 
         def flow(y, t_eval=None):
             sol = solve_ivp(rhs, (0.0, T), y, method="DOP853", rtol=1e-10, atol=1e-14,
@@ -196,7 +198,7 @@ def _dop853_periodic_fixture():
         multipliers = np.linalg.eigvals(monodromy(y, yT, scale))
         multipliers = multipliers[np.argsort(-np.abs(multipliers), kind="stable")]
         X1 = np.fft.rfft(Y[0, :-1])
-        amplitudes = 2.0 * np.abs(X1[np.rint(scenario.f / scenario.f_rot).astype(int)]) / samples
+        amplitudes = 2.0 * np.abs(X1[scenario.system.harmonics]) / samples
         return SimpleNamespace(y0=y, amplitudes=amplitudes, multipliers=multipliers,
                                residual=residual, iterations=iterations)
 
@@ -242,7 +244,7 @@ def _dop853_flow_fixture():
     from ndva_study.model import equations_of_motion
 
     def flow(scenario, absorber, y0, periods=1.0, n_eval=None):
-        T = periods / scenario.f_rot
+        T = periods / scenario.system.f_rot
         t_eval = None if n_eval is None else np.linspace(0.0, T, n_eval + 1)
         sol = solve_ivp(equations_of_motion(scenario, absorber_for(scenario, absorber)),
                         (0.0, T), np.asarray(y0, dtype=float), method="DOP853", rtol=1e-10,

@@ -40,7 +40,7 @@ def main() -> None:
     eq12 = []
     for path in sorted(SCENARIOS.glob("*.toml")):
         r = load_scenario(path)
-        X = [[r.m2, r.k2, 0.0, 0.0], [r.m2, r.a1, r.a3, r.a5]]  # the DVA, the Table 1 NDVA
+        X = [r.dva.design_row, r.ndva.design_row]  # the DVA, the Table 1 NDVA
         eq12.append(fitness(X, r))
     out["readings_eq12"] = _digest(*eq12)
     # NSGA-II: ties among infeasible candidates and in crowding distance, every generation.
@@ -57,7 +57,6 @@ def _building_blocks(s) -> dict[str, str]:
     A short GA meets a CPU-dependent power or cosine only by chance; these run the same
     code paths over thousands of values.
     """
-    import dataclasses
 
     from pymoo.core.problem import Problem
 
@@ -84,7 +83,7 @@ def _building_blocks(s) -> dict[str, str]:
     out["operators"] = _digest(kids, mutants)
     P = random_candidates(s, 4000, seed=5)
     out["settling"] = _digest(settling_decay_rate(s, P, True))
-    fine = dataclasses.replace(s, steps_per_period=4096)
+    fine = s.with_values(steps_per_period=4096)
     b = steady_state_batch(fine, random_candidates(fine, 6, seed=1))
     out["fine_grid"] = _digest(b.amplitudes, b.status)
     out["cmaes"] = _cmaes(s)

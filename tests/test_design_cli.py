@@ -48,8 +48,8 @@ def test_cli_writes_one_file_per_seed_and_a_summary(ref, tmp_path, capsys):
     # The equal variant (the default): the absorber has the scenario's mass, within the
     # pinned band just below it.
     for r in runs:
-        assert r.best_X[0] / ref.m1 == pytest.approx(ref.mu, rel=2e-6)
-        assert r.best_X[0] <= ref.m2
+        assert r.best_X[0] / ref.system.m1 == pytest.approx(ref.mu, rel=2e-6)
+        assert r.best_X[0] <= ref.ndva.m2
 
 
 def test_a_variant_other_than_equal_leaves_the_mass_free(ref, tmp_path):
@@ -57,7 +57,7 @@ def test_a_variant_other_than_equal_leaves_the_mass_free(ref, tmp_path):
                    "2", "--variant", "free", "--out", str(tmp_path), "--quiet"])
     assert rc == 0
     r = O.read_ga_result(tmp_path / "ga_reference_free_seed0.json")
-    assert abs(r.best_X[0] / ref.m1 - ref.mu) > 1e-3 * ref.mu
+    assert abs(r.best_X[0] / ref.system.m1 - ref.mu) > 1e-3 * ref.mu
 
 
 def test_the_summary_and_the_comparison_take_the_seed_of_the_lowest_eq12(tmp_path):

@@ -16,8 +16,8 @@ from ndva_study.status import Status
 def test_table1_comparison_dva_matches_exact_attenuation(ref):
     c = O.evaluate_table1(ref)
     assert list(c.attenuation.columns) == ["harmonic", "F0", "Table 1 NDVA", "DVA"]
-    assert len(c.attenuation) == ref.f.size
-    dva = Absorber(ref.m2, ref.zeta2, ref.k2)
+    assert len(c.attenuation) == ref.system.f.size
+    dva = Absorber(ref.ndva.m2, ref.ndva.zeta2, ref.dva.a1)
     exact = 100 * (1 - linear_amplitudes(ref, dva) / linear_amplitudes(ref, "none"))
     np.testing.assert_allclose(c.attenuation["DVA"], exact, atol=0.05)
     assert c.summary.loc["Table 1 NDVA", "status"] == Status.OK.label
@@ -29,11 +29,11 @@ def test_comparison_scalars_read_the_attenuation_table(reference):
     from ndva_study.frf import linear_amplitudes
     from ndva_study.spectrum import attenuation_ratio
 
-    cmp = O.compare_designs(reference, {"DVA": [reference.m2, reference.k2, 0.0, 0.0]})
+    cmp = O.compare_designs(reference, {"DVA": [reference.ndva.m2, reference.dva.a1, 0.0, 0.0]})
     out = O.comparison_scalars(reference, cmp, keys={"DVA": "dva"})
     exact = attenuation_ratio(linear_amplitudes(reference, "linear"),
                               linear_amplitudes(reference, "none"))
-    b = reference.bpf_index
+    b = reference.system.bpf_index
     assert out["att_bpf_dva"] == pytest.approx(exact[b], abs=0.01)
     assert out["att_mean_other_dva"] == pytest.approx(np.mean(np.delete(exact, b)), abs=0.01)
     assert out["att_neighbours_dva"] == pytest.approx((exact[b - 1] + exact[b + 1]) / 2, abs=0.01)
@@ -47,8 +47,8 @@ def test_comparison_scalars_read_the_attenuation_table(reference):
 
 
 def _comparison(scenario, amps, att):
-    idx = pd.Index(scenario.f, name="f")
-    cols = {"harmonic": scenario.harmonics, "F0": scenario.F0}
+    idx = pd.Index(scenario.system.f, name="f")
+    cols = {"harmonic": scenario.system.harmonics, "F0": scenario.system.F0}
     summary = pd.DataFrame({"fitness": [1e-5 * (k + 1) for k in range(len(att))],
                             "status": ["ok"] * (len(att) - 1) + ["not periodic"]},
                            index=pd.Index(list(att), name="design"))
@@ -59,8 +59,9 @@ def _comparison(scenario, amps, att):
 
 def test_vibration_table_in_um_and_g(ref):
     rng = np.random.default_rng(3)
-    amps = {k: rng.uniform(1e-7, 1e-4, ref.f.size) for k in ("none", "DVA", "mine")}
-    c = _comparison(ref, amps, {"DVA": np.zeros(ref.f.size), "mine": np.zeros(ref.f.size)})
+    amps = {k: rng.uniform(1e-7, 1e-4, ref.system.f.size) for k in ("none", "DVA", "mine")}
+    n = ref.system.f.size
+    c = _comparison(ref, amps, {"DVA": np.zeros(n), "mine": np.zeros(n)})
     t = O.vibration_table(c)
     labels = ["primary alone", "DVA", "mine"]
     assert list(t.columns) == [("x1 (um)", k) for k in labels] + [("a1 (g)", k) for k in labels]
@@ -68,7 +69,8 @@ def test_vibration_table_in_um_and_g(ref):
     for label, col in zip(labels, ("none", "DVA", "mine"), strict=True):
         np.testing.assert_allclose(t[("x1 (um)", label)], 1e6 * amps[col], rtol=1e-12)
         np.testing.assert_allclose(t[("a1 (g)", label)],
-                                   (2 * np.pi * ref.f) ** 2 * amps[col] / 9.80665, rtol=1e-12)
+                                   (2 * np.pi * ref.system.f) ** 2 * amps[col] / 9.80665,
+                                   rtol=1e-12)
     t = O.vibration_table(c, {"with mine": "mine", "bare": "none"})
     assert list(t.columns) == [("x1 (um)", "with mine"), ("x1 (um)", "bare"),
                                ("a1 (g)", "with mine"), ("a1 (g)", "bare")]
@@ -80,12 +82,12 @@ def test_comparison_scalars_default_to_the_studys_short_keys(ref):
                              "GA NDVA (free mass)": "ndva_free",
                              "GA NDVA (relative weights)": "ndva_relative"}
     rng = np.random.default_rng(4)
-    att = {k: rng.uniform(-20, 80, ref.f.size) for k in ("DVA", "Table 1 NDVA",
+    att = {k: rng.uniform(-20, 80, ref.system.f.size) for k in ("DVA", "Table 1 NDVA",
                                                           "GA NDVA (free mass)", "mine")}
-    rec = {k: rng.uniform(-20, 80, ref.f.size) for k in att}
-    zeros = {k: np.zeros(ref.f.size) for k in ("none", *att)}
+    rec = {k: rng.uniform(-20, 80, ref.system.f.size) for k in att}
+    zeros = {k: np.zeros(ref.system.f.size) for k in ("none", *att)}
     out = O.comparison_scalars(ref, _comparison(ref, zeros, att), _comparison(ref, zeros, rec))
-    b = ref.bpf_index
+    b = ref.system.bpf_index
     for (name, a), k, fit in zip(att.items(), ("dva", "table1", "ndva_free", "mine"),
                                  (1e-5, 2e-5, 3e-5, 4e-5), strict=True):
         assert out[f"att_bpf_{k}"] == a[b] and out[f"fitness_{k}"] == pytest.approx(fit)
@@ -118,8 +120,8 @@ def test_reference_absorbers_read_the_free_mass_optimum_when_asked(ref, tmp_path
     assert list(got) == [O.DVA, O.GA_NDVA, O.TABLE1_NDVA, O.GA_RELATIVE, O.GA_FREE]
     for name, key in ((O.GA_NDVA, "ga"), (O.GA_RELATIVE, "rel"), (O.GA_FREE, "free")):
         ab = got[name]
-        assert list(ab.design_row) == X[key] and ab.zeta2 == ref.zeta2
-    assert got[O.DVA] == Absorber(ref.m2, ref.zeta2, ref.k2)
+        assert list(ab.design_row) == X[key] and ab.zeta2 == ref.ndva.zeta2
+    assert got[O.DVA] == Absorber(ref.ndva.m2, ref.ndva.zeta2, ref.dva.a1)
     assert (got[O.TABLE1_NDVA].a1, got[O.TABLE1_NDVA].a3) == (2.21e5, -8.1e9)
     got = O.reference_absorbers(ref, paths["ga"], free_path=paths["free"],
                                 include_relative=False, include_free=True)

@@ -29,7 +29,7 @@ TABLE1_A = (2.21e5, -8.1e9, 2.45e14)
 
 def test_invalid_candidates_get_finite_penalty_and_violation_in_pymoo(ref):
     b = O.load_bounds()
-    table1 = O.design_to_genes([ref.m2, *TABLE1_A], ref)[0]
+    table1 = O.design_to_genes([ref.ndva.m2, *TABLE1_A], ref)[0]
     genes = np.array([
         table1,
         [0.05, 1.0, 0.0, 0.5],           # log_x5 - log_x3 > 0.087: k_eff < 0
@@ -187,7 +187,7 @@ def test_each_variants_best_design_is_a_reproducible_steady_state_under_dop853(r
     # perturbed start) must find the variant's optimum T-periodic and reproducible.
     r = O.read_ga_result(ga_result("reference", variant, GAFile.BEST))
     assert r.best_feasible and r.best_status is Status.OK
-    ab = Absorber.from_design_row(r.best_X, ref.zeta2)
+    ab = Absorber.from_design_row(r.best_X, ref.ndva.zeta2)
     settle = int(settle_periods(ref, np.array([ab.kernel_row]))[0])
     if settle > _DOP853_SETTLE_LIMIT and not os.environ.get("NDVA_SLOW"):
         pytest.skip(f"{variant}: {settle} settling periods take DOP853 several minutes "
@@ -198,7 +198,7 @@ def test_each_variants_best_design_is_a_reproducible_steady_state_under_dop853(r
     assert r.settings["measurement"] == "steady"
     # within the steady state's own tolerance, steady_rtol |X| + steady_atol, tenfold
     np.testing.assert_allclose(res.amplitudes, r.best_amplitudes, rtol=5e-4,
-                               atol=10 * ref.steady_atol)
+                               atol=10 * ref.settings.steady_atol)
 
 
 @pytest.mark.parametrize("name", _SEEDS)
@@ -213,11 +213,11 @@ def test_every_saved_design_is_a_stable_periodic_state_under_dop853(ref, name,
     r = O.read_ga_result(_SEED_FILES[name])
     assert r.best_feasible and r.best_status is Status.OK
     assert r.settings["measurement"] == "steady"
-    ab = Absorber.from_design_row(r.best_X, ref.zeta2)
-    guess = solve_periodic(ref, ab, steps_per_period=2 * ref.steps_per_period)
+    ab = Absorber.from_design_row(r.best_X, ref.ndva.zeta2)
+    guess = solve_periodic(ref, ab, steps_per_period=2 * ref.settings.steps_per_period)
     assert guess.converged, (name, guess.message)
     orbit = dop853_periodic(ref, ab, guess.y0)
     assert orbit.residual <= 1e-9, (name, orbit.residual, orbit.iterations)
     assert np.max(np.abs(orbit.multipliers)) < 1.0, (name, orbit.multipliers)
     np.testing.assert_allclose(orbit.amplitudes, r.best_amplitudes, rtol=5e-4,
-                               atol=10 * ref.steady_atol)
+                               atol=10 * ref.settings.steady_atol)

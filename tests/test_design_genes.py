@@ -21,9 +21,9 @@ def test_bounds_file_loads_with_reasons_and_contains_table1(ref):
     b = O.load_bounds()
     assert set(b.reasons) == {*O.GENES, "a3_sign", "k_eff_margin"}
     assert all(len(r) > 40 for r in b.reasons.values())
-    g = O.design_to_genes([ref.m2, *TABLE1_A], ref)
+    g = O.design_to_genes([ref.ndva.m2, *TABLE1_A], ref)
     assert b.contains(g)[0]
-    assert O.k_eff_constraint([[ref.m2, *TABLE1_A]])[0] < 0
+    assert O.k_eff_constraint([[ref.ndva.m2, *TABLE1_A]])[0] < 0
     np.testing.assert_allclose(g[0, :2], [0.055, 1.0], rtol=1e-4)
 
 

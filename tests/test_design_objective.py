@@ -3,7 +3,6 @@ linear results, brute force and the whole-record FFT; invalid candidates flagged
 
 from __future__ import annotations
 
-import dataclasses
 import math
 
 import numpy as np
@@ -24,9 +23,9 @@ TABLE1_A = (2.21e5, -8.1e9, 2.45e14)
 def _candidates(s):
     """Table 1 NDVA, the BPF-tuned DVA and a milder NDVA, rows (m2, a1, a3, a5)."""
     return np.array([
-        [s.m2, *TABLE1_A],
-        [s.m2, s.k2, 0.0, 0.0],
-        [1.2 * s.m2, 1.1 * s.k2, -2.0e9, 1.0e14],
+        [s.ndva.m2, *TABLE1_A],
+        [s.ndva.m2, s.dva.a1, 0.0, 0.0],
+        [1.2 * s.ndva.m2, 1.1 * s.dva.a1, -2.0e9, 1.0e14],
     ])
 
 
@@ -34,19 +33,19 @@ def test_fitness_is_eq12_of_steady_state_amplitudes_with_equal_weights(ref):
     X = _candidates(ref)
     I = O.fitness(X, ref)
     for row, value in zip(X, I, strict=True):
-        A = steady_state_amplitudes(ref, Absorber(row[0], ref.zeta2, *row[1:]))
+        A = steady_state_amplitudes(ref, Absorber(row[0], ref.ndva.zeta2, *row[1:]))
         assert value == pytest.approx(sum(a / 11.0 for a in A), rel=1e-12)
 
 
 def test_fitness_is_eq12_with_non_uniform_weights(ref):
     X = _candidates(ref)
-    w = np.random.default_rng(7).uniform(0.0, 3.0, ref.f.size)
+    w = np.random.default_rng(7).uniform(0.0, 3.0, ref.system.f.size)
     I = O.fitness(X, ref, weights=w)
-    bpf_only = O.fitness(X, ref, weights=np.eye(ref.f.size)[ref.bpf_index])
+    bpf_only = O.fitness(X, ref, weights=np.eye(ref.system.f.size)[ref.system.bpf_index])
     for i, row in enumerate(X):
-        A = steady_state_amplitudes(ref, Absorber(row[0], ref.zeta2, *row[1:]))
+        A = steady_state_amplitudes(ref, Absorber(row[0], ref.ndva.zeta2, *row[1:]))
         assert I[i] == pytest.approx(sum(wi * a for wi, a in zip(w, A, strict=True)), rel=1e-12)
-        assert bpf_only[i] == pytest.approx(A[ref.bpf_index], rel=1e-12)
+        assert bpf_only[i] == pytest.approx(A[ref.system.bpf_index], rel=1e-12)
 
 
 def test_default_weights_are_eq13(ref):
@@ -57,16 +56,16 @@ def test_default_weights_are_eq13(ref):
 
 def test_fitness_of_linear_dva_matches_exact_frf(ref):
     # Independent truth: the 2-DOF receptance; Eq. (12) of the exact amplitudes.
-    dva = Absorber(ref.m2, ref.zeta2, ref.k2)
+    dva = Absorber(ref.ndva.m2, ref.ndva.zeta2, ref.dva.a1)
     exact = linear_amplitudes(ref, dva).mean()
-    assert O.fitness([[ref.m2, ref.k2, 0.0, 0.0]], ref)[0] == pytest.approx(exact, rel=1e-3)
+    assert O.fitness([ref.dva.design_row], ref)[0] == pytest.approx(exact, rel=1e-3)
 
 
 def test_record_measurement_is_eq12_of_whole_record_fft(ref):
     X = _candidates(ref)[:2]
     I = O.fitness(X, ref, measurement="record")
     for row, value in zip(X, I, strict=True):
-        A = record_amplitudes(ref, Absorber(row[0], ref.zeta2, *row[1:]))
+        A = record_amplitudes(ref, Absorber(row[0], ref.ndva.zeta2, *row[1:]))
         assert value == pytest.approx(A.mean(), rel=1e-12)
 
 
@@ -92,7 +91,7 @@ def test_bad_weights_raise_naming_weights(ref, weights, why):
 
 
 def test_invalid_candidates_are_flagged_not_crashed_on(ref):
-    m2 = ref.m2
+    m2 = ref.ndva.m2
     valid = [m2, *TABLE1_A]
     X = np.array([
         valid,
@@ -117,8 +116,8 @@ def test_invalid_candidates_are_flagged_not_crashed_on(ref):
 
 def test_not_converged_is_rejected_by_default_and_kept_on_request(ref):
     # Half a time constant of settling and three windows: the DVA is still approaching.
-    s = dataclasses.replace(ref, settle_time_constants=0.5, max_windows=3)
-    X = [[s.m2, s.k2, 0.0, 0.0]]
+    s = ref.with_values(settle_time_constants=0.5, max_windows=3)
+    X = [[s.ndva.m2, s.dva.a1, 0.0, 0.0]]
     rej = O.evaluate(X, s)
     keep = O.evaluate(X, s, not_converged="keep")
     assert rej.status[0] == Status.NOT_CONVERGED and not rej.valid[0]
@@ -131,8 +130,8 @@ def test_not_converged_is_rejected_by_default_and_kept_on_request(ref):
 def test_a_capped_settling_is_rejected_by_default_and_kept_with_not_converged(ref):
     # Undamped: no settling is long enough, it stops at its cap, and the windows find no
     # steady state. Like a run still approaching, it is kept only on request.
-    s = dataclasses.replace(ref, zeta1=0.0, zeta2=0.0, max_windows=3)
-    X = [[s.m2, s.k2, 0.0, 0.0]]
+    s = ref.with_values(zeta1=0.0, zeta2=0.0, max_windows=3)
+    X = [[s.ndva.m2, s.dva.a1, 0.0, 0.0]]
     rej = O.evaluate(X, s)
     keep = O.evaluate(X, s, not_converged="keep")
     assert rej.status[0] == Status.SETTLING_CAPPED and not rej.valid[0]
@@ -179,7 +178,7 @@ def test_relative_weights_make_eq12_the_mean_relative_amplitude(reference):
     from ndva_study.frf import linear_amplitudes
     # For the DVA, the mean relative amplitude is the mean of |H_dva / H_alone| at the f_i
     # from the exact FRF (an independent truth; the fitness comes from time integration).
-    X = np.array([[reference.m2, reference.k2, 0.0, 0.0]])
+    X = np.array([[reference.ndva.m2, reference.dva.a1, 0.0, 0.0]])
     w = normalised_weights(reference)
     A = linear_amplitudes(reference, "linear")
     A0 = linear_amplitudes(reference, "none")
@@ -188,6 +187,6 @@ def test_relative_weights_make_eq12_the_mean_relative_amplitude(reference):
 
 @pytest.mark.parametrize("margin", [1.0, -0.5, "x"])
 def test_k_eff_margin_outside_0_1_is_refused(reference, margin):
-    X = np.array([[reference.m2, reference.k2, 0.0, 0.0]])
+    X = np.array([[reference.ndva.m2, reference.dva.a1, 0.0, 0.0]])
     with pytest.raises(ValueError, match="k_eff_margin"):
         O.fitness(X, reference, k_eff_margin=margin)

@@ -25,7 +25,7 @@ def test_the_explorer_starts_on_the_table1_ndva_at_the_reference(app, reference)
     np.testing.assert_array_equal(app.result.attenuation, direct.attenuation)
     assert app.controls["F_bpf"].value == "1000"
     assert app.controls["F_8rev"].value == "250"
-    assert app.controls["zeta1"].value == ex.format_number(reference.zeta1)
+    assert app.controls["zeta1"].value == ex.format_number(reference.system.zeta1)
     assert app.controls["m2"].disabled
     assert app.controls["m2"].value == "18.92"
 
@@ -45,7 +45,7 @@ def test_moving_a_control_recomputes_and_redraws(app, reference):
     app.controls["rotor_speed_factor"].value = 0.97
     after = app.result
     assert after is not before
-    assert after.scenario.f_rot == pytest.approx(0.97 * reference.f_rot)
+    assert after.scenario.system.f_rot == pytest.approx(0.97 * reference.system.f_rot)
     assert after.bpf_attenuation != pytest.approx(before.bpf_attenuation, abs=1.0)
     assert app._figure.value != figure and app._figure.value.startswith("<svg")
     assert f">{after.bpf_attenuation:.1f}<" in app._status.value
@@ -55,10 +55,10 @@ def test_moving_a_control_recomputes_and_redraws(app, reference):
 
 
 @pytest.mark.parametrize(("control", "value", "check"), [
-    ("force_scale", 2.0, lambda r, s: np.allclose(r.scenario.F0, 2 * s.F0)),
-    ("F_bpf", "500", lambda r, s: r.scenario.F0[3] == 500.0),
-    ("F_8rev", "50", lambda r, s: r.scenario.F0[7] == 50.0),
-    ("zeta1", "0.03", lambda r, s: r.scenario.zeta1 == 0.03),
+    ("force_scale", 2.0, lambda r, s: np.allclose(r.scenario.system.F0, 2 * s.system.F0)),
+    ("F_bpf", "500", lambda r, s: r.scenario.system.F0[3] == 500.0),
+    ("F_8rev", "50", lambda r, s: r.scenario.system.F0[7] == 50.0),
+    ("zeta1", "0.03", lambda r, s: r.scenario.system.zeta1 == 0.03),
 ])
 def test_each_setting_reaches_the_computation(app, reference, control, value, check):
     old = app.controls[control].value
@@ -101,12 +101,12 @@ def test_choosing_an_absorber_shows_its_design_and_its_result(app, reference):
     app.controls["absorber"].value = ex.DVA
     try:
         assert [app.controls[k].value for k in ("m2", "a1", "a3", "a5")] == \
-            [ex.format_number(reference.m2), ex.format_number(reference.k2), "0", "0"]
+            [ex.format_number(reference.ndva.m2), ex.format_number(reference.dva.a1), "0", "0"]
         assert app.result.bpf_attenuation == pytest.approx(52.0, abs=0.1)
         app.controls["absorber"].value = ex.TYPED_IN
         assert not app.controls["a1"].disabled
-        _type(app, "a1", repr(1.1 * reference.k2))           # a detuned DVA
-        assert app.result.absorber.a1 == pytest.approx(1.1 * reference.k2)
+        _type(app, "a1", repr(1.1 * reference.dva.a1))           # a detuned DVA
+        assert app.result.absorber.a1 == pytest.approx(1.1 * reference.dva.a1)
         assert app.result.bpf_attenuation < 40
         _type(app, "a5", "-1e20")
         assert app.result is None
@@ -118,7 +118,8 @@ def test_choosing_an_absorber_shows_its_design_and_its_result(app, reference):
             _type(app, key, text)
             assert "out of range" in app.field_messages[key] and app.result is None
             assert app._figure.layout.display == "none"
-            _type(app, key, ex.format_number(reference.m2 if key == "m2" else reference.k2))
+            value = reference.ndva.m2 if key == "m2" else reference.dva.a1
+            _type(app, key, ex.format_number(value))
         _type(app, "m2", "1e30")
         assert not app.result.periodic and app.error.startswith("No result: the response "
                                                                 "diverged")
@@ -156,7 +157,7 @@ def test_the_reading_menu_offers_every_scenario_file_and_brings_its_forces(tmp_p
     app.controls["reading"].value = "heavy"
     assert (app.controls["F_bpf"].value, app.controls["F_8rev"].value) == ("2000", "700")
     assert app.result.scenario.name == "heavy"
-    assert app.result.scenario.F0[3] == 2000.0
+    assert app.result.scenario.system.F0[3] == 2000.0
     with pytest.raises(ValueError, match=r"reading: unknown scenario 'nope'; expected one of"):
         ex.Explorer(reading="nope", scenarios_dir=tmp_path)
 

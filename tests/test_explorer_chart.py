@@ -19,12 +19,12 @@ def test_the_svg_bars_are_the_attenuations(reference):
     labels = re.findall(r"class='ndva-bar-label'[^>]*>([^<]*)<", svg)
     assert labels == [f"{v:.1f}%" for v in r.attenuation]
     bars = re.findall(r"<rect class='ndva-bar' [^>]*fill='([^']*)'", svg)
-    assert len(bars) == reference.f.size
-    assert [i for i, c in enumerate(bars) if c != bars[0]] == [reference.bpf_index]
+    assert len(bars) == reference.system.f.size
+    assert [i for i, c in enumerate(bars) if c != bars[0]] == [reference.system.bpf_index]
     # Bar heights in pixels are proportional to the attenuations.
     heights = np.array([float(h) for h in re.findall(
         r"<rect class='ndva-bar' [^>]*height='([^']*)'", svg)])
-    k = reference.bpf_index
+    k = reference.system.bpf_index
     np.testing.assert_allclose(heights / heights[k], np.abs(r.attenuation) /
                                abs(r.attenuation[k]), atol=0.02)
 
@@ -39,7 +39,7 @@ def test_bars_without_a_measurement_are_labelled_not_drawn(reference):
     svg = ex.attenuation_svg(gone)
     assert "class='ndva-bar'" not in svg
     assert re.findall(r"class='ndva-bar-label'[^>]*>([^<]*)<", svg) == \
-        ["n/a"] * reference.f.size
+        ["n/a"] * reference.system.f.size
     assert "DVA: NOT periodic (diverged)</text>" in svg
     assert "DVA: periodic</text>" in ex.attenuation_svg(r)
 

@@ -21,13 +21,13 @@ def test_ga_designs_are_the_saved_best_designs(reference):
         ab = ex.absorber_of(label, reference)
         np.testing.assert_array_equal([ab.m2, ab.a1, ab.a3, ab.a5],
                                       read_ga_result(path).best_X)
-        assert ab.zeta2 == reference.zeta2
+        assert ab.zeta2 == reference.ndva.zeta2
 
 
 def test_typed_in_absorbers_are_checked_field_by_field(reference):
     typed = {"m2": 20.0, "a1": 2.0e5, "a3": 0.0, "a5": 0.0}
     ab = ex.absorber_of(ex.TYPED_IN, reference, typed)
-    assert (ab.m2, ab.a1, ab.a3, ab.a5, ab.zeta2) == (20.0, 2.0e5, 0.0, 0.0, reference.zeta2)
+    assert (ab.m2, ab.a1, ab.a3, ab.a5, ab.zeta2) == (20.0, 2.0e5, 0.0, 0.0, reference.ndva.zeta2)
     with pytest.raises(ScenarioError, match=r"m2: expected a positive finite value, got -1"):
         ex.absorber_of(ex.TYPED_IN, reference, {**typed, "m2": -1.0})
     with pytest.raises(ValueError, match=r"needs m2, a1, a3 and a5; missing \['a5'\]"):
@@ -54,7 +54,7 @@ def test_the_menu_names_the_absorbers_as_the_design_does(reference):
     assert choices[:2] == [design.DVA, design.TABLE1_NDVA] and choices[-1] == ex.TYPED_IN
     assert choices[2:-1] == list(ex.ga_designs())
     dva = ex.absorber_of(ex.DVA, reference)
-    assert (dva.m2, dva.a1, dva.is_linear) == (reference.m2, reference.k2, True)
+    assert (dva.m2, dva.a1, dva.is_linear) == (reference.ndva.m2, reference.dva.a1, True)
     typed = ex.absorber_of(ex.TYPED_IN, reference, dict(zip(
         ex.ABSORBER_KEYS, (18.0, 2.2e5, -8e9, 2.4e14), strict=True)))
     assert typed.design_row == (18.0, 2.2e5, -8e9, 2.4e14)

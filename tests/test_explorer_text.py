@@ -13,17 +13,17 @@ def test_format_result_lists_every_harmonic_and_marks_the_bpf(reference):
     r = ex.compute(reference, ex.absorber_of(ex.DVA, reference))
     text = ex.format_result(r)
     rows = [line for line in text.splitlines() if "/rev" in line and "Hz" not in line]
-    assert len(rows) == reference.f.size
-    assert rows[reference.bpf_index].endswith("<- BPF")
-    assert f"{r.bpf_attenuation:14.1f}" in rows[reference.bpf_index]
+    assert len(rows) == reference.system.f.size
+    assert rows[reference.system.bpf_index].endswith("<- BPF")
+    assert f"{r.bpf_attenuation:14.1f}" in rows[reference.system.bpf_index]
     assert "periodic" in text.splitlines()[-1]
 
 
 def test_a_result_without_a_steady_state_says_why_in_words(reference):
     ab = ex.absorber_of(ex.TABLE1_NDVA, reference)
     for absorber, status, words in (
-            (Absorber(1e30, reference.zeta2, 2e5), Status.DIVERGED, "grew without bound"),
-            (Absorber(20.0, reference.zeta2, 2e5, 0.0, 1e30), Status.UNDER_RESOLVED,
+            (Absorber(1e30, reference.ndva.zeta2, 2e5), Status.DIVERGED, "grew without bound"),
+            (Absorber(20.0, reference.ndva.zeta2, 2e5, 0.0, 1e30), Status.UNDER_RESOLVED,
              "cannot follow"),
             (ab, Status.NOT_CONVERGED, "had not settled")):
         settings = ex.Settings(force_scale=6.0) if absorber is ab else ex.Settings()

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
 import math
 
 import numpy as np
@@ -32,38 +31,41 @@ def test_1dof_static_and_resonant_values():
 
 def test_2dof_undamped_absorber_gives_an_anti_resonance_at_its_own_frequency(reference):
     s = reference
-    wa = math.sqrt(s.k2 / s.m2)
-    H = receptance_2dof(wa, s.m1, s.k1, s.c1, s.m2, s.k2, 0.0)
-    assert abs(H) < 1e-12 * abs(receptance_1dof(wa, s.m1, s.k1, s.c1))
+    wa = math.sqrt(s.dva.a1 / s.ndva.m2)
+    H = receptance_2dof(wa, s.system.m1, s.system.k1, s.system.c1, s.ndva.m2, s.dva.a1, 0.0)
+    assert abs(H) < 1e-12 * abs(receptance_1dof(wa, s.system.m1, s.system.k1, s.system.c1))
     # ... and it is a notch: nearby the primary moves again.
-    H_near = receptance_2dof(1.01 * wa, s.m1, s.k1, s.c1, s.m2, s.k2, 0.0)
-    assert abs(H_near) > 1e-3 * abs(receptance_1dof(wa, s.m1, s.k1, s.c1))
+    sy = s.system
+    H_near = receptance_2dof(1.01 * wa, sy.m1, sy.k1, sy.c1, s.ndva.m2, s.dva.a1, 0.0)
+    assert abs(H_near) > 1e-3 * abs(receptance_1dof(wa, s.system.m1, s.system.k1, s.system.c1))
 
 
 def test_2dof_static_value_is_the_primary_spring(reference):
-    s = reference
-    static = receptance_2dof(0.0, s.m1, s.k1, s.c1, s.m2, s.k2, s.c2)
-    assert static == pytest.approx(1.0 / s.k1, rel=1e-14)
+    s, sy = reference, reference.system
+    static = receptance_2dof(0.0, sy.m1, sy.k1, sy.c1, s.ndva.m2, s.dva.a1, s.dva.c2)
+    assert static == pytest.approx(1.0 / s.system.k1, rel=1e-14)
 
 
 def test_2dof_matches_a_direct_solve_of_the_dynamic_stiffness(reference):
     s = reference
-    M = np.diag([s.m1, s.m2])
-    C = np.array([[s.c1 + s.c2, -s.c2], [-s.c2, s.c2]])
-    K = np.array([[s.k1 + s.k2, -s.k2], [-s.k2, s.k2]])
+    M = np.diag([s.system.m1, s.ndva.m2])
+    C = np.array([[s.system.c1 + s.dva.c2, -s.dva.c2], [-s.dva.c2, s.dva.c2]])
+    K = np.array([[s.system.k1 + s.dva.a1, -s.dva.a1], [-s.dva.a1, s.dva.a1]])
     w = np.linspace(1.0, 2 * math.pi * 60.0, 157)
     direct = np.array([np.linalg.solve(K - wi**2 * M + 1j * wi * C, [1.0, 0.0])[0] for wi in w])
     np.testing.assert_allclose(receptance(s, "linear", w), direct, rtol=1e-10)
     np.testing.assert_allclose(receptance(s, "none", w),
-                               1.0 / (s.k1 - s.m1 * w**2 + 1j * s.c1 * w), rtol=1e-12)
+                               1.0 / (s.system.k1 - s.system.m1 * w**2 + 1j * s.system.c1 * w),
+                               rtol=1e-12)
 
 
 def test_2dof_tends_to_1dof_for_a_vanishing_absorber(reference):
     s = reference
     w = np.linspace(10.0, 300.0, 50)
     m2 = 1e-9
-    H2 = receptance_2dof(w, s.m1, s.k1, s.c1, m2, m2 * 100.0**2, 2 * 0.005 * m2 * 100.0)
-    np.testing.assert_allclose(H2, receptance_1dof(w, s.m1, s.k1, s.c1), rtol=1e-6)
+    sy = s.system
+    H2 = receptance_2dof(w, sy.m1, sy.k1, sy.c1, m2, m2 * 100.0**2, 2 * 0.005 * m2 * 100.0)
+    np.testing.assert_allclose(H2, receptance_1dof(w, sy.m1, sy.k1, sy.c1), rtol=1e-6)
 
 
 def test_receptance_refuses_a_nonlinear_absorber(reference):
@@ -73,26 +75,27 @@ def test_receptance_refuses_a_nonlinear_absorber(reference):
 
 def test_linear_amplitudes_are_force_times_receptance(reference):
     s = reference
-    w = 2 * math.pi * s.f
+    w = 2 * math.pi * s.system.f
     np.testing.assert_allclose(linear_amplitudes(s, "none"),
-                               s.F0 / np.abs(s.k1 - s.m1 * w**2 + 1j * s.c1 * w), rtol=1e-12)
+                               s.system.F0 / np.abs(s.system.k1 - s.system.m1 * w**2
+                                                    + 1j * s.system.c1 * w), rtol=1e-12)
 
 
 # -- the time-domain steady state held to the exact FRF -----------------------------
 
 
 def _variants(s):
-    w_bpf = 2 * math.pi * s.BPF
-    heavy = 0.1 * s.m1
+    w_bpf = 2 * math.pi * s.system.BPF
+    heavy = 0.1 * s.system.m1
     return {
         "reference": s,
-        "mass ratio 0.1": dataclasses.replace(s, m2=heavy, k2=heavy * w_bpf**2),
-        "more damping": dataclasses.replace(s, zeta1=0.02, zeta2=0.08),
-        "light damping": dataclasses.replace(s, zeta1=0.002, zeta2=0.002),
+        "mass ratio 0.1": s.with_values(m2=heavy, k2=heavy * w_bpf**2),
+        "more damping": s.with_values(zeta1=0.02, zeta2=0.08),
+        "light damping": s.with_values(zeta1=0.002, zeta2=0.002),
         "rotor speed x1.15": s.with_rotor_speed(1.15),
-        "detuned DVA": dataclasses.replace(s, k2=0.8 * s.k2),
-        "softer primary": dataclasses.replace(s, k1=0.3 * s.k1, m1=1.2 * s.m1,
-                                              F0=s.F0[::-1].copy()),
+        "detuned DVA": s.with_values(k2=0.8 * s.dva.a1),
+        "softer primary": s.with_values(k1=0.3 * s.system.k1, m1=1.2 * s.system.m1,
+                                              F0=s.system.F0[::-1].copy()),
     }
 
 
@@ -113,12 +116,12 @@ def test_steady_state_matches_the_exact_frf(reference, variant, configuration):
                                      "more damping"])
 def test_ndva_without_nonlinear_terms_is_the_linear_dva(reference, variant):
     s = _variants(reference)[variant]
-    flat = dataclasses.replace(s, a1=s.k2, a3=0.0, a5=0.0)
+    flat = s.with_values(a1=s.dva.a1, a3=0.0, a5=0.0)
     res = steady_state(flat, "nonlinear")
     assert res.converged
     np.testing.assert_allclose(res.amplitudes, linear_amplitudes(s, "linear"), rtol=5e-3)
     # The same as an explicitly linear absorber, path for path.
-    lin = steady_state(s, Absorber(s.m2, s.zeta2, s.k2))
+    lin = steady_state(s, Absorber(s.ndva.m2, s.ndva.zeta2, s.dva.a1))
     np.testing.assert_allclose(res.amplitudes, lin.amplitudes, rtol=1e-12)
 
 
@@ -132,5 +135,6 @@ def test_the_nonlinear_terms_matter_for_the_reference_ndva(reference):
 def test_receptance_of_a_vanishing_absorber_is_the_primary_alone(reference):
     s = reference
     w = np.array([10.0, 100.0])
-    h = receptance_2dof(w, s.m1, s.k1, s.c1, 1e-12, s.k2, 0.0)
-    np.testing.assert_allclose(h, receptance_1dof(w, s.m1, s.k1, s.c1), rtol=1e-9, atol=0)
+    h = receptance_2dof(w, s.system.m1, s.system.k1, s.system.c1, 1e-12, s.dva.a1, 0.0)
+    np.testing.assert_allclose(h, receptance_1dof(w, s.system.m1, s.system.k1, s.system.c1),
+                               rtol=1e-9, atol=0)

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
 import math
 
 import numpy as np
@@ -75,29 +74,32 @@ def test_c_eff_is_eq7(a1, a3, a5):
 def test_c_eff_of_the_linear_dva_is_c2(reference):
     s = reference
     x = np.linspace(-0.01, 0.01, 11)
-    np.testing.assert_allclose(c_eff(x, s.m2, s.zeta2, s.k2), s.c2, rtol=1e-14)
-    assert s.c2 == pytest.approx(2 * s.zeta2 * math.sqrt(s.k2 * s.m2), rel=1e-14)
+    np.testing.assert_allclose(c_eff(x, s.ndva.m2, s.ndva.zeta2, s.dva.a1), s.dva.c2, rtol=1e-14)
+    assert s.dva.c2 == pytest.approx(2 * s.ndva.zeta2 * math.sqrt(s.dva.a1 * s.ndva.m2), rel=1e-14)
 
 
 def test_excitation_eq9(reference):
     s = reference
     t = np.random.default_rng(3).uniform(0.0, 5.0, 64)
     by_hand = np.zeros_like(t)
-    for fi, Fi in zip(s.f, s.F0, strict=True):
+    for fi, Fi in zip(s.system.f, s.system.F0, strict=True):
         by_hand += Fi * np.cos(2 * math.pi * fi * t)
-    np.testing.assert_allclose(excitation(t, s.f, s.F0), by_hand, rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose(excitation(t, s.system.f, s.system.F0), by_hand, rtol=1e-12,
+                               atol=1e-9)
     # The forcing repeats every rotor period and peaks at t = 0 with the sum of F0.
-    T = 1.0 / s.f_rot
-    np.testing.assert_allclose(excitation(t + 3 * T, s.f, s.F0), by_hand, rtol=0, atol=1e-8)
-    assert excitation(0.0, s.f, s.F0) == pytest.approx(s.F0.sum(), rel=1e-14)
-    assert excitation(t.reshape(8, 8), s.f, s.F0).shape == (8, 8)
+    T = 1.0 / s.system.f_rot
+    np.testing.assert_allclose(excitation(t + 3 * T, s.system.f, s.system.F0), by_hand, rtol=0,
+                               atol=1e-8)
+    assert excitation(0.0, s.system.f, s.system.F0) == pytest.approx(s.system.F0.sum(), rel=1e-14)
+    assert excitation(t.reshape(8, 8), s.system.f, s.system.F0).shape == (8, 8)
 
 
 def test_absorber_for_the_three_configurations(reference):
     s = reference
     assert absorber_for(s, "none") is None
-    assert absorber_for(s, "linear") == Absorber(s.m2, s.zeta2, s.k2, 0.0, 0.0)
-    assert absorber_for(s, "nonlinear") == Absorber(s.m2, s.zeta2, s.a1, s.a3, s.a5)
+    assert absorber_for(s, "linear") == Absorber(s.ndva.m2, s.ndva.zeta2, s.dva.a1, 0.0, 0.0)
+    ab = s.ndva
+    assert absorber_for(s, "nonlinear") == Absorber(ab.m2, ab.zeta2, ab.a1, ab.a3, ab.a5)
     with pytest.raises(ValueError, match="'quadratic'"):
         absorber_for(s, "quadratic")
 
@@ -116,15 +118,15 @@ def test_absorber_rejects_unphysical_values(fields, key):
 def test_linear_equations_of_motion_match_the_matrix_form(reference):
     # M ÿ + C ẏ + K y = (F, 0) with the textbook 2-DOF matrices.
     s = reference
-    M = np.diag([s.m1, s.m2])
-    C = np.array([[s.c1 + s.c2, -s.c2], [-s.c2, s.c2]])
-    K = np.array([[s.k1 + s.k2, -s.k2], [-s.k2, s.k2]])
+    M = np.diag([s.system.m1, s.ndva.m2])
+    C = np.array([[s.system.c1 + s.dva.c2, -s.dva.c2], [-s.dva.c2, s.dva.c2]])
+    K = np.array([[s.system.k1 + s.dva.a1, -s.dva.a1], [-s.dva.a1, s.dva.a1]])
     rhs = equations_of_motion(s, absorber_for(s, "linear"))
     rng = np.random.default_rng(7)
     for _ in range(5):
         t = rng.uniform(0, 1)
         x, v = rng.normal(0, 1e-3, 2), rng.normal(0, 1e-1, 2)
-        F = np.array([excitation(t, s.f, s.F0), 0.0])
+        F = np.array([excitation(t, s.system.f, s.system.F0), 0.0])
         acc = np.linalg.solve(M, F - C @ v - K @ x)
         np.testing.assert_allclose(rhs(t, np.array([x[0], v[0], x[1], v[1]])),
                                    [v[0], acc[0], v[1], acc[1]], rtol=1e-12)
@@ -132,7 +134,8 @@ def test_linear_equations_of_motion_match_the_matrix_form(reference):
     x1, v1 = 1e-3, 0.1
     np.testing.assert_allclose(
         rhs1(0.3, np.array([x1, v1])),
-        [v1, (excitation(0.3, s.f, s.F0) - s.c1 * v1 - s.k1 * x1) / s.m1], rtol=1e-12)
+        [v1, (excitation(0.3, s.system.f, s.system.F0) - s.system.c1 * v1 - s.system.k1 * x1)
+         / s.system.m1], rtol=1e-12)
 
 
 def test_nonlinear_equations_of_motion_conserve_internal_forces(reference):
@@ -147,9 +150,10 @@ def test_nonlinear_equations_of_motion_conserve_internal_forces(reference):
         y = np.array([rng.normal(0, 1e-3), rng.normal(0, 0.1), rng.normal(0, 3e-3),
                       rng.normal(0, 0.3)])
         d = rhs(t, y)
-        total = s.m1 * d[1] + ab.m2 * d[3]
+        total = s.system.m1 * d[1] + ab.m2 * d[3]
         assert total == pytest.approx(
-            excitation(t, s.f, s.F0) - s.c1 * y[1] - s.k1 * y[0], rel=1e-10)
+            excitation(t, s.system.f, s.system.F0) - s.system.c1 * y[1] - s.system.k1 * y[0],
+            rel=1e-10)
         xr, vr = y[2] - y[0], y[3] - y[1]
         Fs = spring_force(xr, ab.a1, ab.a3, ab.a5)
         Fd = damping_force(xr, vr, ab.m2, ab.zeta2, ab.a1, ab.a3, ab.a5)
@@ -159,7 +163,7 @@ def test_nonlinear_equations_of_motion_conserve_internal_forces(reference):
 @pytest.mark.parametrize("configuration", ["none", "linear", "nonlinear"])
 def test_energy_balance_along_a_solution(reference, configuration):
     """E(t) - E(0) = ∫ (P_in - P_diss) dt along a tight solve_ivp solution."""
-    s = dataclasses.replace(reference, zeta2=0.05)  # more absorber dissipation to check
+    s = reference.with_values(zeta2=0.05)  # more absorber dissipation to check
     ab = absorber_for(s, configuration)
     t = np.linspace(0.0, 1.5, 3 * 4096 + 1)
     n = 2 if ab is None else 4

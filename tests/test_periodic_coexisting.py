@@ -14,7 +14,7 @@ def test_reference_ndva_has_two_coexisting_stable_solutions(ref, coexisting, dop
     assert len(stable) >= 2
     small, large = stable[0], stable[-1]
     assert large.stroke > 2.0 * small.stroke
-    bpf = ref.bpf_index
+    bpf = ref.system.bpf_index
     assert abs(large.amplitudes[bpf] / small.amplitudes[bpf] - 1.0) > 0.5
     # each is a true periodic orbit of Eq. (10)-(11), not an artefact of the RK4 map
     for s in (small, large):

@@ -35,14 +35,14 @@ def test_linear_dva_periodic_amplitudes_equal_exact_frf(ref):
 def test_linear_dva_floquet_multipliers_equal_exp_of_state_matrix_eigenvalues(ref):
     ab = absorber_for(ref, "linear")
     c2 = 2.0 * ab.zeta2 * math.sqrt(ab.m2 * ab.a1)
-    m1, k1, c1, m2, k2 = ref.m1, ref.k1, ref.c1, ab.m2, ab.a1
+    m1, k1, c1, m2, k2 = ref.system.m1, ref.system.k1, ref.system.c1, ab.m2, ab.a1
     A = np.array([
         [0.0, 1.0, 0.0, 0.0],
         [-(k1 + k2) / m1, -(c1 + c2) / m1, k2 / m1, c2 / m1],
         [0.0, 0.0, 0.0, 1.0],
         [k2 / m2, c2 / m2, -k2 / m2, -c2 / m2],
     ])
-    expected = np.exp(np.linalg.eigvals(A) / ref.f_rot)
+    expected = np.exp(np.linalg.eigvals(A) / ref.system.f_rot)
     sol = solve_periodic(ref, "linear", guess="linear", steps_per_period=2048)
     got = sol.floquet
     for lam in expected:
@@ -72,7 +72,7 @@ def test_ndva_periodic_solution_agrees_with_long_time_integration(dop853_steady_
 
 def test_hardening_absorber_periodic_solution_agrees_with_long_time_integration(
         dop853_steady_state, ref):
-    ab = Absorber(ref.m2, ref.zeta2, ref.a1, a3=2e9, a5=0.0)
+    ab = Absorber(ref.ndva.m2, ref.ndva.zeta2, ref.ndva.a1, a3=2e9, a5=0.0)
     long = dop853_steady_state(ref, ab)
     sol = solve_periodic(ref, ab, guess="linear")
     assert sol.converged
@@ -85,10 +85,10 @@ def test_ndva_periodic_orbit_closes_under_an_independent_integrator(ref, dop853_
     r = dop853_flow.flow(ref, "nonlinear", sol.y0, n_eval=n)
     sc = dop853_flow.scales(sol.y0)
     assert np.max(np.abs(r.y[:, -1] - sol.y0) / sc) < 1e-3
-    A = harmonic_amplitudes(r.y[0, :-1], 1.0 / (ref.f_rot * n), ref.f)
+    A = harmonic_amplitudes(r.y[0, :-1], 1.0 / (ref.system.f_rot * n), ref.system.f)
     np.testing.assert_allclose(A, sol.amplitudes, rtol=5e-3)
     t, Y = periodic_orbit(ref, "nonlinear", sol)
-    assert t[-1] == pytest.approx(1.0 / ref.f_rot)
+    assert t[-1] == pytest.approx(1.0 / ref.system.f_rot)
     assert np.max(np.abs(Y[:, 2] - Y[:, 0])) == pytest.approx(sol.stroke, rel=1e-9)
     assert Y[-1] == pytest.approx(Y[0], rel=1e-6, abs=1e-12)
 
@@ -152,7 +152,7 @@ def test_diagnose_names_the_period_doubling_of_a_rejected_design(ref):
     from ndva_study.periodic import diagnose
 
     X = read_rejected_designs()["ga_reference_seed0"]["X"]
-    d = diagnose(ref, Absorber.from_design_row(X, ref.zeta2))
+    d = diagnose(ref, Absorber.from_design_row(X, ref.ndva.zeta2))
     assert d.status is Status.NOT_PERIODIC and d.instability == "flip"
     assert d.multiplier.real < -1.0 and abs(d.multiplier.imag) < 1e-9
     assert d.line_per_rev % 1 == 0.5 and d.line_x1 > 1e-6        # micrometres at n + 1/2

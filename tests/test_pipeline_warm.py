@@ -12,7 +12,7 @@ _PROBE = """
 import numpy as np, ndva_study as nd
 from ndva_study import _kernels as K, portable
 s = nd.load_scenario(nd.reference_scenario_path())
-nd.steady_state_batch(s, np.array([[s.m2, s.zeta2, 2e5, -1e9, 1e14]]))
+nd.steady_state_batch(s, np.array([[s.ndva.m2, s.ndva.zeta2, 2e5, -1e9, 1e14]]))
 portable.power(np.array([3.0, 7.0]), np.array([0.3, 1.7]))
 kernels = [K.steady_batch] + [f for f in vars(portable).values() if hasattr(f, "stats")]
 print(sum(sum(f.stats.cache_misses.values()) for f in kernels),

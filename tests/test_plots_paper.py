@@ -25,17 +25,17 @@ def test_fig5_normalises_by_the_reference_records_maximum(reference):
     assert np.max(np.abs(lines[0].get_ydata())) == pytest.approx(1.0, rel=1e-3)
     assert np.max(np.abs(lines[1].get_ydata())) == pytest.approx(0.5, rel=1e-3)
     # Time on the axis is omega_n t (Sec. 4), and in seconds on the axis above it.
-    assert lines[0].get_xdata()[-1] == pytest.approx(reference.omega_n * 1.0)
+    assert lines[0].get_xdata()[-1] == pytest.approx(reference.system.omega_n * 1.0)
     (seconds,) = [ax for ax in panels[0].child_axes if ax.get_xlabel() == "$t$ (s)"]
     fig.canvas.draw()
     lo, hi = panels[0].get_xlim()
-    np.testing.assert_allclose(seconds.get_xlim(), (lo / reference.omega_n,
-                                                    hi / reference.omega_n), rtol=1e-12)
+    np.testing.assert_allclose(seconds.get_xlim(), (lo / reference.system.omega_n,
+                                                    hi / reference.system.omega_n), rtol=1e-12)
     plt.close(fig)
 
 
 def test_fig7_labels_each_bar_with_its_percentage(reference):
-    att = np.linspace(-10.0, 60.0, reference.f.size)
+    att = np.linspace(-10.0, 60.0, reference.system.f.size)
     fig = plots.attenuation_plot(reference, {"DVA": att})
     texts = [t.get_text() for t in fig.axes[0].texts]
     assert texts == [f"{v:.1f}%" for v in att]
@@ -46,7 +46,7 @@ def test_fig7_labels_each_bar_with_its_percentage(reference):
 
 def _ga_like(ref):
     """A spring like our GA optimum: hardens within a millimetre, barely softens."""
-    return Absorber(34.4, ref.zeta2, 6.79e5, -3.13e9, 2.48e18)
+    return Absorber(34.4, ref.ndva.zeta2, 6.79e5, -3.13e9, 2.48e18)
 
 
 def _stroke_where_nonlinear_part_equals_linear(ab) -> float:
@@ -218,15 +218,15 @@ def test_fig7_every_panel_explains_the_grey_bpf_bar(reference):
     fig = plots.attenuation_plot(reference, att, markers={"DVA": np.array(_MARKS["DVA"])})
     for ax in fig.axes:
         bars = list(ax.patches)
-        grey = bars[reference.bpf_index].get_facecolor()
+        grey = bars[reference.system.bpf_index].get_facecolor()
         assert all(b.get_facecolor() != grey for i, b in enumerate(bars)
-                   if i != reference.bpf_index)
+                   if i != reference.system.bpf_index)
         legend = ax.get_legend()
         assert legend is not None
         entries = dict(zip([t.get_text() for t in legend.get_texts()], legend.legend_handles,
                            strict=True))
         (bpf,) = [k for k in entries if k.startswith("BPF")]
-        assert f"{reference.harmonics[reference.bpf_index]}/rev" in bpf
+        assert f"{reference.system.harmonics[reference.system.bpf_index]}/rev" in bpf
         assert entries[bpf].get_facecolor() == grey
     assert "whole-record FFT" in [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
     plt.close(fig)
@@ -241,8 +241,8 @@ def _spectra(reference, peak_at_bpf: float):
     out = {}
     for j, lab in enumerate(("DVA", "NDVA")):
         amp = base.copy()
-        for k, fi in enumerate(reference.f):
-            amp[np.argmin(np.abs(fr - fi))] = (peak_at_bpf if k == reference.bpf_index
+        for k, fi in enumerate(reference.system.f):
+            amp[np.argmin(np.abs(fr - fi))] = (peak_at_bpf if k == reference.system.bpf_index
                                                else 1e-2) * (1 + j)
         out[lab] = (fr, amp)
     return out
@@ -252,7 +252,7 @@ def _spectra(reference, peak_at_bpf: float):
 def test_fig6_bpf_is_marked_in_every_panel_without_hiding_data(reference, peak_at_bpf):
     fig = plots.spectrum_plot(reference, _spectra(reference, peak_at_bpf), norm=1.0)
     fig.canvas.draw()
-    x_bpf = 2.0 * np.pi * reference.BPF / reference.omega_n
+    x_bpf = 2.0 * np.pi * reference.system.BPF / reference.system.omega_n
     for ax in fig.axes:
         data = max(ax.get_lines(), key=lambda ln: len(ln.get_xdata()))
         xy = ax.transData.transform(np.column_stack([data.get_xdata(), data.get_ydata()]))

@@ -262,15 +262,16 @@ def test_circle_table_is_exact_where_the_value_is_known_and_close_elsewhere():
 
 
 def test_harmonic_sum_is_eq9_on_the_grid(reference):
-    n = 2 * reference.steps_per_period
-    t = np.arange(n) / (n * reference.f_rot)
-    F = harmonic_sum(reference.F0, reference.harmonics, n)
-    np.testing.assert_allclose(F, excitation(t, reference.f, reference.F0), rtol=0,
-                               atol=1e-12 * float(np.sum(reference.F0)))
+    n = 2 * reference.settings.steps_per_period
+    t = np.arange(n) / (n * reference.system.f_rot)
+    F = harmonic_sum(reference.system.F0, reference.system.harmonics, n)
+    np.testing.assert_allclose(F, excitation(t, reference.system.f, reference.system.F0), rtol=0,
+                               atol=1e-12 * float(np.sum(reference.system.F0)))
     # Computed once per force: a caller's copy can be changed without changing the next.
     F[:] = 0.0
-    assert harmonic_sum(reference.F0, reference.harmonics, n).tolist() == \
-        harmonic_sum(list(reference.F0), list(reference.harmonics), n).tolist() != F.tolist()
+    F0, h = reference.system.F0, reference.system.harmonics
+    assert harmonic_sum(F0, h, n).tolist() == harmonic_sum(list(F0), list(h), n).tolist() \
+        != F.tolist()
 
 
 def test_slowest_decay_matches_the_eigenvalues():

@@ -269,28 +269,29 @@ def test_every_reading_re_derives_its_scenario_by_the_closed_forms(name):
     exp, w, r = _expected(reading.changes)
     assert s.name == name and s.statement == reading.statement
     for key in ("m1", "m2", "k1", "k2", "zeta1", "t_end"):
-        assert getattr(s, key) == pytest.approx(exp[key], rel=1e-12), key
-    np.testing.assert_allclose(s.f, exp["f"], rtol=1e-12)
-    assert s.n_blades == exp["n_blades"]
-    assert pytest.approx(w / (2 * math.pi), rel=1e-12) == s.BPF
-    assert s.omega_n == pytest.approx(w / r, rel=1e-6)      # k1 of the file is rounded
+        assert s.value(key) == pytest.approx(exp[key], rel=1e-12), key
+    np.testing.assert_allclose(s.system.f, exp["f"], rtol=1e-12)
+    assert s.system.n_blades == exp["n_blades"]
+    assert pytest.approx(w / (2 * math.pi), rel=1e-12) == s.system.BPF
+    assert s.system.omega_n == pytest.approx(w / r, rel=1e-6)      # k1 of the file is rounded
     conv = reading.changes.get("damping_convention", Change("ratio", "")).value
     if conv == "primary":
         # c2 = 2 zeta m2 omega_n, written as c2 = 2 zeta2 sqrt(k2 m2).
-        assert s.c2 == pytest.approx(2 * ZETA * s.m2 * s.omega_n, rel=1e-6)
-    assert s.zeta2 == pytest.approx(exp["zeta2"], rel=1e-12)
+        assert s.dva.c2 == pytest.approx(2 * ZETA * s.ndva.m2 * s.system.omega_n, rel=1e-6)
+    assert s.ndva.zeta2 == pytest.approx(exp["zeta2"], rel=1e-12)
     F0 = np.array(exp["F0"])
     if "F0_2bpf" in reading.changes:
-        h = s.harmonics
-        c1 = 2 * s.zeta1 * math.sqrt(s.k1 * s.m1)
-        acc = [abs(v**2 * _receptance(v, s.m1, s.k1, c1)) for v in (w, 2 * w)]
-        i2 = h == 2 * s.n_blades
-        assert s.F0[i2][0] * acc[1] == pytest.approx(s.F0[h == s.n_blades][0] * acc[0],
-                                                     rel=1e-12)
-        np.testing.assert_array_equal(s.F0[~i2], F0[~i2])
-        assert s.F0[i2][0] < F0[i2][0]   # weaker than the reference's 250 N
+        h = s.system.harmonics
+        c1 = 2 * s.system.zeta1 * math.sqrt(s.system.k1 * s.system.m1)
+        acc = [abs(v**2 * _receptance(v, s.system.m1, s.system.k1, c1)) for v in (w, 2 * w)]
+        i2 = h == 2 * s.system.n_blades
+        got = s.system.F0
+        assert got[i2][0] * acc[1] == pytest.approx(got[h == s.system.n_blades][0] * acc[0],
+                                                    rel=1e-12)
+        np.testing.assert_array_equal(s.system.F0[~i2], F0[~i2])
+        assert s.system.F0[i2][0] < F0[i2][0]   # weaker than the reference's 250 N
     else:
-        np.testing.assert_array_equal(s.F0, F0)
+        np.testing.assert_array_equal(s.system.F0, F0)
     # Keys the changes do not reach keep the reference's records, reasons and all.
     touched = _touched(dict(reading.changes))
     for key, rec in REF_DOC.items():
@@ -308,10 +309,11 @@ def test_the_bpf_stays_on_17_2_hz_for_other_blade_counts():
     got = readings.load_readings()
     for name, n, resonance in (("blades_3", 3, 6.0), ("blades_5", 5, 10.0)):
         s = _scenario(got[name])
-        assert s.n_blades == n and pytest.approx(17.2, rel=1e-12) == s.BPF
-        assert s.m2 == pytest.approx(A1 / (2 * math.pi * 17.2) ** 2, rel=1e-12)
-        assert s.omega_n / (2 * math.pi * s.f_rot) == pytest.approx(resonance, rel=1e-12)
-        assert s.F0[s.bpf_index] == 1000.0 and s.F0[s.harmonics == 2 * n][0] == 250.0
+        assert s.system.n_blades == n and pytest.approx(17.2, rel=1e-12) == s.system.BPF
+        assert s.ndva.m2 == pytest.approx(A1 / (2 * math.pi * 17.2) ** 2, rel=1e-12)
+        sy = s.system
+        assert sy.omega_n / (2 * math.pi * sy.f_rot) == pytest.approx(resonance, rel=1e-12)
+        assert sy.F0[sy.bpf_index] == 1000.0 and sy.F0[sy.harmonics == 2 * n][0] == 250.0
 
 
 def test_conventions_and_equal_acceleration_combine_with_other_changes():
@@ -326,17 +328,18 @@ def test_conventions_and_equal_acceleration_combine_with_other_changes():
     m1 = m2 / MU
     k1 = m1 * (w / 0.48) ** 2
     c1 = 2 * 0.02 * math.sqrt(k1 * m1)
-    assert (s.m2, s.m1, s.k1, s.k2) == pytest.approx((m2, m1, k1, m2 * w**2), rel=1e-12)
-    assert s.c2 == pytest.approx(2 * ZETA * m2 * (w / 0.48), rel=1e-12)
+    assert (s.ndva.m2, s.system.m1, s.system.k1, s.dva.a1) == pytest.approx(
+        (m2, m1, k1, m2 * w**2), rel=1e-12)
+    assert s.dva.c2 == pytest.approx(2 * ZETA * m2 * (w / 0.48), rel=1e-12)
     F10 = 800.0 * abs(w**2 * _receptance(w, m1, k1, c1)) / abs(
         (2 * w) ** 2 * _receptance(2 * w, m1, k1, c1))
-    assert s.F0[9] == pytest.approx(F10, rel=1e-12)
-    assert s.F0[4] == 800.0 and s.t_end == 12.5 and s.zeta1 == 0.02
+    assert s.system.F0[9] == pytest.approx(F10, rel=1e-12)
+    assert s.system.F0[4] == 800.0 and s.settings.t_end == 12.5 and s.system.zeta1 == 0.02
     s = _scenario(Reading("lf", "loss factor", {"damping_convention": Change("loss_factor", "r")}))
-    assert s.zeta2 == ZETA / 2
+    assert s.ndva.zeta2 == ZETA / 2
     # "ratio" is the reference's own convention: nothing changes.
     s = _scenario(Reading("ra", "ratio", {"damping_convention": Change("ratio", "r")}))
-    assert s.zeta2 == _ref_value("zeta2")
+    assert s.ndva.zeta2 == _ref_value("zeta2")
 
 
 @pytest.mark.parametrize(("changes", "match"), [
@@ -405,6 +408,7 @@ def test_a_record_the_reading_does_not_set_is_a_whole_number_of_rotor_periods(na
     if "t_end" in reading.changes:
         pytest.skip("the reading sets its own record length")
     s = scenario_from_dict(copy.deepcopy(readings.scenario_document(reading)), origin=name)
-    periods = s.t_end * s.f_rot
+    periods = s.settings.t_end * s.system.f_rot
     assert periods == pytest.approx(round(periods), abs=1e-9)
-    assert abs(s.t_end - 10.0) < 0.5 / s.f_rot  # the nearest to the reference's 10 s
+    # the nearest to the reference's 10 s
+    assert abs(s.settings.t_end - 10.0) < 0.5 / s.system.f_rot

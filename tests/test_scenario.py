@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from ndva_study import ScenarioError, ScenarioWarning, load_scenario, reference_scenario_path
-from ndva_study.scenario import provenance_table
+from ndva_study.scenario import SCENARIO_KEYS, provenance_table
 
 
 @pytest.fixture(scope="module")
@@ -48,36 +48,37 @@ def test_reference_file_round_trips_through_the_test_writer(reference, reference
 
 def test_reference_table1_ratios(reference):
     s = reference
-    assert s.m2 / s.m1 == pytest.approx(0.055, rel=1e-4)
-    assert s.omega_dva / s.omega_n == pytest.approx(0.5, rel=1e-4)
-    assert s.zeta1 == 0.005 and s.zeta2 == 0.005
-    assert (s.a1, s.a3, s.a5) == (2.21e5, -8.1e9, 2.45e14)
+    assert s.ndva.m2 / s.system.m1 == pytest.approx(0.055, rel=1e-4)
+    assert s.dva.omega / s.system.omega_n == pytest.approx(0.5, rel=1e-4)
+    assert s.system.zeta1 == 0.005 and s.ndva.zeta2 == 0.005
+    assert (s.ndva.a1, s.ndva.a3, s.ndva.a5) == (2.21e5, -8.1e9, 2.45e14)
 
 
 def test_reference_derived_values_agree_with_their_formulas(reference):
     s = reference
-    w_bpf = 2.0 * math.pi * s.BPF
-    bpf = s.BPF
+    w_bpf = 2.0 * math.pi * s.system.BPF
+    bpf = s.system.BPF
     assert bpf == pytest.approx(17.2, rel=1e-12)
-    assert s.f_rot == pytest.approx(4.3, rel=1e-12)
-    np.testing.assert_allclose(s.f, 4.3 * np.arange(1, 12), rtol=1e-12)
-    assert s.f[s.bpf_index] == pytest.approx(s.BPF, rel=1e-12)
-    assert s.m2 == pytest.approx(s.a1 / w_bpf**2, rel=1e-4)
-    assert s.k2 == pytest.approx(s.m2 * w_bpf**2, rel=1e-4)
-    assert s.m1 == pytest.approx(s.m2 / 0.055, rel=1e-4)
-    assert s.k1 == pytest.approx(s.m1 * (2.0 * w_bpf) ** 2, rel=1e-4)
-    assert s.omega_ndva == pytest.approx(w_bpf, rel=1e-4)
+    assert s.system.f_rot == pytest.approx(4.3, rel=1e-12)
+    np.testing.assert_allclose(s.system.f, 4.3 * np.arange(1, 12), rtol=1e-12)
+    assert s.system.f[s.system.bpf_index] == pytest.approx(s.system.BPF, rel=1e-12)
+    assert s.ndva.m2 == pytest.approx(s.ndva.a1 / w_bpf**2, rel=1e-4)
+    assert s.dva.a1 == pytest.approx(s.ndva.m2 * w_bpf**2, rel=1e-4)
+    assert s.system.m1 == pytest.approx(s.ndva.m2 / 0.055, rel=1e-4)
+    assert s.system.k1 == pytest.approx(s.system.m1 * (2.0 * w_bpf) ** 2, rel=1e-4)
+    assert s.ndva.omega == pytest.approx(w_bpf, rel=1e-4)
     # t_end is a whole number of rotor periods, so the record's bins fall on every f_i.
-    assert s.t_end * s.f_rot == pytest.approx(round(s.t_end * s.f_rot), abs=1e-9)
+    periods = s.settings.t_end * s.system.f_rot
+    assert periods == pytest.approx(round(periods), abs=1e-9)
 
 
 def test_reference_k_eff_stays_positive_with_its_closed_form(reference):
     s = reference
     x = np.linspace(0.0, 0.02, 200001)
-    k = s.a1 + 3 * s.a3 * x**2 + 5 * s.a5 * x**4
-    assert 9 * s.a3**2 < 20 * s.a1 * s.a5
-    assert s.k_eff_min == pytest.approx(k.min(), rel=1e-6)
-    assert s.k_eff_min > 0
+    k = s.ndva.a1 + 3 * s.ndva.a3 * x**2 + 5 * s.ndva.a5 * x**4
+    assert 9 * s.ndva.a3**2 < 20 * s.ndva.a1 * s.ndva.a5
+    assert s.ndva.k_eff_min == pytest.approx(k.min(), rel=1e-6)
+    assert s.ndva.k_eff_min > 0
 
 
 def test_reference_every_key_has_its_provenance(reference):
@@ -146,7 +147,7 @@ def test_negative_damping(reference_doc, write_scenario, key):
 
 def test_zero_damping_is_allowed(reference_doc, write_scenario):
     s = load_scenario(write_scenario(edited(reference_doc, "zeta2", value=0.0)))
-    assert s.zeta2 == 0.0 and s.c2 == 0.0
+    assert s.ndva.zeta2 == 0.0 and s.dva.c2 == 0.0
 
 
 def test_f_and_F0_of_different_lengths(reference_doc, write_scenario):
@@ -177,7 +178,7 @@ def test_value_that_is_not_a_number(reference_doc, write_scenario):
 
 def test_k_eff_turning_non_positive(reference_doc, write_scenario, reference):
     # 9 a3² >= 20 a1 a5: the tangent stiffness of Eq. (8) reaches zero at some stroke.
-    a3 = -1.001 * math.sqrt(20.0 * reference.a1 * reference.a5 / 9.0)
+    a3 = -1.001 * math.sqrt(20.0 * reference.ndva.a1 * reference.ndva.a5 / 9.0)
     msg = load_error(write_scenario, edited(reference_doc, "a3", value=a3))
     assert "a3" in msg and "k_eff" in msg and repr(a3) in msg
 
@@ -244,7 +245,7 @@ def test_whole_number_field_given_as_fraction(reference_doc, write_scenario):
 ])
 def test_replace_runs_the_same_checks(reference, key, value, words):
     with pytest.raises(ScenarioError) as info:
-        dataclasses.replace(reference, **{key: value})
+        reference.with_values(**{key: value})
     msg = str(info.value)
     assert msg.startswith(f"{key}:") and repr(value) in msg
     for w in words:
@@ -253,32 +254,32 @@ def test_replace_runs_the_same_checks(reference, key, value, words):
 
 def test_replace_f_and_F0_lengths(reference):
     with pytest.raises(ScenarioError, match="f and F0") as info:
-        dataclasses.replace(reference, F0=reference.F0[:-1])
+        reference.with_values(F0=reference.system.F0[:-1])
     assert "11" in str(info.value) and "10" in str(info.value)
 
 
 def test_replace_non_finite_force(reference):
-    F0 = reference.F0.copy()
+    F0 = reference.system.F0.copy()
     F0[0] = math.nan
     with pytest.raises(ScenarioError, match=r"^F0:.*finite.*nan"):
-        dataclasses.replace(reference, F0=F0)
+        reference.with_values(F0=F0)
 
 
 def test_replace_k_eff_non_positive(reference):
-    a3 = -1.01 * math.sqrt(20.0 * reference.a1 * reference.a5 / 9.0)
+    a3 = -1.01 * math.sqrt(20.0 * reference.ndva.a1 * reference.ndva.a5 / 9.0)
     with pytest.raises(ScenarioError, match="k_eff") as info:
-        dataclasses.replace(reference, a3=a3)
+        reference.with_values(a3=a3)
     assert "a3" in str(info.value)
     # ... while just inside the bound is accepted, with k_eff_min from its closed form.
-    a3_ok = -0.99 * math.sqrt(20.0 * reference.a1 * reference.a5 / 9.0)
-    s = dataclasses.replace(reference, a3=a3_ok)
-    assert s.k_eff_min == pytest.approx(reference.a1 * (1 - 0.99**2), rel=1e-9)
+    a3_ok = -0.99 * math.sqrt(20.0 * reference.ndva.a1 * reference.ndva.a5 / 9.0)
+    s = reference.with_values(a3=a3_ok)
+    assert s.ndva.k_eff_min == pytest.approx(reference.ndva.a1 * (1 - 0.99**2), rel=1e-9)
 
 
 def test_no_harmonic_at_the_bpf_is_refused_at_construction(reference):
     # Not later, when the BPF is first looked up.
     with pytest.raises(ScenarioError, match=r"^n_blades: 13 .*55\.9 Hz.*not in f") as info:
-        dataclasses.replace(reference, n_blades=13)
+        reference.with_values(n_blades=13)
     assert "harmonic orders [1, 2, 3" in str(info.value)
 
 
@@ -289,44 +290,44 @@ def test_no_harmonic_at_the_bpf_is_refused_in_a_file(reference_doc, write_scenar
 
 def test_scenario_is_immutable(reference):
     with pytest.raises(dataclasses.FrozenInstanceError):
-        reference.m1 = 1.0  # type: ignore[misc]
+        reference.system.m1 = 1.0  # type: ignore[misc]
     with pytest.raises(ValueError):
-        reference.f[0] = 1.0
+        reference.system.f[0] = 1.0
 
 
 def test_derived_properties_follow_replace(reference):
-    s = dataclasses.replace(reference, m1=2.0 * reference.m1, zeta1=0.01, k2=0.81 * reference.k2)
+    s = reference.with_values(m1=2.0 * reference.system.m1, zeta1=0.01, k2=0.81 * reference.dva.a1)
     assert s.mu == pytest.approx(reference.mu / 2.0, rel=1e-12)
-    assert s.omega_n == pytest.approx(reference.omega_n / math.sqrt(2.0), rel=1e-12)
-    assert s.c1 == pytest.approx(2 * 0.01 * math.sqrt(s.k1 * s.m1), rel=1e-12)
-    assert s.omega_dva == pytest.approx(0.9 * reference.omega_dva, rel=1e-12)
-    assert s.c2 == pytest.approx(2 * s.zeta2 * math.sqrt(s.k2 * s.m2), rel=1e-12)
+    assert s.system.omega_n == pytest.approx(reference.system.omega_n / math.sqrt(2.0), rel=1e-12)
+    assert s.system.c1 == pytest.approx(2 * 0.01 * math.sqrt(s.system.k1 * s.system.m1), rel=1e-12)
+    assert s.dva.omega == pytest.approx(0.9 * reference.dva.omega, rel=1e-12)
+    assert s.dva.c2 == pytest.approx(2 * s.ndva.zeta2 * math.sqrt(s.dva.a1 * s.ndva.m2), rel=1e-12)
     assert s != reference
 
 
 def test_rotor_speed_and_force_scale(reference):
     s = reference.with_rotor_speed(1.1)
-    assert s.f_rot == pytest.approx(1.1 * 4.3, rel=1e-12)
-    assert s.Omega == pytest.approx(2 * math.pi * 1.1 * 4.3, rel=1e-12)
-    bpf = s.BPF
+    assert s.system.f_rot == pytest.approx(1.1 * 4.3, rel=1e-12)
+    assert s.system.Omega == pytest.approx(2 * math.pi * 1.1 * 4.3, rel=1e-12)
+    bpf = s.system.BPF
     assert bpf == pytest.approx(4 * 1.1 * 4.3, rel=1e-12)
-    assert s.bpf_index == 3
-    np.testing.assert_array_equal(s.harmonics, np.arange(1, 12))
-    assert s.dt == pytest.approx(1.0 / (1.1 * 4.3 * s.steps_per_period), rel=1e-12)
+    assert s.system.bpf_index == 3
+    np.testing.assert_array_equal(s.system.harmonics, np.arange(1, 12))
+    assert s.dt == pytest.approx(1.0 / (1.1 * 4.3 * s.settings.steps_per_period), rel=1e-12)
     # The absorbers are hardware: the DVA is now detuned from the BPF.
-    assert s.k2 == reference.k2 and s.omega_dva < 2 * math.pi * s.BPF
+    assert s.dva.a1 == reference.dva.a1 and s.dva.omega < 2 * math.pi * s.system.BPF
     g = reference.with_force_scale(0.5)
-    np.testing.assert_allclose(g.F0, 0.5 * reference.F0, rtol=0)
+    np.testing.assert_allclose(g.system.F0, 0.5 * reference.system.F0, rtol=0)
 
 
 def test_fundamental_of_a_sparse_harmonic_set(reference):
-    s = dataclasses.replace(reference, f=[8.6, 17.2, 25.8], F0=[1.0, 2.0, 3.0], n_blades=2)
-    assert s.f_rot == pytest.approx(8.6, rel=1e-12)
-    np.testing.assert_array_equal(s.harmonics, [1, 2, 3])
-    s = dataclasses.replace(reference, f=[12.9, 17.2], F0=[1.0, 2.0])
-    assert s.f_rot == pytest.approx(4.3, rel=1e-12)
-    np.testing.assert_array_equal(s.harmonics, [3, 4])
-    assert s.bpf_index == 1
+    s = reference.with_values(f=[8.6, 17.2, 25.8], F0=[1.0, 2.0, 3.0], n_blades=2)
+    assert s.system.f_rot == pytest.approx(8.6, rel=1e-12)
+    np.testing.assert_array_equal(s.system.harmonics, [1, 2, 3])
+    s = reference.with_values(f=[12.9, 17.2], F0=[1.0, 2.0])
+    assert s.system.f_rot == pytest.approx(4.3, rel=1e-12)
+    np.testing.assert_array_equal(s.system.harmonics, [3, 4])
+    assert s.system.bpf_index == 1
 
 
 @pytest.mark.parametrize("factor", [0.0, -1.0, float("nan"), "fast"])
@@ -344,14 +345,14 @@ def test_a_record_shorter_than_one_rotor_period_is_refused(reference, reference_
                                                            write_scenario):
     # At 0.01 s the FFT bins are 100 Hz apart: every harmonic would read the DC bin.
     with pytest.raises(ScenarioError) as info:
-        dataclasses.replace(reference, t_end=0.01)
+        reference.with_values(t_end=0.01)
     msg = str(info.value)
     assert msg.startswith("t_end:") and "0.01 s" in msg and "at least one rotor period" in msg
     assert "0.232558 s" in msg and "every harmonic reads the DC bin" in msg
     msg = load_error(write_scenario, edited(reference_doc, "t_end", value=0.2))
     assert msg.startswith("t_end:") and "0.2 s" in msg and "0.859 periods" in msg
     # One period exactly is the shortest record accepted.
-    assert dataclasses.replace(reference, t_end=1.0 / reference.f_rot).t_end > 0
+    assert reference.with_values(t_end=1.0 / reference.system.f_rot).settings.t_end > 0
 
 
 def test_a_record_of_a_fractional_number_of_periods_warns_about_leakage(reference_doc,
@@ -362,7 +363,7 @@ def test_a_record_of_a_fractional_number_of_periods_warns_about_leakage(referenc
     msg = str(record[0].message)
     assert msg.startswith("t_end: 10.1 s") and path.name in msg and "leaks" in msg
     assert "43.4297 rotor periods" in msg and "10 s (43 periods)" in msg  # as sampled
-    assert s.t_end == 10.1
+    assert s.settings.t_end == 10.1
     # A whole number of periods loads in silence.
     with warnings.catch_warnings():
         warnings.simplefilter("error", ScenarioWarning)
@@ -381,10 +382,10 @@ def test_every_shipped_scenario_loads():
 
 
 def test_a_duplicate_harmonic_is_refused(reference, reference_doc, write_scenario):
-    f = [*reference.f.tolist(), 17.2]
-    F0 = [*reference.F0.tolist(), 10.0]
+    f = [*reference.system.f.tolist(), 17.2]
+    F0 = [*reference.system.F0.tolist(), 10.0]
     with pytest.raises(ScenarioError) as info:
-        dataclasses.replace(reference, f=f, F0=F0)
+        reference.with_values(f=f, F0=F0)
     msg = str(info.value)
     assert msg.startswith("f: harmonic 4 ") and "2 times" in msg and "17.2" in msg
     assert "expected each harmonic once" in msg
@@ -394,19 +395,19 @@ def test_a_duplicate_harmonic_is_refused(reference, reference_doc, write_scenari
 
 def test_forces_that_are_all_zero_are_refused(reference, reference_doc, write_scenario):
     with pytest.raises(ScenarioError, match=r"^F0: expected at least one positive amplitude"):
-        dataclasses.replace(reference, F0=np.zeros_like(reference.F0))
+        reference.with_values(F0=np.zeros_like(reference.system.F0))
     msg = load_error(write_scenario, edited(reference_doc, "F0", value=[0.0] * 11))
     assert msg.startswith("F0:") and "[0.0, 0.0" in msg and "positive" in msg
     # One force is enough.
-    F0 = np.where(reference.harmonics == reference.n_blades, 1000.0, 0.0)
-    assert dataclasses.replace(reference, F0=F0).F0.sum() == 1000.0
+    F0 = np.where(reference.system.harmonics == reference.system.n_blades, 1000.0, 0.0)
+    assert reference.with_values(F0=F0).system.F0.sum() == 1000.0
 
 
 def test_a_negative_force_is_refused(reference, reference_doc, write_scenario):
-    F0 = reference.F0.copy()
+    F0 = reference.system.F0.copy()
     F0[3] = -1000.0
     with pytest.raises(ScenarioError, match=r"^F0: expected non-negative amplitudes.*-1000\.0"):
-        dataclasses.replace(reference, F0=F0)
+        reference.with_values(F0=F0)
     msg = load_error(write_scenario, edited(reference_doc, "F0", value=F0.tolist()))
     assert msg.startswith("F0:") and "-1000.0" in msg
 
@@ -426,7 +427,7 @@ def test_a_negative_force_is_refused(reference, reference_doc, write_scenario):
 def test_tolerances_beyond_any_meaning_are_refused(reference, reference_doc, write_scenario,
                                                    key, value, words):
     with pytest.raises(ScenarioError) as info:
-        dataclasses.replace(reference, **{key: value})
+        reference.with_values(**{key: value})
     for msg in (str(info.value),
                 load_error(write_scenario, edited(reference_doc, key, value=value))):
         assert msg.startswith(f"{key}:") and repr(value) in msg
@@ -439,4 +440,51 @@ def test_tolerances_beyond_any_meaning_are_refused(reference, reference_doc, wri
     ("start_perturbation", 1e-6), ("start_perturbation", 1e-15),
 ])
 def test_tolerances_at_the_edges_of_their_ranges_are_accepted(reference, key, value):
-    assert getattr(dataclasses.replace(reference, **{key: value}), key) == value
+    assert reference.with_values(**{key: value}).value(key) == value
+
+
+# -- one reading: a system, two absorbers of one mass, the settings ---------------
+
+
+def test_a_reading_is_a_system_two_absorbers_and_settings(reference):
+    s = reference
+    assert s.dva.is_linear and s.dva.a1 == s.value("k2")
+    assert (s.dva.m2, s.dva.zeta2) == (s.ndva.m2, s.ndva.zeta2)
+    assert s.mu == s.dva.m2 / s.system.m1
+    assert s.dt == 1.0 / (s.system.f_rot * s.settings.steps_per_period)
+    assert set(s.values()) == set(SCENARIO_KEYS)
+
+
+def test_the_flat_keys_round_trip(reference):
+    s = reference.with_values(**reference.values())
+    assert s == reference and s.system.f_rot == reference.system.f_rot
+    k2 = reference.with_values(k2=2.0e5, a3=-1.0e9)
+    assert k2.dva.a1 == 2.0e5 and k2.ndva.a1 == reference.ndva.a1 and k2.ndva.a3 == -1.0e9
+    assert reference.with_values() is reference
+    with pytest.raises(ScenarioError, match=r"^unknown key 'mass'"):
+        reference.with_values(mass=1.0)
+    with pytest.raises(KeyError, match="'mass' is not a scenario key"):
+        reference.value("mass")
+
+
+def test_the_rotor_frequency_is_stored_and_follows_the_rotor_speed(reference):
+    s = reference.with_rotor_speed(0.93)
+    assert s.system.f_rot == reference.system.f_rot * 0.93
+    np.testing.assert_array_equal(s.system.f, reference.system.f * 0.93)
+    # A new list of frequencies brings its own rotor frequency; other changes keep it.
+    assert reference.with_values(f=reference.system.f * 2.0).system.f_rot == 8.6
+    assert s.with_values(zeta1=0.01).system.f_rot == s.system.f_rot
+
+
+def test_parts_that_do_not_fit_together_are_refused(reference):
+    heavier = dataclasses.replace(reference.ndva, m2=2.0 * reference.ndva.m2)
+    with pytest.raises(ScenarioError, match=r"^m2: the DVA has .* and the NDVA .*; expected "
+                                            r"one value for both"):
+        dataclasses.replace(reference, ndva=heavier)
+    damped = dataclasses.replace(reference.ndva, zeta2=0.01)
+    with pytest.raises(ScenarioError, match=r"^zeta2: the DVA has"):
+        dataclasses.replace(reference, ndva=damped)
+    with pytest.raises(ScenarioError, match=r"^dva: expected a linear spring"):
+        dataclasses.replace(reference, dva=reference.ndva)
+    with pytest.raises(ScenarioError, match=r"^settings: expected a SolverSettings"):
+        dataclasses.replace(reference, settings={"t_end": 1.0})

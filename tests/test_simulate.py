@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
 import math
 
 import numpy as np
@@ -61,9 +60,9 @@ def test_candidate_params_orders_the_columns():
 
 def test_spring_reaching_zero_stiffness_gives_status_3(reference):
     # Softening without a quintic term: k_eff = a1 + 3 a3 x² is zero at x = 1 mm.
-    a1 = reference.a1
-    P = np.array([[reference.m2, reference.zeta2, a1, -a1 / (3 * 1e-3**2), 0.0],
-                  [reference.m2, reference.zeta2, -1.0, 0.0, 0.0]])
+    a1 = reference.ndva.a1
+    P = np.array([[reference.ndva.m2, reference.ndva.zeta2, a1, -a1 / (3 * 1e-3**2), 0.0],
+                  [reference.ndva.m2, reference.ndva.zeta2, -1.0, 0.0, 0.0]])
     b = steady_state_batch(reference, P)
     np.testing.assert_array_equal(b.status, [NEGATIVE_STIFFNESS, NEGATIVE_STIFFNESS])
     assert np.all(np.isnan(b.amplitudes)) and not np.any(b.valid)
@@ -88,8 +87,8 @@ def test_an_absorber_the_time_step_cannot_follow_is_not_a_measurement(reference)
 
 def test_a_record_under_resolved_at_first_is_refined_to_the_reference(reference):
     # A strongly hardening spring stiffens beyond what 512 steps per period resolve.
-    ab = Absorber(reference.m2, reference.zeta2, reference.k2, 0.0, 1e19)
-    t_end = 5.0 / reference.f_rot
+    ab = Absorber(reference.ndva.m2, reference.ndva.zeta2, reference.dva.a1, 0.0, 1e19)
+    t_end = 5.0 / reference.system.f_rot
     fast = simulate(reference, ab, t_end=t_end)
     ref = simulate(reference, ab, t_end=t_end, method="reference", rtol=1e-11, atol=1e-15)
     assert fast.t.size == ref.t.size  # refined internally, sampled back onto dt
@@ -123,11 +122,12 @@ def test_the_scenario_check_uses_the_integrators_step_limit(reference):
     # The highest harmonic (11/rev) sets it here: omega dt <= 0.35 at 2 pi 11 / N.
     assert need == math.ceil(2.0 * math.pi * 11 / K.OMEGA_DT_LIMIT)
     with pytest.raises(ScenarioError, match="steps_per_period"):
-        dataclasses.replace(reference, steps_per_period=need - 1)
-    dataclasses.replace(reference, steps_per_period=need)
+        reference.with_values(steps_per_period=need - 1)
+    reference.with_values(steps_per_period=need)
     # A stiff DVA's upper mode, not the harmonics, sets it then.
-    stiff = dataclasses.replace(reference, k2=400.0 * reference.k2, steps_per_period=4096)
+    stiff = reference.with_values(k2=400.0 * reference.dva.a1, steps_per_period=4096)
     w_mode = max(np.sqrt(np.linalg.eigvals(np.array(
-        [[(stiff.k1 + stiff.k2) / stiff.m1, -stiff.k2 / stiff.m1],
-         [-stiff.k2 / stiff.m2, stiff.k2 / stiff.m2]])).real))
-    assert min_steps_per_period(stiff) == math.ceil(w_mode / (stiff.f_rot * K.OMEGA_DT_LIMIT))
+        [[(stiff.system.k1 + stiff.dva.a1) / stiff.system.m1, -stiff.dva.a1 / stiff.system.m1],
+         [-stiff.dva.a1 / stiff.ndva.m2, stiff.dva.a1 / stiff.ndva.m2]])).real))
+    assert min_steps_per_period(stiff) == math.ceil(
+        w_mode / (stiff.system.f_rot * K.OMEGA_DT_LIMIT))

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
 import math
 
 import numpy as np
@@ -101,7 +100,7 @@ def test_amplitude_spectrum_hann_tames_leakage_off_a_bin():
 
 def test_record_with_the_transient_skipped_converges_to_the_exact_steady_state(reference):
     s = reference
-    T = 1.0 / s.f_rot
+    T = 1.0 / s.system.f_rot
     t0 = 120 * T  # 28 s: 15 time constants of the slowest linear mode
     A = record_amplitudes(s, "linear", t_start=t0, t_end=t0 + 16 * T)
     np.testing.assert_allclose(A, linear_amplitudes(s, "linear"), rtol=5e-3)
@@ -110,7 +109,7 @@ def test_record_with_the_transient_skipped_converges_to_the_exact_steady_state(r
 def test_record_with_the_transient_skipped_converges_to_the_ndva_steady_state(reference):
     # Fast RK4 record, transient skipped, against the steady state on scipy's DOP853.
     s = reference
-    T = 1.0 / s.f_rot
+    T = 1.0 / s.system.f_rot
     t0 = 200 * T
     A = record_amplitudes(s, "nonlinear", t_start=t0, t_end=t0 + 16 * T)
     ref = steady_state(s, "nonlinear", method="reference", solver="DOP853", rtol=1e-10,
@@ -148,16 +147,15 @@ def test_attenuation_ratio_definition():
 
 @pytest.mark.parametrize("variant", ["reference", "detuned"])
 def test_attenuation_of_the_dva_matches_the_frf(reference, variant):
-    s = reference if variant == "reference" else dataclasses.replace(reference,
-                                                                     k2=0.9 * reference.k2)
+    s = reference if variant == "reference" else reference.with_values(k2=0.9 * reference.dva.a1)
     exact = 100.0 * (1.0 - linear_amplitudes(s, "linear") / linear_amplitudes(s, "none"))
     np.testing.assert_allclose(attenuation(s, "linear"), exact, rtol=0, atol=0.05)
     # The tuned DVA attenuates most at the BPF; detuning costs attenuation there.
     tuned = 100.0 * (1.0 - linear_amplitudes(reference, "linear")
                      / linear_amplitudes(reference, "none"))
-    assert tuned[reference.bpf_index] > 30.0
+    assert tuned[reference.system.bpf_index] > 30.0
     if variant == "detuned":
-        assert exact[s.bpf_index] < tuned[reference.bpf_index] - 10.0
+        assert exact[s.system.bpf_index] < tuned[reference.system.bpf_index] - 10.0
 
 
 def test_attenuation_by_record_uses_the_record(reference):
@@ -185,7 +183,7 @@ def test_subharmonic_lines_vanish_for_a_periodic_response_and_not_for_a_flip(ref
     A = steady_state_amplitudes(reference, "nonlinear")
     assert periodic.x1.max() < 1e-6 * A.max()          # exactly zero in the limit
     X = read_rejected_designs()["ga_reference_seed0"]["X"]
-    flip = subharmonic_amplitudes(reference, Absorber.from_design_row(X, reference.zeta2))
+    flip = subharmonic_amplitudes(reference, Absorber.from_design_row(X, reference.ndva.zeta2))
     assert flip.x1.max() > 1e-6 and flip.stroke.max() > 1e-5   # micrometres between lines
     with pytest.raises(ValueError, match="periods"):
         subharmonic_amplitudes(reference, "linear", order=2, periods=15)

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
 import math
 
 import numpy as np
@@ -47,8 +46,8 @@ def _assert_paths_agree(scenario, absorber):
     ref = steady_state(scenario, absorber, method="reference", solver="DOP853", rtol=1e-10,
                        atol=1e-14)
     assert fast.status is ref.status is Status.OK
-    assert fast.return_residual <= scenario.periodic_tol
-    assert ref.return_residual <= scenario.periodic_tol
+    assert fast.return_residual <= scenario.settings.periodic_tol
+    assert ref.return_residual <= scenario.settings.periodic_tol
     assert fast.windows == ref.windows and fast.t_settle == pytest.approx(ref.t_settle)
     np.testing.assert_allclose(fast.amplitudes, ref.amplitudes, rtol=2e-4)
     if not math.isnan(ref.stroke):
@@ -64,8 +63,8 @@ def test_fast_path_matches_reference_path_on_the_reference_scenario(reference, c
 
 
 def test_fast_path_matches_reference_path_on_a_changed_scenario(reference):
-    s = dataclasses.replace(reference.with_force_scale(0.7), k1=0.8 * reference.k1,
-                            m1=1.1 * reference.m1, zeta2=0.01, a1=0.9 * reference.a1)
+    s = reference.with_force_scale(0.7).with_values(k1=0.8 * reference.system.k1,
+                            m1=1.1 * reference.system.m1, zeta2=0.01, a1=0.9 * reference.ndva.a1)
     _assert_paths_agree(s, "nonlinear")
 
 
@@ -89,7 +88,7 @@ def test_fast_path_matches_reference_path_on_random_ndvas(reference, random_cand
 
 def test_batched_result_equals_one_at_a_time(reference, random_candidates):
     P = np.vstack([random_candidates(reference, 5, seed=7),
-                   [[reference.m2, reference.zeta2, reference.k2, 0.0, 0.0]]])
+                   [[reference.ndva.m2, reference.ndva.zeta2, reference.dva.a1, 0.0, 0.0]]])
     batch = steady_state_batch(reference, P)
     small_chunks = steady_state_batch(reference, P, chunk=2)
     for i in range(P.shape[0]):
@@ -115,9 +114,9 @@ def test_batch_of_the_primary_alone_is_its_exact_frequency_response(reference):
 
 def test_a_stiff_absorber_is_refined_until_resolved_and_then_exact(reference):
     # Linear absorber at ~190 Hz: under-resolved at 512 steps per period, resolved at 1024.
-    ab = Absorber(reference.m2, 0.02, reference.m2 * (2 * math.pi * 190.0) ** 2)
+    ab = Absorber(reference.ndva.m2, 0.02, reference.ndva.m2 * (2 * math.pi * 190.0) ** 2)
     b = steady_state_batch(reference, _row(ab))
-    assert b.status[0] == OK and b.steps_per_period[0] > reference.steps_per_period
+    assert b.status[0] == OK and b.steps_per_period[0] > reference.settings.steps_per_period
     np.testing.assert_allclose(b.amplitudes[0], linear_amplitudes(reference, ab), rtol=5e-3)
 
 
@@ -137,7 +136,7 @@ def test_malformed_rows_raise_a_clear_error(reference, column, value, key):
 
 @pytest.mark.parametrize("configuration", ["none", "linear", "nonlinear"])
 def test_halving_the_damping_doubles_the_settling(reference, configuration):
-    light = dataclasses.replace(reference, zeta1=reference.zeta1 / 2, zeta2=reference.zeta2 / 2)
+    light = reference.with_values(zeta1=reference.system.zeta1 / 2, zeta2=reference.ndva.zeta2 / 2)
     t0 = steady_state(reference, configuration).t_settle
     t1 = steady_state(light, configuration).t_settle
     assert t1 / t0 == pytest.approx(2.0, rel=0.02)
@@ -147,8 +146,8 @@ def test_settling_of_the_primary_alone_is_its_closed_form(reference):
     # The primary's free decay is exp(-zeta1 omega_n t): 12 time constants, whole periods.
     s = reference
     t_settle = steady_state(s, "none").t_settle
-    expected = s.settle_time_constants / (s.zeta1 * s.omega_n)
-    assert expected <= t_settle < expected + 1.0 / s.f_rot
+    expected = s.settings.settle_time_constants / (s.system.zeta1 * s.system.omega_n)
+    assert expected <= t_settle < expected + 1.0 / s.system.f_rot
 
 
 def test_the_settled_transient_is_what_the_settling_promises(reference):
@@ -158,11 +157,12 @@ def test_the_settled_transient_is_what_the_settling_promises(reference):
     ab = absorber_for(reference, "linear")
     n = settle_periods(reference, _row(ab))[0]
     yp = linear_guess(reference, "linear")
-    sol = solve_ivp(equations_of_motion(reference, ab), (0.0, n / reference.f_rot), np.zeros(4),
+    span = (0.0, n / reference.system.f_rot)
+    sol = solve_ivp(equations_of_motion(reference, ab), span, np.zeros(4),
                     method="DOP853", rtol=1e-11, atol=1e-16)
     sx, sv = max(abs(yp[0]), abs(yp[2])), max(abs(yp[1]), abs(yp[3]))
     left = np.abs(sol.y[:, -1] - yp) / np.array([sx, sv, sx, sv])
-    bound = math.exp(-reference.settle_time_constants)
+    bound = math.exp(-reference.settings.settle_time_constants)
     assert np.max(left) <= 3.0 * bound          # long enough
     assert np.max(left) >= 0.2 * bound          # and not needlessly longer
 
@@ -175,11 +175,11 @@ def test_the_settled_transient_is_what_the_settling_promises(reference):
 def test_an_undamped_system_is_not_a_steady_state_and_says_so(reference, configuration):
     # No decay: the settling stops at its cap, and the windows, which would call the
     # response not converged or not periodic, have no settled response to judge.
-    s = dataclasses.replace(reference, zeta1=0.0, zeta2=0.0)
+    s = reference.with_values(zeta1=0.0, zeta2=0.0)
     with pytest.warns(SteadyStateWarning, match="settling capped.*a mode that does not decay"):
         res = steady_state(s, configuration)
     assert res.status is Status.SETTLING_CAPPED and not res.converged
-    assert res.windows == s.max_windows
+    assert res.windows == s.settings.max_windows
     assert res.t_settle > 100.0  # no decay: the longest settling, not the shortest
 
 
@@ -195,20 +195,20 @@ def test_a_run_whose_settling_reached_the_cap_is_settling_capped(reference):
     assert b.status[0] == Status.SETTLING_CAPPED and b.valid[0] and not b.converged[0]
     assert np.all(np.isfinite(b.amplitudes))
     # Asked for just below the cap, the same settling is the windows' to judge.
-    below = dataclasses.replace(s, settle_time_constants=1.0)
+    below = s.with_values(settle_time_constants=1.0)
     assert settle_periods(below, P, False)[0] < 4000
     assert steady_state_batch(below, P, has_absorber=False).status[0] == NOT_PERIODIC
 
 
 def test_too_few_windows_is_refused(reference):
     with pytest.raises(ScenarioError, match="max_windows: expected at least 3"):
-        dataclasses.replace(reference, max_windows=2)
+        reference.with_values(max_windows=2)
 
 
 @pytest.mark.parametrize("configuration", ["none", "linear", "nonlinear"])
 def test_a_run_stopped_while_approaching_is_not_converged_but_valid(reference, configuration):
     # Half a time constant of settling and three windows: still approaching.
-    s = dataclasses.replace(reference, settle_time_constants=0.5, max_windows=3)
+    s = reference.with_values(settle_time_constants=0.5, max_windows=3)
     P = _row(absorber_for(s, configuration) or Absorber(1.0, 0.0, 1.0))
     b = steady_state_batch(s, P, has_absorber=configuration != "none")
     assert b.status[0] == NOT_CONVERGED and b.valid[0] and not b.converged[0]
@@ -221,7 +221,7 @@ def test_a_row_stopped_before_its_first_window_has_no_amplitudes(reference):
     # (data/rejected_designs.toml): with stop_sensitive it stops there, before any window
     # has measured it, among ordinary rows of the same batch.
     X = read_rejected_designs()["ga_reference_seed2"]["X"]
-    chaotic = Absorber.from_design_row(X, reference.zeta2).kernel_row
+    chaotic = Absorber.from_design_row(X, reference.ndva.zeta2).kernel_row
     P = np.array([chaotic, _row(absorber_for(reference, "nonlinear"))[0], chaotic])
     b = steady_state_batch(reference, P, stop_sensitive=True)
     assert list(b.status) == [Status.SENSITIVE, Status.OK, Status.SENSITIVE]
@@ -238,11 +238,11 @@ def test_a_twin_that_closes_in_before_it_separates_is_still_sensitive(reference)
     # chaotically. A twin that came that close has not merged with the run from rest: a
     # merge rule loose enough to drop it (at a tenth of the start perturbation) would call
     # this design "ok".
-    ab = Absorber(31.47397286935779, reference.zeta2, 180255.01983425766,
+    ab = Absorber(31.47397286935779, reference.ndva.zeta2, 180255.01983425766,
                   -333839821.80049753, 8.80353203091181e16)
     # Independent: DOP853 from rest and from the absorber displaced by the start
     # perturbation, their separation at the rotor-period boundaries where the twin is read.
-    T = 1.0 / reference.f_rot
+    T = 1.0 / reference.system.f_rot
     t = np.arange(13) * T
     rhs = equations_of_motion(reference, ab)
 
@@ -250,17 +250,17 @@ def test_a_twin_that_closes_in_before_it_separates_is_still_sensitive(reference)
         return solve_ivp(rhs, (0.0, t[-1]), y0, method="DOP853", rtol=1e-10, atol=1e-14,
                          t_eval=t).y
 
-    d = reference.start_perturbation
+    d = reference.settings.start_perturbation
     sep = np.max(np.abs(run(np.zeros(4)) - run(np.array([0.0, 0.0, d, 0.0])))[[0, 2]],
                  axis=0) / d
     first_apart = int(np.argmax(sep > 1.0))     # the first boundary past the start
     assert first_apart > 1
     assert 3e-3 < sep[1:first_apart].min() < 3e-2             # closes in, never merges
-    assert sep.max() > 1e3 * reference.sensitivity_limit      # then chaotic
+    assert sep.max() > 1e3 * reference.settings.sensitivity_limit      # then chaotic
     for stop_sensitive in (False, True):
         b = steady_state_batch(reference, _row(ab), stop_sensitive=stop_sensitive)
         assert b.status[0] == Status.SENSITIVE, f"stop_sensitive={stop_sensitive}"
-        assert b.growth[0] > reference.sensitivity_limit
+        assert b.growth[0] > reference.settings.sensitivity_limit
         assert not b.converged[0]
 
 
@@ -273,13 +273,13 @@ def test_a_row_gives_the_same_result_alone_and_among_many(reference, stop_sensit
     # split into pools must not matter. The kernel's own arrays are compared, before the
     # public path reruns or masks anything, for every row alone and in the crowd.
     X = read_rejected_designs()["ga_reference_seed2"]["X"]
-    chaotic = Absorber.from_design_row(X, reference.zeta2).kernel_row
+    chaotic = Absorber.from_design_row(X, reference.ndva.zeta2).kernel_row
     t1 = absorber_for(reference, "nonlinear")
     softening = [t1.m2, t1.zeta2, t1.a1, 50.0 * t1.a3, 0.0]   # Table 1's a3 < 0, 50 times
     P = random_candidates(reference, 3 * K.LANES, 11)
     P = np.vstack([P[:5], chaotic, P[5:12], softening, P[12:30], chaotic, P[30:], softening])
     settle = settle_periods(reference, P)
-    N = reference.steps_per_period
+    N = reference.settings.steps_per_period
 
     def kernel(rows, n_pools):
         return _steady_kernel(reference, P[rows], settle[rows], True, N, stop_sensitive,
@@ -303,7 +303,7 @@ def test_a_row_gives_the_same_result_alone_and_among_many(reference, stop_sensit
 
 
 def test_steady_state_reports_non_convergence(reference):
-    s = dataclasses.replace(reference, settle_time_constants=0.5, max_windows=3)
+    s = reference.with_values(settle_time_constants=0.5, max_windows=3)
     with pytest.warns(SteadyStateWarning, match="not converged"):
         res = steady_state(s, "linear")
     assert not res.converged and res.status is Status.NOT_CONVERGED
@@ -324,7 +324,7 @@ def test_a_capped_settling_is_named_in_the_warning_not_blamed_on_subharmonics(
     assert "31831 rotor periods" in msg and f"its cap of {cap} rotor periods" in msg
     assert "subharmonic" not in msg
     assert res.status is Status.SETTLING_CAPPED and not res.converged
-    assert res.t_settle == pytest.approx(cap / s.f_rot)
+    assert res.t_settle == pytest.approx(cap / s.system.f_rot)
 
 
 # -- "steady" means T-periodic: subharmonic responses are reported, not measured ---------
@@ -333,7 +333,7 @@ def test_a_capped_settling_is_named_in_the_warning_not_blamed_on_subharmonics(
 def _returns_dop853(scenario, absorber, periods=200, k_max=3):
     """Independent truth: DOP853 from rest over ``periods`` rotor periods, then how far
     the state misses itself after k = 1 .. k_max periods (scaled by its range)."""
-    T = 1.0 / scenario.f_rot
+    T = 1.0 / scenario.system.f_rot
     rhs = equations_of_motion(scenario, absorber)
     y = solve_ivp(rhs, (0.0, periods * T), np.zeros(4), method="DOP853", rtol=1e-10,
                   atol=1e-14).y[:, -1]
@@ -350,11 +350,11 @@ def test_the_period_doubled_ga_optimum_is_not_periodic(reference):
     # The seed-0 GA optimum the old window test accepted (data/rejected_designs.toml, with
     # its provenance).
     X = read_rejected_designs()["ga_reference_seed0"]["X"]
-    ab = Absorber.from_design_row(X, reference.zeta2)
+    ab = Absorber.from_design_row(X, reference.ndva.zeta2)
     with pytest.warns(SteadyStateWarning, match="not periodic"):
         res = steady_state(reference, ab)
     assert res.status is Status.NOT_PERIODIC and not res.converged
-    assert res.return_residual > 100 * reference.periodic_tol
+    assert res.return_residual > 100 * reference.settings.periodic_tol
     one, two, _ = _returns_dop853(reference, ab)
     assert one > 0.05 and two < 1e-7          # period 2T, by an independent integrator
     shot = solve_periodic(reference, ab)      # its T-periodic orbit exists but flips
@@ -364,9 +364,9 @@ def test_the_period_doubled_ga_optimum_is_not_periodic(reference):
 def test_a_duffing_absorber_in_its_subharmonic_window_is_not_periodic(reference):
     # Constructed: a stiffly hardening cubic absorber (a5 = 0) tuned to 0.6 BPF, driven at
     # the BPF alone with 8 kN, answers with a 1/3 subharmonic of the rotor period.
-    F0 = np.where(reference.harmonics == reference.n_blades, 8000.0, 0.0)
-    s = dataclasses.replace(reference, F0=F0)
-    ab = Absorber(s.m2, 0.005, s.m2 * (2 * math.pi * 0.6 * s.BPF) ** 2, 1e13, 0.0)
+    F0 = np.where(reference.system.harmonics == reference.system.n_blades, 8000.0, 0.0)
+    s = reference.with_values(F0=F0)
+    ab = Absorber(s.ndva.m2, 0.005, s.ndva.m2 * (2 * math.pi * 0.6 * s.system.BPF) ** 2, 1e13, 0.0)
     with pytest.warns(SteadyStateWarning, match="not periodic"):
         res = steady_state(s, ab)
     assert res.status is Status.NOT_PERIODIC
@@ -377,7 +377,7 @@ def test_a_duffing_absorber_in_its_subharmonic_window_is_not_periodic(reference)
 def test_a_periodic_response_stays_ok_under_both_checks(reference):
     # The Table 1 NDVA at the reference forces: T-periodic by DOP853, "ok" on the fast path.
     res = steady_state(reference, "nonlinear")
-    assert res.status is Status.OK and res.return_residual < reference.periodic_tol
+    assert res.status is Status.OK and res.return_residual < reference.settings.periodic_tol
     (one,) = _returns_dop853(reference, absorber_for(reference, "nonlinear"), periods=120,
                              k_max=1)
     assert one < 1e-6
@@ -387,12 +387,12 @@ def test_a_chaotic_start_up_is_sensitive_not_ok(reference):
     # The old seed-2 GA optimum: T-periodic in the run from rest, but reached through a
     # chaotic transient (data/rejected_designs.toml).
     X = read_rejected_designs()["ga_reference_seed2"]["X"]
-    ab = Absorber.from_design_row(X, reference.zeta2)
+    ab = Absorber.from_design_row(X, reference.ndva.zeta2)
     with pytest.warns(SteadyStateWarning, match="sensitive"):
         res = steady_state(reference, ab)
-    assert res.status is Status.SENSITIVE and res.growth > reference.sensitivity_limit
+    assert res.status is Status.SENSITIVE and res.growth > reference.settings.sensitivity_limit
     # Independent: DOP853 from rest and from the absorber displaced by 0.1 nm.
-    T = 1.0 / reference.f_rot
+    T = 1.0 / reference.system.f_rot
     rhs = equations_of_motion(reference, ab)
     t = np.arange(121) * T
 
@@ -400,7 +400,7 @@ def test_a_chaotic_start_up_is_sensitive_not_ok(reference):
         return solve_ivp(rhs, (0.0, t[-1]), y0, method="DOP853", rtol=1e-10, atol=1e-14,
                          t_eval=t).y
 
-    d = reference.start_perturbation
+    d = reference.settings.start_perturbation
     sep = np.max(np.abs(run(np.zeros(4)) - run(np.array([0.0, 0.0, d, 0.0])))[[0, 2]],
                  axis=0) / d
     assert sep.max() > 1e5
@@ -489,13 +489,13 @@ def test_the_settling_decay_rate_is_the_slowest_eigenvalue(reference):
     s = reference
     ab = absorber_for(s, "linear")
     k2, c2 = ab.a1, 2.0 * ab.zeta2 * math.sqrt(ab.m2 * ab.a1)
-    M = np.diag([s.m1, ab.m2])
-    C = np.array([[s.c1 + c2, -c2], [-c2, c2]])
-    Kmat = np.array([[s.k1 + k2, -k2], [-k2, k2]])
+    M = np.diag([s.system.m1, ab.m2])
+    C = np.array([[s.system.c1 + c2, -c2], [-c2, c2]])
+    Kmat = np.array([[s.system.k1 + k2, -k2], [-k2, k2]])
     A = np.block([[np.zeros((2, 2)), np.eye(2)],
                   [-np.linalg.solve(M, Kmat), -np.linalg.solve(M, C)]])
     expected = -np.max(np.linalg.eigvals(A).real)
     rate = steady_module.settling_decay_rate(s, _row(ab))
     assert rate[0] == pytest.approx(expected, rel=1e-9)
     alone = steady_module.settling_decay_rate(s, _row(ab), False)
-    assert alone[0] == pytest.approx(s.c1 / (2.0 * s.m1), rel=1e-15)
+    assert alone[0] == pytest.approx(s.system.c1 / (2.0 * s.system.m1), rel=1e-15)

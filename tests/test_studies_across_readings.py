@@ -74,7 +74,7 @@ def test_acceleration_table_in_um_and_g_from_the_closed_form(ref):
     for label, col in source.items():
         rows = t[t.design == label]
         assert list(rows.harmonic) == H
-        np.testing.assert_allclose(rows.f, np.array(H) * ref.f_rot, rtol=1e-12)
+        np.testing.assert_allclose(rows.f, np.array(H) * ref.system.f_rot, rtol=1e-12)
         np.testing.assert_allclose(rows.x_um, 1e6 * amps[col], rtol=1e-12)
         np.testing.assert_allclose(rows.a_g, _accel(rows.f.to_numpy(), amps[col]), rtol=1e-12)
     assert A.median_seed(ev, "equal") == "equal seed2"
@@ -176,7 +176,7 @@ def _check_ga_records(result, scenario):
         assert list(result.designs.loc[names, "variant"]) == [variant] * len(runs)
         np.testing.assert_array_equal(result.designs.loc[names, ["m2", "a1", "a3", "a5"]], X)
         if variant == "equal":
-            np.testing.assert_allclose(X[:, 0] / scenario.m1, MU, rtol=1e-3)
+            np.testing.assert_allclose(X[:, 0] / scenario.system.m1, MU, rtol=1e-3)
         ev = evaluate(X, _ga_scenario(scenario, variant))
         assert [g["fitness"] for g in runs] == list(ev.fitness), variant
         assert all(g["status"] == Status.OK.label for g in runs)
@@ -207,11 +207,11 @@ def test_a_tiny_run_has_both_variants_and_a_verdict_on_every_claim(tiny, referen
 
 def test_the_bare_primary_in_g_against_its_exact_receptance(tiny, reference):
     s = reference
-    w = 2 * math.pi * s.f
-    x = s.F0 / np.abs(s.k1 - s.m1 * w**2 + 1j * w * s.c1)
-    g = _accel(s.f, x)
+    w = 2 * math.pi * s.system.f
+    x = s.system.F0 / np.abs(s.system.k1 - s.system.m1 * w**2 + 1j * w * s.system.c1)
+    g = _accel(s.system.f, x)
     sig = tiny.signature
-    assert sig["bare_peak_per_rev"] == int(s.harmonics[np.argmax(g)]) == 8
+    assert sig["bare_peak_per_rev"] == int(s.system.harmonics[np.argmax(g)]) == 8
     assert sig["bare_peak_g"] == pytest.approx(g.max(), rel=1e-3)
     assert sig["plausible"] is bool(g.max() <= A.PLAUSIBLE_G) is False
     bare = tiny.accelerations[tiny.accelerations.design == "primary alone"]
@@ -279,8 +279,8 @@ def test_a_saved_result_has_the_full_budget_and_every_verdict(name):
     assert list(r.verdicts.id) == list(verdicts.load_claims())
     assert set(r.verdicts.verdict) <= set(verdicts.VERDICTS)
     s = readings.reading_scenario(name)
-    assert r.scenario["F0"] == list(s.F0) and r.scenario["t_end"] == s.t_end
-    assert r.scenario["m1"] == s.m1 and r.scenario["zeta2"] == s.zeta2
+    assert r.scenario["F0"] == list(s.system.F0) and r.scenario["t_end"] == s.settings.t_end
+    assert r.scenario["m1"] == s.system.m1 and r.scenario["zeta2"] == s.ndva.zeta2
     _check_accelerations(r)
 
 
@@ -299,8 +299,8 @@ def test_each_readings_best_equal_mass_design_is_a_stable_periodic_state_under_d
     r = _saved(name)
     s = _ga_scenario(readings.reading_scenario(name), "equal")
     best = min(r.ga["equal"], key=lambda g: g["fitness"])
-    ab = Absorber.from_design_row(best["X"], s.zeta2)
-    guess = solve_periodic(s, ab, steps_per_period=2 * s.steps_per_period)
+    ab = Absorber.from_design_row(best["X"], s.ndva.zeta2)
+    guess = solve_periodic(s, ab, steps_per_period=2 * s.settings.steps_per_period)
     assert guess.converged, (name, best["seed"], guess.message)
     orbit = dop853_periodic(s, ab, guess.y0)
     assert orbit.residual <= 1e-9, (name, orbit.residual, orbit.iterations)
@@ -310,7 +310,7 @@ def test_each_readings_best_equal_mass_design_is_a_stable_periodic_state_under_d
     # within the steady state's own tolerance, steady_rtol |X| + steady_atol, tenfold: a
     # harmonic forced at a fraction of a newton moves nanometres
     np.testing.assert_allclose(orbit.amplitudes, fast.amplitudes[0], rtol=5e-4,
-                               atol=10 * s.steady_atol)
+                               atol=10 * s.settings.steady_atol)
 
 
 @pytest.mark.parametrize("variant", A.VARIANTS)

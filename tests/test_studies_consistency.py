@@ -41,22 +41,23 @@ def _saved():
 def test_a_point_is_a_reading_with_the_bpf_on_17_2_hz(ib, n, ic, zeta2):
     logF, r2, logro, t_end, r = 2.5, 0.7, -1.3, 12.0, 0.49
     s = _scenario([logF, r2, logro, t_end, r, ib + 0.2, ic - 0.3])   # indices are rounded
-    assert s.n_blades == n and pytest.approx(17.2, rel=1e-12) == s.BPF
-    assert s.f == pytest.approx(np.arange(1, 12) * 17.2 / n, rel=1e-12)
-    h = s.harmonics
+    assert s.system.n_blades == n and pytest.approx(17.2, rel=1e-12) == s.system.BPF
+    assert s.system.f == pytest.approx(np.arange(1, 12) * 17.2 / n, rel=1e-12)
+    h = s.system.harmonics
     F = 10.0**logF
-    assert s.F0[h == n][0] == pytest.approx(F, rel=1e-12)
-    assert s.F0[h == 2 * n][0] == pytest.approx(r2 * F, rel=1e-12)
+    assert s.system.F0[h == n][0] == pytest.approx(F, rel=1e-12)
+    assert s.system.F0[h == 2 * n][0] == pytest.approx(r2 * F, rel=1e-12)
     other = (h != n) & (h != 2 * n)
-    assert other.sum() == 9 and np.all(s.F0[other] == pytest.approx(10.0**logro * F, rel=1e-12))
-    assert s.omega_dva / s.omega_n == pytest.approx(r, rel=1e-12)
-    assert s.m2 == pytest.approx(A1 / (2 * math.pi * 17.2) ** 2, rel=1e-12)
-    assert s.zeta2 == pytest.approx(zeta2, rel=1e-12) and s.t_end == t_end
+    assert other.sum() == 9
+    assert np.all(s.system.F0[other] == pytest.approx(10.0**logro * F, rel=1e-12))
+    assert s.dva.omega / s.system.omega_n == pytest.approx(r, rel=1e-12)
+    assert s.ndva.m2 == pytest.approx(A1 / (2 * math.pi * 17.2) ** 2, rel=1e-12)
+    assert s.ndva.zeta2 == pytest.approx(zeta2, rel=1e-12) and s.settings.t_end == t_end
     assert set(C.reading_of([logF, r2, logro, t_end, r, ib, ic]).changes) <= set(readings.CHANGES)
 
 
 def _gap_by_hand(s, bounds, step=0.02):
-    t1 = [s.m2, A1, A3, A5]
+    t1 = [s.ndva.m2, A1, A3, A5]
     g0 = design_to_genes([t1], s)[0]
     span = bounds.xu - bounds.xl
     # The spring genes only (r, log_x3, log_x5): the mass stays the paper's.

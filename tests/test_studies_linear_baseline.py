@@ -16,10 +16,11 @@ from ndva_study.studies import linear_baseline as LB
 
 def _eq12_complex(s, r):
     # The textbook route: complex receptance, |.|, times the force, mean over harmonics.
-    k2 = s.m2 * (2 * math.pi * s.BPF * r) ** 2
-    c2 = 2 * s.zeta2 * math.sqrt(s.m2 * k2)
-    H = receptance_2dof(2 * math.pi * np.asarray(s.f), s.m1, s.k1, s.c1, s.m2, k2, c2)
-    return float(np.mean(np.abs(H) * np.asarray(s.F0)))
+    k2 = s.ndva.m2 * (2 * math.pi * s.system.BPF * r) ** 2
+    c2 = 2 * s.ndva.zeta2 * math.sqrt(s.ndva.m2 * k2)
+    sy = s.system
+    H = receptance_2dof(2 * math.pi * np.asarray(sy.f), sy.m1, sy.k1, sy.c1, s.ndva.m2, k2, c2)
+    return float(np.mean(np.abs(H) * np.asarray(s.system.F0)))
 
 
 def test_eq12_is_the_complex_receptance_in_real_arithmetic(reference):
@@ -35,9 +36,9 @@ def test_best_is_the_minimum_of_a_dense_grid_and_agrees_with_integration(referen
     assert best.eq12 <= LB.linear_eq12(reference, dense).min() * (1 + 1e-9)
     for dr in (-1e-3, 1e-3):  # a minimum, not a grid point
         assert LB.linear_eq12(reference, best.r + dr) > best.eq12
-    assert best.k2 == pytest.approx(best.m2 * (2 * math.pi * reference.BPF * best.r) ** 2)
+    assert best.k2 == pytest.approx(best.m2 * (2 * math.pi * reference.system.BPF * best.r) ** 2)
     # The integrated steady state of the same absorber (compiled RK4, fast path).
-    eq12 = fitness([[reference.m2, best.k2, 0.0, 0.0]], reference)[0]
+    eq12 = fitness([[reference.ndva.m2, best.k2, 0.0, 0.0]], reference)[0]
     assert eq12 == pytest.approx(best.eq12, rel=1e-3)
     assert not best.on_edge
 

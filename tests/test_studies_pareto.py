@@ -45,10 +45,10 @@ def test_the_ends_of_the_front_hold_on_dop853_against_the_exact_primary(front,
     # alone from the exact FRF.
     s = front.scenario
     A0 = linear_amplitudes(s, None)
-    b = s.bpf_index
+    b = s.system.bpf_index
     for _, row in front.front.iloc[[0, -1]].iterrows():
-        ab = Absorber.from_design_row(row[["m2", "a1", "a3", "a5"]], s.zeta2)
-        guess = solve_periodic(s, ab, steps_per_period=2 * s.steps_per_period)
+        ab = Absorber.from_design_row(row[["m2", "a1", "a3", "a5"]], s.ndva.zeta2)
+        guess = solve_periodic(s, ab, steps_per_period=2 * s.settings.steps_per_period)
         assert guess.converged, guess.message
         orbit = dop853_periodic(s, ab, guess.y0)
         assert orbit.residual <= 1e-9 and np.max(np.abs(orbit.multipliers)) < 1.0
@@ -65,9 +65,10 @@ def test_linear_family_at_the_bpf_tuning_is_the_exact_dva(ref, front):
                           wall_time=0.0, settings={}, scenario=ref)
     fam = pareto.linear_family(full, r=[0.9, 1.0, 1.1], mu=[ref.mu])
     for r, att in zip(fam["r"], fam["att_bpf"], strict=True):
-        dva = Absorber(ref.m2, ref.zeta2, ref.m2 * (2 * math.pi * ref.BPF * r) ** 2)
+        m2 = ref.ndva.m2
+        dva = Absorber(m2, ref.ndva.zeta2, m2 * (2 * math.pi * ref.system.BPF * r) ** 2)
         exact = attenuation_ratio(linear_amplitudes(ref, dva),
-                                  linear_amplitudes(ref, None))[ref.bpf_index]
+                                  linear_amplitudes(ref, None))[ref.system.bpf_index]
         assert att == pytest.approx(exact, rel=5e-3), r
     assert fam.loc[fam["r"] == 1.0, "att_bpf"].iloc[0] == pytest.approx(
         dva_bpf_attenuation_exact(ref), rel=5e-3)

@@ -65,19 +65,19 @@ def test_the_draws_stay_in_the_prior_and_their_scenarios_follow_the_chain(wide):
     assert (d["record_periods"] == d["record_periods"].round()).all()
     for row, s in zip(d.to_dict("records"), sample.scenarios, strict=True):
         assert s.name == row["name"]
-        assert s.n_blades == row["n_blades"]
-        bpf = s.BPF   # (a name in capitals reads as a constant to ruff)
+        assert s.system.n_blades == row["n_blades"]
+        bpf = s.system.BPF   # (a name in capitals reads as a constant to ruff)
         assert bpf == pytest.approx(row["bpf"], rel=1e-12)
-        assert s.omega_dva / s.omega_n == pytest.approx(row["frequency_ratio"], rel=1e-9)
-        assert s.t_end * s.f_rot == pytest.approx(row["record_periods"], rel=1e-12)
-        assert s.F0[s.bpf_index] == pytest.approx(row["force_bpf"], rel=1e-12)
-        assert s.zeta1 == pytest.approx(row["zeta1"], rel=1e-12)
+        assert s.dva.omega / s.system.omega_n == pytest.approx(row["frequency_ratio"], rel=1e-9)
+        assert s.settings.t_end * s.system.f_rot == pytest.approx(row["record_periods"], rel=1e-12)
+        assert s.system.F0[s.system.bpf_index] == pytest.approx(row["force_bpf"], rel=1e-12)
+        assert s.system.zeta1 == pytest.approx(row["zeta1"], rel=1e-12)
         zeta2 = {"ratio": 0.005, "primary": 0.005 / row["frequency_ratio"],
                  "loss_factor": 0.0025}[row["damping_convention"]]
-        assert s.zeta2 == pytest.approx(zeta2, rel=1e-12)
+        assert s.ndva.zeta2 == pytest.approx(zeta2, rel=1e-12)
         # Table 1's mass ratio and the NDVA's small-amplitude frequency on the BPF
-        assert s.m2 / s.m1 == pytest.approx(0.055, rel=1e-12)
-        assert math.sqrt(2.21e5 / s.m2) == pytest.approx(2 * math.pi * s.BPF, rel=1e-12)
+        assert s.ndva.m2 / s.system.m1 == pytest.approx(0.055, rel=1e-12)
+        assert math.sqrt(2.21e5 / s.ndva.m2) == pytest.approx(2 * math.pi * s.system.BPF, rel=1e-12)
     # only the chosen shape's parameters are drawn
     rotor = d["force_shape"].isin(["rotor", "reference"])
     assert d.loc[rotor, "force_decay"].isna().all() and d.loc[~rotor, "force_second"].isna().all()
@@ -85,9 +85,9 @@ def test_the_draws_stay_in_the_prior_and_their_scenarios_follow_the_chain(wide):
 
 def _bare_peak_by_hand(s):
     """max over harmonics of w^2 |X| / g0, X from m1 x'' + c1 x' + k1 x = F cos(w t)."""
-    w = 2 * np.pi * s.f
-    c1 = 2 * s.zeta1 * np.sqrt(s.k1 * s.m1)
-    X = s.F0 / np.sqrt((s.k1 - s.m1 * w**2) ** 2 + (c1 * w) ** 2)
+    w = 2 * np.pi * s.system.f
+    c1 = 2 * s.system.zeta1 * np.sqrt(s.system.k1 * s.system.m1)
+    X = s.system.F0 / np.sqrt((s.system.k1 - s.system.m1 * w**2) ** 2 + (c1 * w) ** 2)
     return float(np.max(w**2 * X) / 9.80665)
 
 

@@ -20,7 +20,7 @@ def test_rotor_sweep_at_factor_one_equals_compare_designs(ref, absorbers, rotor)
     comp = O.compare_designs(ref, designs)
     nominal = rotor[rotor["factor"] == 1.0].set_index("absorber")
     for name in absorbers:
-        att = nominal.loc[name, [f"att_{h}" for h in ref.harmonics]].to_numpy(dtype=float)
+        att = nominal.loc[name, [f"att_{h}" for h in ref.system.harmonics]].to_numpy(dtype=float)
         np.testing.assert_allclose(att, comp.attenuation[name].to_numpy(), rtol=1e-12,
                                    atol=1e-12)
         assert nominal.loc[name, "fitness"] == pytest.approx(comp.summary.loc[name, "fitness"],
@@ -41,16 +41,16 @@ def test_dva_bpf_attenuation_follows_the_exact_frf_at_every_rotor_speed(ref, rot
 
 
 def test_rotor_sweep_columns_are_consistent(ref, rotor):
-    b = ref.bpf_index
+    b = ref.system.bpf_index
     for _, row in rotor.iterrows():
-        att = np.array([row[f"att_{h}"] for h in ref.harmonics])
-        A = np.array([row[f"A_{h}"] for h in ref.harmonics])
+        att = np.array([row[f"att_{h}"] for h in ref.system.harmonics])
+        A = np.array([row[f"A_{h}"] for h in ref.system.harmonics])
         assert row["att_bpf"] == att[b]
         assert row["att_mean"] == pytest.approx(att.mean(), rel=1e-12)
         assert row["att_mean_other"] == pytest.approx(np.delete(att, b).mean(), rel=1e-12)
         if row["status"] in ("ok", "not converged"):
             assert row["fitness"] == pytest.approx(A.mean(), rel=1e-12)
-        assert row["f_rot"] == pytest.approx(ref.f_rot * row["factor"], rel=1e-12)
+        assert row["f_rot"] == pytest.approx(ref.system.f_rot * row["factor"], rel=1e-12)
         assert row["periodic"] == (row["status"] == "ok")
 
 
@@ -108,7 +108,7 @@ def test_robustness_band_is_nan_when_the_nominal_point_fails():
 def test_linear_dva_attenuation_does_not_depend_on_the_force_scale(ref, force):
     dva = force[force["absorber"] == "DVA"]
     exact = dva_bpf_attenuation_exact(ref)
-    for h in ref.harmonics:
+    for h in ref.system.harmonics:
         assert np.ptp(dva[f"att_{h}"]) < 1e-6
     assert np.ptp(dva["fitness_ratio"]) < 1e-9
     np.testing.assert_allclose(dva["att_bpf"], exact, rtol=5e-3)

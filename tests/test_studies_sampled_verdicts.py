@@ -118,7 +118,7 @@ def test_each_measurement_judges_on_its_own_values(reference_evidence):
     steady = reference_evidence[S.Judged.STEADY]
     assert steady.measures["record_dva_bpf"] == steady.measures["dva_exact"]
     assert steady.measures["record_ndva_bpf"] == float(
-        steady.attenuation.loc[s.n_blades, "Table 1 NDVA"])
+        steady.attenuation.loc[s.system.n_blades, "Table 1 NDVA"])
     # the record sees the start-up transient at 1-2/rev (22 % in readings.csv), the steady
     # state does not: C3 passes in the steady state only
     out = S.judge_sampled(s)

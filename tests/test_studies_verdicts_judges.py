@@ -32,7 +32,7 @@ def _with(claim, **thresholds):
 
 def test_t1_mu_is_an_input_with_the_free_mass_ratio_beside_it(ref, claims):
     c = claims["T1-mu"]
-    m1 = ref.m1
+    m1 = ref.system.m1
 
     def ev(*factors):
         return evidence(ref, {}, [seed("free", k, m2=f * MU * m1) for k, f in
@@ -50,9 +50,9 @@ def test_t1_mu_is_an_input_with_the_free_mass_ratio_beside_it(ref, claims):
 def test_table1_inputs_are_not_checkable(ref, claims):
     ev = evidence(ref, {})
     r = _judge(ev, claims["T1-r"])
-    assert r.verdict == "not checkable" and r.ours == f"{ref.omega_dva / ref.omega_n:.3f}"
+    assert r.verdict == "not checkable" and r.ours == f"{ref.dva.omega / ref.system.omega_n:.3f}"
     z = _judge(ev, claims["T1-zeta"])
-    assert z.verdict == "not checkable" and z.ours == f"{ref.zeta1:g} / {ref.zeta2:g}"
+    assert z.verdict == "not checkable" and z.ours == f"{ref.system.zeta1:g} / {ref.ndva.zeta2:g}"
 
 
 def _a1_seeds(ref, *factors, bounds=()):
@@ -378,7 +378,7 @@ def test_c3_judges_the_harmonics_up_to_half_the_bpf_order(ref, claims):
     v = _judge(ev({1: 5.0}, {2: -8.0}, {1: 3.0}), c)
     assert "at 1, 2/rev" in v.ours and "whole-record measurement 30.0 %" in v.ours
     # With 3 blades only 1/rev is below half the BPF order.
-    s3 = dataclasses.replace(ref, f=ref.f * 4.0 / 3.0, n_blades=3)
+    s3 = ref.with_values(f=ref.system.f * 4.0 / 3.0, n_blades=3)
     v = _judge(ev({1: 5.0, 2: 50.0}, {2: 50.0}, {2: 50.0}, scenario=s3), c)
     assert v.verdict == "reproduced" and "at 1/rev" in v.ours
 

@@ -18,7 +18,7 @@ def claims():
 
 
 def test_verdict_table_has_one_row_per_claim_in_file_order(ref, claims):
-    seeds = [seed("equal", 0), seed("equal", 1), seed("free", 0, m2=0.08 * ref.m1)]
+    seeds = [seed("equal", 0), seed("equal", 1), seed("free", 0, m2=0.08 * ref.system.m1)]
     ev = evidence(ref, {T1: col({3: 20.0, 4: 55.0, 5: 15.0}), DVA: col({4: 60.0})}, seeds,
                    measures={"dva_exact": 66.0, "record_dva_bpf": 66.5,
                              "record_ndva_bpf": 55.0})

@@ -7,7 +7,6 @@ the numerical optima against the closed forms they must reduce to.
 
 from __future__ import annotations
 
-import dataclasses
 import math
 
 import numpy as np
@@ -189,11 +188,11 @@ def test_h2_numerical_reduces_to_warburton_and_improves_on_it_when_damped():
 
 def test_bpf_tuning_puts_the_absorber_and_an_anti_resonance_on_the_bpf(ref):
     p = tuning.bpf_tuning(ref)
-    w_bpf = 2.0 * math.pi * ref.BPF
-    assert p.m2 == ref.m2 and p.zeta2 == ref.zeta2
+    w_bpf = 2.0 * math.pi * ref.system.BPF
+    assert p.m2 == ref.ndva.m2 and p.zeta2 == ref.ndva.zeta2
     assert math.sqrt(p.k2 / p.m2) == pytest.approx(w_bpf, rel=1e-12)
-    assert tuning.tuned_scenario(ref, "bpf").omega_dva == pytest.approx(w_bpf, rel=1e-12)
-    undamped = dataclasses.replace(ref, zeta2=0.0)
+    assert tuning.tuned_scenario(ref, "bpf").dva.omega == pytest.approx(w_bpf, rel=1e-12)
+    undamped = ref.with_values(zeta2=0.0)
     ab = tuning.tuned_absorber(undamped, "bpf")
     W = w_bpf * np.linspace(0.95, 1.05, 2001)
     x = np.abs(receptance(undamped, ab, W))
@@ -207,10 +206,10 @@ def test_tuned_scenario_and_tuned_absorber_agree(ref, method):
     s = tuning.tuned_scenario(ref, method)
     ab = tuning.tuned_absorber(ref, method)
     assert absorber_for(s, "linear") == ab
-    assert ab.is_linear and ab.m2 == ref.m2
+    assert ab.is_linear and ab.m2 == ref.ndva.m2
     for key in ("m1", "k1", "zeta1", "m2", "a1", "a3", "a5"):
-        assert getattr(s, key) == getattr(ref, key), key
-    assert np.array_equal(s.f, ref.f) and np.array_equal(s.F0, ref.F0)
+        assert s.value(key) == ref.value(key), key
+    assert np.array_equal(s.system.f, ref.system.f) and np.array_equal(s.system.F0, ref.system.F0)
     rows = {r["key"]: r for r in provenance_table(s)}
     assert rows["k2"]["provenance"] == "derived"
     assert (method if method != "bpf" else "BPF") in rows["k2"]["note"]
@@ -220,17 +219,17 @@ def test_tuned_scenario_uses_the_method_and_the_given_mass_ratio(ref):
     mu = 0.1
     s = tuning.tuned_scenario(ref, "hinf", mu=mu)
     na = tuning.hinf_nishihara_asami(mu)
-    assert s.m2 == pytest.approx(mu * ref.m1, rel=1e-12)
-    assert s.omega_dva / s.omega_n == pytest.approx(na.f, rel=1e-12)
-    assert s.zeta2 == pytest.approx(na.zeta2, rel=1e-12)
-    assert s.c2 == pytest.approx(2 * na.zeta2 * s.m2 * s.omega_dva, rel=1e-12)
+    assert s.ndva.m2 == pytest.approx(mu * ref.system.m1, rel=1e-12)
+    assert s.dva.omega / s.system.omega_n == pytest.approx(na.f, rel=1e-12)
+    assert s.ndva.zeta2 == pytest.approx(na.zeta2, rel=1e-12)
+    assert s.dva.c2 == pytest.approx(2 * na.zeta2 * s.ndva.m2 * s.dva.omega, rel=1e-12)
     sb = tuning.tuned_scenario(ref, "bpf", mu=mu)
-    assert sb.zeta2 == ref.zeta2
-    assert sb.omega_dva == pytest.approx(2 * math.pi * ref.BPF, rel=1e-12)
+    assert sb.ndva.zeta2 == ref.ndva.zeta2
+    assert sb.dva.omega == pytest.approx(2 * math.pi * ref.system.BPF, rel=1e-12)
     # the numerical optimum is taken for the scenario's own primary damping
-    tn = tuning.hinf_numerical(ref.mu, ref.zeta1)
+    tn = tuning.hinf_numerical(ref.mu, ref.system.zeta1)
     an = tuning.tuned_absorber(ref, "hinf_numerical")
-    assert math.sqrt(an.a1 / an.m2) / ref.omega_n == pytest.approx(tn.f, rel=1e-12)
+    assert math.sqrt(an.a1 / an.m2) / ref.system.omega_n == pytest.approx(tn.f, rel=1e-12)
 
 
 def test_bad_method_or_mass_ratio_is_a_clear_error(ref):
@@ -249,13 +248,14 @@ def test_tuning_table_attenuation_and_peak_from_the_exact_frf(ref):
     table = tuning.tuning_table(ref, methods=("bpf", "hinf", "hinf_numerical"))
     assert list(table["method"]) == ["bpf", "hinf", "hinf_numerical"]
     assert {"f", "zeta2", "k2", "c2", "peak", "attenuation_bpf"} <= set(table.columns)
-    w = 2.0 * math.pi * ref.BPF
-    alone = abs(1.0 / (ref.k1 - ref.m1 * w**2 + 1j * ref.c1 * w))
+    w = 2.0 * math.pi * ref.system.BPF
+    alone = abs(1.0 / (ref.system.k1 - ref.system.m1 * w**2 + 1j * ref.system.c1 * w))
     for _, row in table.iterrows():
-        with_dva = abs(receptance_2dof(w, ref.m1, ref.k1, ref.c1, ref.m2, row.k2, row.c2))
+        sy = ref.system
+        with_dva = abs(receptance_2dof(w, sy.m1, sy.k1, sy.c1, ref.ndva.m2, row.k2, row.c2))
         assert row.attenuation_bpf == pytest.approx(100 * (1 - with_dva / alone), rel=1e-9)
-        assert row.c2 == pytest.approx(2 * row.zeta2 * math.sqrt(row.k2 * ref.m2), rel=1e-12)
-        assert row.peak == pytest.approx(dense_peak(row.f, row.zeta2, ref.zeta1, ref.mu), rel=1e-6)
+        assert row.c2 == pytest.approx(2 * row.zeta2 * math.sqrt(row.k2 * ref.ndva.m2), rel=1e-12)
+        assert row.peak == pytest.approx(dense_peak(row.f, row.zeta2, sy.zeta1, ref.mu), rel=1e-6)
     bpf, hinf, num = (table.iloc[i] for i in range(3))
     # the notch beats the resonance-tuned optima at the BPF; they win on the peak
     assert bpf.attenuation_bpf > 0 > hinf.attenuation_bpf

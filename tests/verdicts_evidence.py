@@ -44,14 +44,15 @@ def evidence(scenario, att, seeds=(), measures=None, record=None, crossings=()):
     seed rows ``seeds`` ((name, row) pairs; a row's ``bounds`` are its active bounds)."""
     idx = pd.Index(H, name="harmonic")
     att = {DVA: col(), T1: col(), **att}
-    rows = {DVA: {"m2": scenario.m2, "a1": scenario.k2, "a3": 0.0, "a5": 0.0, "fitness": 3e-5,
+    rows = {DVA: {"m2": scenario.dva.m2, "a1": scenario.dva.a1, "a3": 0.0, "a5": 0.0,
+                  "fitness": 3e-5,
                   "status": "ok", "stroke": 1e-3, "variant": ""},
-            T1: {"m2": scenario.m2, "a1": A1, "a3": A3, "a5": A5, "fitness": 4e-5,
+            T1: {"m2": scenario.ndva.m2, "a1": A1, "a3": A3, "a5": A5, "fitness": 4e-5,
                  "status": "ok", "stroke": 3e-3, "variant": ""}}
     bounds = {}
     for name, row in seeds:
         rows[name] = {k: v for k, v in row.items() if k != "bounds"}
-        rows[name]["m2"] = scenario.m2 if row["m2"] is None else row["m2"]
+        rows[name]["m2"] = scenario.ndva.m2 if row["m2"] is None else row["m2"]
         bounds[name] = row["bounds"]
         att.setdefault(name, col())
     designs = pd.DataFrame.from_dict(rows, orient="index").rename_axis("design")

@@ -154,13 +154,13 @@ def compare_designs(scenario: Scenario, designs: Mapping[str, ArrayLike],
     names = list(designs)
     X = np.vstack([as_design(designs[k]) for k in names])
     ev = evaluate(X, scenario, weights, measurement, not_converged="keep", not_periodic="keep")
-    P0 = candidate_params(X[:1], scenario.zeta2)
+    P0 = candidate_params(X[:1], scenario.ndva.zeta2)
     if measurement == "steady":
         A0 = steady_state_batch(scenario, P0, has_absorber=False).amplitudes[0]
     else:
         A0 = record_amplitudes(scenario, "none")
-    index = pd.Index(scenario.f, name="f")
-    cols = {"harmonic": scenario.harmonics, "F0": scenario.F0}
+    index = pd.Index(scenario.system.f, name="f")
+    cols = {"harmonic": scenario.system.harmonics, "F0": scenario.system.F0}
     att = pd.DataFrame(
         {**cols, **{k: attenuation_ratio(ev.amplitudes[i], A0) for i, k in enumerate(names)}},
         index=index)
@@ -286,10 +286,10 @@ def evaluate_table1(scenario: Scenario, ga_best: ArrayLike | None = None,
         As for :func:`compare_designs`.
     """
     designs: dict[str, ArrayLike] = {
-        TABLE1_NDVA: [scenario.m2, TABLE1["a1"], TABLE1["a3"], TABLE1["a5"]]}
+        TABLE1_NDVA: [scenario.ndva.m2, TABLE1["a1"], TABLE1["a3"], TABLE1["a5"]]}
     if ga_best is not None:
         designs[GA_NDVA] = ga_best
-    designs[DVA] = [scenario.m2, scenario.k2, 0.0, 0.0]
+    designs[DVA] = [scenario.ndva.m2, scenario.dva.a1, 0.0, 0.0]
     return compare_designs(scenario, designs, weights, measurement)
 
 
@@ -333,7 +333,7 @@ def reference_absorbers(scenario: Scenario, ga_path: str | Path | None = None,
     """
     def read(path: str | Path | None, variant: str) -> Absorber:
         path = ga_result("reference", variant, GAFile.BEST) if path is None else Path(path)
-        return Absorber.from_design_row(read_ga_result(path).best_X, scenario.zeta2)
+        return Absorber.from_design_row(read_ga_result(path).best_X, scenario.ndva.zeta2)
 
     out = {DVA: absorber_for(scenario, "linear"),
            GA_NDVA: read(ga_path, "equal"),

@@ -110,10 +110,10 @@ def optimiser_scenario(scenario: Scenario, max_windows: int | None = GA_MAX_WIND
         raise ValueError(f"sensitivity_margin: expected a number >= 1, got "
                          f"{sensitivity_margin!r}")
     changes: dict[str, Any] = {
-        "sensitivity_limit": scenario.sensitivity_limit / float(sensitivity_margin)}
+        "sensitivity_limit": scenario.settings.sensitivity_limit / float(sensitivity_margin)}
     if max_windows is not None:
         changes["max_windows"] = int(max_windows)
-    return dataclasses.replace(scenario, **changes)
+    return scenario.with_values(**changes)
 
 
 def variation(crossover_prob: float = CROSSOVER_PROB, crossover_eta: float = CROSSOVER_ETA,
@@ -454,7 +454,7 @@ def _scenario_record(s: Scenario) -> dict[str, Any]:
             "steps_per_period", "settle_time_constants", "window_periods", "max_windows",
             "steady_rtol", "steady_atol", "periodic_tol", "start_perturbation",
             "sensitivity_limit", "t_end")
-    return {k: getattr(s, k) for k in keys}
+    return {k: s.value(k) for k in keys}
 
 
 def write_ga_result(result: GAResult, path: str | Path) -> Path:

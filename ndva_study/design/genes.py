@@ -193,7 +193,8 @@ class GABounds:
             ``(lower, upper)`` of ``"m2"`` (kg), ``"a1"`` (N/m), ``"|a3|"`` (N/m³) and
             ``"a5"`` (N/m⁵).
         """
-        m1, w, F = scenario.m1, 2 * math.pi * scenario.BPF, scenario.F0[scenario.bpf_index]
+        sy = scenario.system
+        m1, w, F = sy.m1, 2 * math.pi * sy.BPF, sy.F0[sy.bpf_index]
         m2 = (self.mu[0] * m1, self.mu[1] * m1)
         a1 = (m2[0] * (self.r[0] * w) * (self.r[0] * w),
               m2[1] * (self.r[1] * w) * (self.r[1] * w))
@@ -250,7 +251,8 @@ def load_bounds(path: str | Path | None = None) -> GABounds:
 
 
 def _bpf_terms(scenario: Scenario) -> tuple[float, float, float]:
-    return scenario.m1, 2.0 * math.pi * scenario.BPF, float(scenario.F0[scenario.bpf_index])
+    sy = scenario.system
+    return sy.m1, 2.0 * math.pi * sy.BPF, float(sy.F0[sy.bpf_index])
 
 
 def genes_to_design(genes: ArrayLike, scenario: Scenario,

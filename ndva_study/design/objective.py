@@ -57,13 +57,13 @@ def equal_weights(scenario: Scenario) -> NDArray:
     Parameters
     ----------
     scenario : Scenario
-        Gives n, the number of harmonics in ``scenario.f``.
+        Gives n, the number of harmonics in ``scenario.system.f``.
 
     Returns
     -------
     numpy.ndarray, shape (n,)
     """
-    n = scenario.f.size
+    n = scenario.system.f.size
     return np.full(n, 1.0 / n)
 
 
@@ -90,7 +90,7 @@ def validate_weights(weights: ArrayLike | None, scenario: Scenario) -> NDArray:
     """
     if weights is None:
         return equal_weights(scenario)
-    n = scenario.f.size
+    n = scenario.system.f.size
     try:
         w = np.asarray(weights, dtype=float)
     except (TypeError, ValueError):
@@ -231,7 +231,7 @@ def evaluate(X: ArrayLike, scenario: Scenario, weights: ArrayLike | None = None,
         with the steady state run as well for its status, so that a candidate without a
         T-periodic steady state is rejected whichever the measurement.
     not_converged : {"reject", "keep"}
-        A steady state still approaching after ``scenario.max_windows`` windows, or one
+        A steady state still approaching after ``scenario.settings.max_windows`` windows, or one
         whose settling stopped at its cap ("settling capped"): "reject" (default) counts it
         as invalid; "keep" uses the last period's amplitudes.
     not_periodic : {"reject", "keep"}
@@ -259,7 +259,7 @@ def evaluate(X: ArrayLike, scenario: Scenario, weights: ArrayLike | None = None,
         raise ValueError(f"chunk: expected a positive number of rows, got {chunk!r}")
     if not (isinstance(k_eff_margin, (int, float)) and 0 <= k_eff_margin < 1):
         raise ValueError(f"k_eff_margin: expected a number in [0, 1), got {k_eff_margin!r}")
-    n, nh = X.shape[0], scenario.f.size
+    n, nh = X.shape[0], scenario.system.f.size
     amps = np.full((n, nh), np.nan)
     stroke = np.full(n, np.nan)
     status = np.full(n, Status.INVALID, dtype=np.int64)
@@ -269,7 +269,7 @@ def evaluate(X: ArrayLike, scenario: Scenario, weights: ArrayLike | None = None,
     run = np.flatnonzero(physical & (g0 <= 0))
     for start in range(0, run.size, int(chunk)):
         rows = run[start:start + int(chunk)]
-        P = candidate_params(X[rows], scenario.zeta2)
+        P = candidate_params(X[rows], scenario.ndva.zeta2)
         # Only Status.OK counts unless not-periodic responses are kept for display, so a
         # chaotic start-up may end the row at once.
         b = steady_state_batch(scenario, P, chunk=int(chunk),

@@ -161,7 +161,7 @@ class Explorer:
         for key, field in FIELDS.items():
             # Text, not FloatText: a number widget puts the old value back on "abc" and
             # clamps a bounded one, silently; here every text is checked and answered.
-            c[key] = W.Text(description=field.description(s.n_blades), style=style,
+            c[key] = W.Text(description=field.description(s.system.n_blades), style=style,
                             layout=wide, continuous_update=False)
             self._messages[key] = W.HTML(layout=W.Layout(width="340px"))
             self._messages[key].add_class(f"ndva-message-{key.replace('_', '-')}")
@@ -381,6 +381,6 @@ class Explorer:
         for key, value in reading_values(s).items():
             self._set_field(key, value)
         for key, field in FIELDS.items():
-            self.controls[key].description = field.description(s.n_blades)
+            self.controls[key].description = field.description(s.system.n_blades)
         self._show_design()
         self.update()

@@ -80,7 +80,7 @@ def attenuation_svg(r: ExplorerResult, width: int = _FIGURE_PIXELS, height: int 
                    f"text-anchor='end'>{t:g}</text>")
     for k, v in enumerate(a):
         cx = left + (k + 0.5) * slot
-        color = _BPF_COLOR if k == s.bpf_index else _BAR_COLOR
+        color = _BPF_COLOR if k == s.system.bpf_index else _BAR_COLOR
         if np.isfinite(v):
             y0, y1 = sorted((y(0.0), y(v)))
             out.append(f"<rect class='ndva-bar' x='{cx - 0.35 * slot:.1f}' y='{y0:.1f}' "
@@ -91,8 +91,8 @@ def attenuation_svg(r: ExplorerResult, width: int = _FIGURE_PIXELS, height: int 
                    f"text-anchor='middle' font-size='9'>"
                    f"{'n/a' if np.isnan(v) else f'{v:.1f}%'}</text>")
         out.append(f"<text x='{cx:.1f}' y='{top + plot_h + 14}' text-anchor='middle' "
-                   f"font-size='9'>{s.harmonics[k]}/rev<tspan x='{cx:.1f}' dy='12'>"
-                   f"{s.f[k]:.1f} Hz</tspan></text>")
+                   f"font-size='9'>{s.system.harmonics[k]}/rev<tspan x='{cx:.1f}' dy='12'>"
+                   f"{s.system.f[k]:.1f} Hz</tspan></text>")
     out.append(f"<line x1='{left}' x2='{left + plot_w}' y1='{y(0.0):.1f}' y2='{y(0.0):.1f}' "
                f"stroke='black' stroke-width='0.8'/>")
     out.append(f"<text x='14' y='{top + plot_h / 2:.0f}' text-anchor='middle' "
@@ -101,6 +101,6 @@ def attenuation_svg(r: ExplorerResult, width: int = _FIGURE_PIXELS, height: int 
                f"{html.escape(r.label)}: {html.escape(r.verdict)}</text>")
     lx = left + plot_w - 100
     out.append(f"<rect x='{lx}' y='26' width='12' height='10' fill='{_BPF_COLOR}'/>"
-               f"<text x='{lx + 16}' y='35'>BPF ({s.harmonics[s.bpf_index]}/rev)</text>")
+               f"<text x='{lx + 16}' y='35'>BPF ({s.system.n_blades}/rev)</text>")
     out.append("</svg>")
     return "".join(out)

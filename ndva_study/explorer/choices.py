@@ -102,7 +102,7 @@ def absorber_of(choice: str, scenario: Scenario, typed: Mapping[str, float] | No
         For values that are no physical absorber (the message names the field).
     """
     if choice == DVA:
-        return Absorber(scenario.m2, scenario.zeta2, scenario.k2)
+        return Absorber(scenario.ndva.m2, scenario.ndva.zeta2, scenario.dva.a1)
     if choice == TABLE1_NDVA:
         return table1_absorber(scenario)
     if choice == TYPED_IN:
@@ -111,10 +111,10 @@ def absorber_of(choice: str, scenario: Scenario, typed: Mapping[str, float] | No
             raise ValueError(f"absorber: {TYPED_IN} needs m2, a1, a3 and a5; missing "
                              f"{missing}")
         assert typed is not None
-        return Absorber.from_design_row([typed[k] for k in ABSORBER_KEYS], scenario.zeta2)
+        return Absorber.from_design_row([typed[k] for k in ABSORBER_KEYS], scenario.ndva.zeta2)
     designs = ga_designs(results_dir)
     if choice in designs:
         return Absorber.from_design_row(read_ga_result(designs[choice]).best_X,
-                                        scenario.zeta2)
+                                        scenario.ndva.zeta2)
     raise ValueError(f"absorber: unknown choice {choice!r}; expected one of "
                      f"{absorber_choices(results_dir)}")

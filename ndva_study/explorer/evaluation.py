@@ -12,7 +12,6 @@ The absorbers are hardware: a rotor-speed factor detunes them, it does not retun
 
 from __future__ import annotations
 
-import dataclasses
 import math
 import time
 from dataclasses import dataclass
@@ -103,10 +102,10 @@ def twice_bpf_index(scenario: Scenario) -> int | None:
     Returns
     -------
     int or None
-        Its index in ``scenario.f`` and ``scenario.F0``; None if the reading has no
+        Its index in ``scenario.system.f`` and ``scenario.system.F0``; None if the reading has no
         excitation there.
     """
-    idx = np.flatnonzero(scenario.harmonics == 2 * scenario.n_blades)
+    idx = np.flatnonzero(scenario.system.harmonics == 2 * scenario.system.n_blades)
     return int(idx[0]) if idx.size else None
 
 
@@ -126,9 +125,9 @@ def reading_values(scenario: Scenario) -> dict[str, float]:
         :data:`ndva_study.explorer.FIELDS`.
     """
     i8 = twice_bpf_index(scenario)
-    return {"F_bpf": float(scenario.F0[scenario.bpf_index]),
-            "F_8rev": float(scenario.F0[i8]) if i8 is not None else 0.0,
-            "zeta1": scenario.zeta1}
+    return {"F_bpf": float(scenario.system.F0[scenario.system.bpf_index]),
+            "F_8rev": float(scenario.system.F0[i8]) if i8 is not None else 0.0,
+            "zeta1": scenario.system.zeta1}
 
 
 def configure(scenario: Scenario, settings: Settings) -> Scenario:
@@ -150,17 +149,17 @@ def configure(scenario: Scenario, settings: Settings) -> Scenario:
     if settings.zeta1 is not None:
         changes["zeta1"] = settings.zeta1
     if settings.F_bpf is not None or settings.F_8rev is not None:
-        F0 = scenario.F0.copy()
+        F0 = scenario.system.F0.copy()
         if settings.F_bpf is not None:
-            F0[scenario.bpf_index] = settings.F_bpf
+            F0[scenario.system.bpf_index] = settings.F_bpf
         if settings.F_8rev is not None:
             i = twice_bpf_index(scenario)
             if i is None:
                 raise ValueError(f"F_8rev: the reading {scenario.name!r} has no excitation "
-                                 f"at {2 * scenario.n_blades}/rev; expected None")
+                                 f"at {2 * scenario.system.n_blades}/rev; expected None")
             F0[i] = settings.F_8rev
         changes["F0"] = F0
-    s = dataclasses.replace(scenario, **changes) if changes else scenario
+    s = scenario.with_values(**changes) if changes else scenario
     return s.with_force_scale(settings.force_scale).with_rotor_speed(
         settings.rotor_speed_factor)
 
@@ -215,7 +214,7 @@ class ExplorerResult:
     @property
     def bpf_attenuation(self) -> float:
         """Attenuation (%) at the blade-passing frequency."""
-        return float(self.attenuation[self.scenario.bpf_index])
+        return float(self.attenuation[self.scenario.system.bpf_index])
 
 
 def compute(scenario: Scenario, absorber: Absorber, settings: Settings = Settings(),

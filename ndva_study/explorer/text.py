@@ -62,12 +62,12 @@ def format_result(r: ExplorerResult) -> str:
     s, ab = r.scenario, r.absorber
     lines = [f"{r.label}: m2 = {ab.m2:.3f} kg, a1 = {ab.a1:.4g} N/m, a3 = {ab.a3:.4g} N/m^3, "
              f"a5 = {ab.a5:.4g} N/m^5, zeta2 = {ab.zeta2:g}",
-             f"reading {s.name!r}: f_rot = {s.f_rot:.3f} Hz, BPF = {s.BPF:.3f} Hz, "
-             f"zeta1 = {s.zeta1:g}",
+             f"reading {s.name!r}: f_rot = {s.system.f_rot:.3f} Hz, BPF = {s.system.BPF:.3f} Hz, "
+             f"zeta1 = {s.system.zeta1:g}",
              "harmonic     f (Hz)     F0 (N)   alone (um)    with (um)   attenuation (%)"]
-    for k in range(s.f.size):
-        mark = "  <- BPF" if k == s.bpf_index else ""
-        lines.append(f"{s.harmonics[k]:>5}/rev {s.f[k]:10.2f} {s.F0[k]:10.1f} "
+    for k in range(s.system.f.size):
+        mark = "  <- BPF" if k == s.system.bpf_index else ""
+        lines.append(f"{s.system.harmonics[k]:>5}/rev {s.system.f[k]:10.2f} {s.system.F0[k]:10.1f} "
                      f"{r.amplitudes_alone[k] * 1e6:12.4f} {r.amplitudes[k] * 1e6:12.4f} "
                      f"{r.attenuation[k]:14.1f}{mark}")
     lines.append(f"Eq. (12), equal weights: {r.fitness * 1e6:.3f} um; stroke "
@@ -88,13 +88,13 @@ def result_html(r: ExplorerResult) -> str:
     seconds = f"<span class='ndva-seconds'>(computed in {r.seconds:.2f} s)</span>"
     if not r.periodic:
         return (f"<div class='ndva-result ndva-no-result' style='color:#b00'>"
-                f"<b>{html.escape(r.label)}</b> at {r.scenario.f_rot:.3f} Hz rotor: "
+                f"<b>{html.escape(r.label)}</b> at {r.scenario.system.f_rot:.3f} Hz rotor: "
                 f"<span class='ndva-not-periodic'>{html.escape(failure_message(r))}</span> "
                 f"{seconds}</div>")
     return (
         f"<div class='ndva-result'>"
-        f"<b>{html.escape(r.label)}</b> at {r.scenario.f_rot:.3f} Hz rotor, BPF "
-        f"{r.scenario.BPF:.2f} Hz: attenuation at the BPF "
+        f"<b>{html.escape(r.label)}</b> at {r.scenario.system.f_rot:.3f} Hz rotor, BPF "
+        f"{r.scenario.system.BPF:.2f} Hz: attenuation at the BPF "
         f"<span class='ndva-bpf-attenuation'>{r.bpf_attenuation:.1f}</span> %, "
         f"Eq. (12) <span class='ndva-fitness'>{r.fitness * 1e6:.3f}</span> µm, stroke "
         f"<span class='ndva-stroke'>{r.stroke * 1e3:.3f}</span> mm, "

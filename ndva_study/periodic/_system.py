@@ -82,11 +82,11 @@ def shooting_absorber(scenario: Scenario, absorber: str | Absorber | None) -> Ab
 
 def build_system(scenario: Scenario, ab: Absorber, N: int) -> System:
     """The :class:`System` of ``scenario`` and ``ab`` at N steps per rotor period."""
-    period = 1.0 / scenario.f_rot
+    period = 1.0 / scenario.system.f_rot
     circle = cos_sin_2pi(N)
-    return System(m1=scenario.m1, c1=scenario.c1, k1=scenario.k1, ab=ab,
+    return System(m1=scenario.system.m1, c1=scenario.system.c1, k1=scenario.system.k1, ab=ab,
                   Fh=force_table(scenario, N), N=N, dt=period / N,
-                  harm=np.ascontiguousarray(scenario.harmonics),
+                  harm=np.ascontiguousarray(scenario.system.harmonics),
                   xmax=divergence_limit(scenario), period=period, cos_t=circle.cos,
                   sin_t=circle.sin)
 
@@ -94,7 +94,7 @@ def build_system(scenario: Scenario, ab: Absorber, N: int) -> System:
 def checked_steps(scenario: Scenario, steps_per_period: int | None) -> int:
     """Steps per period: the scenario's by default, else a whole number that resolves it."""
     if steps_per_period is None:
-        return scenario.steps_per_period
+        return scenario.settings.steps_per_period
     need = min_steps_per_period(scenario)
     if (isinstance(steps_per_period, bool) or not isinstance(steps_per_period, int | np.integer)
             or steps_per_period < need):

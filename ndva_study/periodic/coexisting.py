@@ -73,7 +73,7 @@ def find_coexisting(scenario: Scenario, absorber: str | Absorber | None = "nonli
     spread : float
         Largest random stroke in units of ``X`` (-).
     steps_per_period : int, optional
-        RK4 steps per period (default ``scenario.steps_per_period``), at least
+        RK4 steps per period (default ``scenario.settings.steps_per_period``), at least
         :func:`~ndva_study.scenario.min_steps_per_period`.
     tol, max_iter
         As for :func:`solve_periodic`.
@@ -101,7 +101,7 @@ def find_coexisting(scenario: Scenario, absorber: str | Absorber | None = "nonli
     X = abs(base[2] - base[0])
     if ab.a3 < 0 < ab.a5:
         X = max(X, math.sqrt(-3.0 * ab.a3 / (10.0 * ab.a5)))
-    w = 2.0 * np.pi * scenario.BPF
+    w = 2.0 * np.pi * scenario.system.BPF
     found: list[PeriodicSolution] = []
     hits: list[int] = []
     failed = 0

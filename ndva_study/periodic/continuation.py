@@ -57,12 +57,13 @@ SweepDirection = Literal["up", "down", "both"]
 
 def _row(s: Scenario, sol: PeriodicSolution) -> dict:
     row = {
-        "f_rot": s.f_rot, "amp_bpf": sol.amplitudes[s.bpf_index], "fitness": sol.fitness,
+        "f_rot": s.system.f_rot, "amp_bpf": sol.amplitudes[s.system.bpf_index],
+        "fitness": sol.fitness,
         "stroke": sol.stroke, "max_floquet": sol.max_multiplier, "stable": sol.stable,
         "instability": sol.instability if sol.converged else "unknown",
         "converged": sol.converged, "iterations": sol.iterations, "residual": sol.residual,
     }
-    for h, a in zip(s.harmonics, sol.amplitudes, strict=True):
+    for h, a in zip(s.system.harmonics, sol.amplitudes, strict=True):
         row[f"A_{h}"] = a
     return row
 
@@ -283,7 +284,7 @@ def arclength_branch(scenario: Scenario, absorber: str | Absorber | None = "nonl
     factor_scale : float
         Unit of the rotor-speed factor in the arclength norm (-).
     steps_per_period : int, optional
-        RK4 steps per period of every shot (default ``scenario.steps_per_period``; the
+        RK4 steps per period of every shot (default ``scenario.settings.steps_per_period``; the
         starting solve may refine it).
     tol : float
         Tolerance on the scaled shooting residual of each point.
@@ -326,7 +327,7 @@ def arclength_branch(scenario: Scenario, absorber: str | Absorber | None = "nonl
     X = first.stroke
     if ab.a3 < 0 < ab.a5:
         X = max(X, math.sqrt(-3.0 * ab.a3 / (10.0 * ab.a5)))
-    D = np.array([X, X * 2 * np.pi * scenario.BPF, X, X * 2 * np.pi * scenario.BPF])
+    D = np.array([X, X * 2 * np.pi * scenario.system.BPF, X, X * 2 * np.pi * scenario.system.BPF])
 
     def residual(u):
         y, p = u[:4] * D, p0 + u[4] * factor_scale
@@ -335,7 +336,7 @@ def arclength_branch(scenario: Scenario, absorber: str | Absorber | None = "nonl
             return None
         G = (shot.yT - y) / D
         Gz = (shot.monodromy - np.eye(4)) * D[None, :] / D[:, None]
-        T = 1.0 / s.f_rot
+        T = 1.0 / s.system.f_rot
         Gq = shot.sensitivity[:, 4] * (-T / p) * factor_scale / D
         return _Evaluated(G, np.column_stack([Gz, Gq]), s, sys, shot)
 

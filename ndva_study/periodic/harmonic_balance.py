@@ -73,7 +73,7 @@ def solve_harmonic_balance(scenario: Scenario, absorber: str | Absorber | None =
         Tolerance on the largest equation residual relative to the largest force ``F0``.
     steps_per_period : int, optional
         RK4 steps of the one-period shot from the harmonic-balance state that gives the
-        Floquet multipliers (the monodromy matrix); default ``scenario.steps_per_period``.
+        Floquet multipliers (the monodromy matrix); default ``scenario.settings.steps_per_period``.
 
     Returns
     -------
@@ -88,7 +88,7 @@ def solve_harmonic_balance(scenario: Scenario, absorber: str | Absorber | None =
         ``n_samples`` below ``6H + 1`` or a bad ``steps_per_period``.
     """
     ab = shooting_absorber(scenario, absorber)
-    hmax = int(scenario.harmonics.max())
+    hmax = int(scenario.system.harmonics.max())
     H = 3 * hmax if H is None else H
     if isinstance(H, bool) or not isinstance(H, int | np.integer) or hmax > H:
         raise ValueError(f"H: expected a whole number >= {hmax} (the highest forced "
@@ -99,14 +99,14 @@ def solve_harmonic_balance(scenario: Scenario, absorber: str | Absorber | None =
         raise ValueError(f"n_samples: expected a whole number >= 6H+1 = {need}, got {M!r}")
     N = checked_steps(scenario, steps_per_period)
     s = scenario
-    Om = 2.0 * np.pi * s.f_rot
+    Om = 2.0 * np.pi * s.system.f_rot
     E, P, D = _hb_matrices(H, int(M), Om)
     n = 2 * H + 1
     D2 = D @ D
-    L1 = s.k1 * np.eye(n) + s.c1 * D + s.m1 * D2
+    L1 = s.system.k1 * np.eye(n) + s.system.c1 * D + s.system.m1 * D2
     L2 = ab.m2 * D2
     f = np.zeros(n)
-    f[s.harmonics] = s.F0
+    f[s.system.harmonics] = s.system.F0
     cz = 2.0 * ab.zeta2 * math.sqrt(ab.m2)
     ED = E @ D
 
@@ -122,7 +122,7 @@ def solve_harmonic_balance(scenario: Scenario, absorber: str | Absorber | None =
         return G, gx, gv, xr
 
     X = max(abs(linear_guess(s, ab)[2] - linear_guess(s, ab)[0]), 1e-12)
-    Fs = float(np.max(s.F0))
+    Fs = float(np.max(s.system.F0))
 
     def fun(u):
         c1, cr = u[:n] * X, u[n:] * X
@@ -134,13 +134,14 @@ def solve_harmonic_balance(scenario: Scenario, absorber: str | Absorber | None =
         return R, J
 
     if start is None:
-        w = 2.0 * np.pi * s.f
+        w = 2.0 * np.pi * s.system.f
         c2 = 2.0 * ab.zeta2 * math.sqrt(ab.m2 * ab.a1)
-        X1 = s.F0 * receptance_2dof(w, s.m1, s.k1, s.c1, ab.m2, ab.a1, c2)
+        sy = s.system
+        X1 = sy.F0 * receptance_2dof(w, sy.m1, sy.k1, sy.c1, ab.m2, ab.a1, c2)
         z2 = ab.a1 + 1j * c2 * w
         XR = X1 * z2 / (z2 - ab.m2 * w**2) - X1
         u0 = np.zeros(2 * n)
-        h = s.harmonics
+        h = s.system.harmonics
         u0[h], u0[H + h] = X1.real / X, -X1.imag / X
         u0[n + h], u0[n + H + h] = XR.real / X, -XR.imag / X
     else:
@@ -154,7 +155,7 @@ def solve_harmonic_balance(scenario: Scenario, absorber: str | Absorber | None =
     _, _, _, xr = forces(cr)
     v1 = D @ c1
     y0 = np.array([E[0] @ c1, E[0] @ v1, E[0] @ (c1 + cr), E[0] @ (v1 + D @ cr)])
-    h = s.harmonics
+    h = s.system.harmonics
     amps = np.hypot(c1[h], c1[H + h])
     samps = np.hypot(cr[h], cr[H + h])
     converged = bool(res <= tol and np.all(np.isfinite(sol.x)))
@@ -172,4 +173,4 @@ def solve_harmonic_balance(scenario: Scenario, absorber: str | Absorber | None =
                             stroke_amplitudes=samps, floquet=lam,
                             stable=bool(converged and np.all(np.abs(lam) < 1.0)),
                             residual=res, iterations=int(sol.nfev), converged=converged,
-                            period=1.0 / s.f_rot, steps_per_period=N, message=msg)
+                            period=1.0 / s.system.f_rot, steps_per_period=N, message=msg)

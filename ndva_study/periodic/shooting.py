@@ -221,9 +221,9 @@ def linear_guess(scenario: Scenario, absorber: str | Absorber | None = "nonlinea
     """
     ab = shooting_absorber(scenario, absorber)
     s = scenario
-    w = 2.0 * np.pi * s.f
+    w = 2.0 * np.pi * s.system.f
     c2 = 2.0 * ab.zeta2 * math.sqrt(ab.m2 * ab.a1)
-    X1 = s.F0 * receptance_2dof(w, s.m1, s.k1, s.c1, ab.m2, ab.a1, c2)
+    X1 = s.system.F0 * receptance_2dof(w, s.system.m1, s.system.k1, s.system.c1, ab.m2, ab.a1, c2)
     z2 = ab.a1 + 1j * c2 * w
     X2 = X1 * z2 / (z2 - ab.m2 * w**2)
     return np.array([X1.real.sum(), (1j * w * X1).real.sum(), X2.real.sum(),
@@ -350,7 +350,7 @@ def solve_periodic(scenario: Scenario, absorber: str | Absorber | None = "nonlin
     ``Φ(T) - I`` from the variational equations, and a backtracking line search. When the
     stiffest linearised mode met on the converged orbit is under-resolved (``ω dt > 0.35``,
     the limit of the fast time integrator) the step count is multiplied by a power of two
-    and Newton resumes, up to 16 times ``scenario.steps_per_period``; beyond that the
+    and Newton resumes, up to 16 times ``scenario.settings.steps_per_period``; beyond that the
     solution is reported as not converged (RK4 with too large a step has spurious
     periodic orbits).
 
@@ -368,7 +368,7 @@ def solve_periodic(scenario: Scenario, absorber: str | Absorber | None = "nonlin
         of the linearised system (:func:`linear_guess`): no transient to integrate, but
         for a strongly nonlinear response Newton may converge elsewhere or not at all.
     steps_per_period : int, optional
-        RK4 steps per period (default ``scenario.steps_per_period``).
+        RK4 steps per period (default ``scenario.settings.steps_per_period``).
     tol : float
         Tolerance on the scaled residual (see :attr:`PeriodicSolution.residual`).
     max_iter : int
@@ -436,7 +436,7 @@ def monodromy(scenario: Scenario, absorber: str | Absorber | None, y0: ArrayLike
     y0 : array_like, shape (4,)
         State ``(x1, ẋ1, x2, ẋ2)`` at ``t = 0`` (m, m/s).
     steps_per_period : int, optional
-        RK4 steps per period (default ``scenario.steps_per_period``), at least
+        RK4 steps per period (default ``scenario.settings.steps_per_period``), at least
         :func:`~ndva_study.scenario.min_steps_per_period`.
 
     Returns
@@ -472,7 +472,7 @@ def periodic_orbit(scenario: Scenario, absorber: str | Absorber | None,
         A solution, whose ``y0`` and step count are used, or a state ``(x1, ẋ1, x2, ẋ2)``
         at ``t = 0`` (m, m/s).
     steps_per_period : int, optional
-        RK4 steps per period for a state (default ``scenario.steps_per_period``); ignored
+        RK4 steps per period for a state (default ``scenario.settings.steps_per_period``); ignored
         for a :class:`PeriodicSolution`.
 
     Returns

@@ -40,12 +40,12 @@ def warm_up() -> dict[str, float]:
     """
     s = load_scenario(reference_scenario_path())
     t1 = table1_absorber(s)
-    rows = np.array([[s.m2, s.zeta2, s.k2, 0.0, 0.0], [t1.m2, t1.zeta2, t1.a1, t1.a3, t1.a5]])
+    rows = np.array([s.dva.kernel_row, t1.kernel_row])
     parts: dict[str, Callable[[], object]] = {
         "steady_state_batch": lambda: (steady_state_batch(s, rows),
                                        steady_state_batch(s, np.ones((1, 5)),
                                                           has_absorber=False)),
-        "simulate": lambda: simulate(s, "linear", t_end=4.0 / s.f_rot),
+        "simulate": lambda: simulate(s, "linear", t_end=4.0 / s.system.f_rot),
         "solve_periodic": lambda: solve_periodic(s, t1, guess="linear"),
         "portable": lambda: (portable.exp10(np.array([0.5])), portable.log10(np.array([2.0])),
                              portable.power(np.array([2.0]), np.array([0.5]))),

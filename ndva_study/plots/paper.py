@@ -89,8 +89,8 @@ def force_displacement_plot(scenario: Scenario, ndvas: Mapping[str, Absorber],
     -------
     matplotlib.figure.Figure
     """
-    springs: dict[str, Absorber] = {linear_label: Absorber(scenario.m2, scenario.zeta2,
-                                                           scenario.k2)}
+    springs: dict[str, Absorber] = {linear_label: Absorber(scenario.ndva.m2, scenario.ndva.zeta2,
+                                                           scenario.dva.a1)}
     springs.update(ndvas)
     n = len(springs)
     fig, axes = plt.subplots(1, n, figsize=(max(7.0, 2.9 * n), 3.3))
@@ -108,7 +108,7 @@ def force_displacement_plot(scenario: Scenario, ndvas: Mapping[str, Absorber],
         stroke = float(stroke) if stroke is not None and np.isfinite(stroke) else None
         span = max(1.0, 1.15 * stroke / xr) if stroke else 1.0
         u = np.linspace(-span, span, 801)
-        F_ref = scenario.k2 * xr
+        F_ref = scenario.dva.a1 * xr
         color = COLORS[i % len(COLORS)]
         if stroke:
             ax.axvspan(-stroke / xr, stroke / xr, color=color, alpha=0.12, lw=0, zorder=0,
@@ -168,12 +168,12 @@ def time_history_plot(scenario: Scenario, histories: Mapping[str, TimeHistory],
     axes = np.atleast_1d(axes)
     for i, (ax, lab) in enumerate(zip(axes, labels, strict=True)):
         h = histories[lab]
-        ax.plot(scenario.omega_n * h.t, h.x1 / x_max, lw=0.4, color=COLORS[i % len(COLORS)])
+        ax.plot(scenario.system.omega_n * h.t, h.x1 / x_max, lw=0.4, color=COLORS[i % len(COLORS)])
         ax.set_title(f"({chr(97 + i)}) {lab}", loc="left")
         ax.set_ylabel("$x_1 / \\max|x_1^{DVA}|$")
     axes[-1].set_xlabel("$\\omega_n t$")
     # The paper's axis is omega_n t; seconds on top, for a reader who thinks in time.
-    w = scenario.omega_n
+    w = scenario.system.omega_n
     seconds = axes[0].secondary_xaxis("top", functions=(lambda x: x / w, lambda t: t * w))
     seconds.set_xlabel("$t$ (s)")
     fig.tight_layout()
@@ -208,13 +208,13 @@ def spectrum_plot(scenario: Scenario, spectra: Mapping[str, tuple[NDArray, NDArr
     fig, axes = plt.subplots(len(labels), 1, figsize=(7.0, 1.9 * len(labels)), sharex=True,
                              sharey=True)
     axes = np.atleast_1d(axes)
-    to_ratio = 2.0 * np.pi / scenario.omega_n
+    to_ratio = 2.0 * np.pi / scenario.system.omega_n
     for i, (ax, lab) in enumerate(zip(axes, labels, strict=True)):
         fr, amp = spectra[lab]
         keep = fr * to_ratio <= f_max_ratio
         ax.semilogy(fr[keep] * to_ratio, amp[keep] / norm, lw=0.6,
                     color=COLORS[i % len(COLORS)], zorder=2)
-        for fi in scenario.f:
+        for fi in scenario.system.f:
             ax.axvline(fi * to_ratio, color="0.8", lw=0.5, ls=":", zorder=0)
         ax.set_title(f"({chr(97 + i)}) {lab}", loc="left")
         ax.set_ylabel("amplitude / max$|x_1^{DVA}|$")
@@ -226,7 +226,7 @@ def spectrum_plot(scenario: Scenario, spectra: Mapping[str, tuple[NDArray, NDArr
     # A band above the data (16 % of the log range) for the BPF's triangle and label.
     lo, hi = axes[0].get_ylim()
     axes[0].set_ylim(lo, hi * (hi / lo) ** 0.16)
-    x_bpf = scenario.BPF * to_ratio
+    x_bpf = scenario.system.BPF * to_ratio
     for ax in axes:
         # 5 points below the top edge, in the band: x in data, y in axes coordinates.
         top = ax.get_xaxis_transform() + ScaledTranslation(0.0, -5.0 / 72.0,
@@ -272,17 +272,17 @@ def attenuation_plot(scenario: Scenario, attenuations: Mapping[str, NDArray],
     fig, axes = plt.subplots(len(labels), 1, figsize=(7.0, 0.3 + 2.2 * len(labels)),
                              sharex=True, sharey=True)
     axes = np.atleast_1d(axes)
-    pos = np.arange(scenario.f.size)
+    pos = np.arange(scenario.system.f.size)
     shown = [np.asarray(v, dtype=float) for v in attenuations.values()]
     shown += [np.asarray(markers[k], dtype=float) for k in labels
               if markers is not None and k in markers]
     finite = np.concatenate([v[np.isfinite(v)] for v in shown] + [np.zeros(1)])
-    bpf_order = scenario.harmonics[scenario.bpf_index]
+    bpf_order = scenario.system.harmonics[scenario.system.bpf_index]
     placed = []  # (axes, label, column, tick-mark value or NaN)
     for i, (ax, lab) in enumerate(zip(axes, labels, strict=True)):
         a = np.asarray(attenuations[lab], dtype=float)
         color = COLORS[i % len(COLORS)]
-        colors = [_BPF_GREY if k == scenario.bpf_index else color for k in range(a.size)]
+        colors = [_BPF_GREY if k == scenario.system.bpf_index else color for k in range(a.size)]
         ax.bar(pos, np.nan_to_num(a), color=colors, width=0.7, zorder=2)
         handles = [Patch(color=_BPF_GREY, label=f"BPF ({bpf_order}/rev)")]
         m = np.full(a.size, np.nan)
@@ -307,7 +307,8 @@ def attenuation_plot(scenario: Scenario, attenuations: Mapping[str, NDArray],
     lo, hi = min(0.0, float(finite.min())), max(100.0, float(finite.max()))
     axes[0].set_ylim(lo - 0.03 * (hi - lo), hi + 0.02 * (hi - lo))  # every bar and tick mark
     axes[-1].set_xticks(pos, [f"{h}/rev\n{fi:.1f} Hz" for h, fi in
-                              zip(scenario.harmonics, scenario.f, strict=True)], fontsize=7)
+                              zip(scenario.system.harmonics, scenario.system.f, strict=True)],
+                             fontsize=7)
     fig.tight_layout()
     _fit_bar_labels(axes[0], placed)
     fig.tight_layout()

@@ -66,17 +66,17 @@ def frf_plot(scenario: Scenario, absorbers: Mapping[str, str | Absorber | None],
         For a nonlinear absorber, which has no frequency response.
     """
     r = np.linspace(0.02, ratio_max, n)
-    w = r * scenario.omega_n
-    curves = {lab: np.abs(receptance(scenario, ab, w)) * scenario.k1
+    w = r * scenario.system.omega_n
+    curves = {lab: np.abs(receptance(scenario, ab, w)) * scenario.system.k1
               for lab, ab in absorbers.items()}
     styles = _coincidence_styles(list(curves.values()))
     fig, ax = plt.subplots(figsize=(7.0, 3.0))
     for i, ((lab, y), ls) in enumerate(zip(curves.items(), styles, strict=True)):
         ax.semilogy(r, y, lw=1.2 if ls == LINESTYLES[0] else 1.0, ls=ls,
                     color=COLORS[i % len(COLORS)], label=lab, zorder=2 + 0.01 * i)
-    for h, fi in zip(scenario.harmonics, scenario.f, strict=True):
-        x = 2.0 * np.pi * fi / scenario.omega_n
-        ax.axvline(x, color="0.3" if h == scenario.n_blades else "0.75", lw=0.6, ls=":",
+    for h, fi in zip(scenario.system.harmonics, scenario.system.f, strict=True):
+        x = 2.0 * np.pi * fi / scenario.system.omega_n
+        ax.axvline(x, color="0.3" if h == scenario.system.n_blades else "0.75", lw=0.6, ls=":",
                    zorder=1)
         ax.annotate(f"{h}", (x, 1.0), xycoords=("data", "axes fraction"), ha="center",
                     va="bottom", fontsize=6)
@@ -205,7 +205,7 @@ def table1_force_plot(scan, paper_ndva: float, dva_exact: float) -> Figure:
 
 def _relative_bpf(scenario: Scenario, factors: NDArray, amp_bpf: NDArray) -> NDArray:
     """BPF amplitude over the primary alone's at the same rotor speed (exact FRF)."""
-    b = scenario.bpf_index
+    b = scenario.system.bpf_index
     alone = np.array([linear_amplitudes(scenario.with_rotor_speed(f), None)[b]
                       for f in factors])
     return np.asarray(amp_bpf) / alone

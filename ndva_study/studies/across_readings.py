@@ -181,7 +181,7 @@ def acceleration_table(evidence: Evidence) -> pd.DataFrame:
             columns[label] = name
     rows = []
     for label, col in columns.items():
-        for h, f in zip(s.harmonics, s.f, strict=True):
+        for h, f in zip(s.system.harmonics, s.system.f, strict=True):
             x = float(amps.loc[int(h), col])
             rows.append({"harmonic": int(h), "f": float(f), "design": label,
                          "x_um": 1e6 * x, "a_g": float(acceleration_g(f, x))})
@@ -214,16 +214,16 @@ def figure_signature(evidence: Evidence) -> dict[str, Any]:
     """
     s = evidence.scenario
     m = evidence.measures
-    fn = s.omega_n / (2.0 * math.pi)
-    bare = acceleration_g(s.f, evidence.amplitudes["none"].to_numpy())
+    fn = s.system.omega_n / (2.0 * math.pi)
+    bare = acceleration_g(s.system.f, evidence.amplitudes["none"].to_numpy())
     k = int(np.argmax(bare))
     sig = {
         "fig6_peak_dva": m["fig6_peak_dva"], "fig6_peak_ndva": m["fig6_peak_ndva"],
-        "fig6_peak_dva_per_rev": m["fig6_peak_dva"] * fn / s.f_rot,
-        "fig6_peak_ndva_per_rev": m["fig6_peak_ndva"] * fn / s.f_rot,
-        "fig6_bpf_at": s.BPF / fn, "fig6_bpf_share_dva": m["fig6_bpf_share_dva"],
+        "fig6_peak_dva_per_rev": m["fig6_peak_dva"] * fn / s.system.f_rot,
+        "fig6_peak_ndva_per_rev": m["fig6_peak_ndva"] * fn / s.system.f_rot,
+        "fig6_bpf_at": s.system.BPF / fn, "fig6_bpf_share_dva": m["fig6_bpf_share_dva"],
         "fig5_peak_ratio": m["peak_ratio"], "fig5_decay_dva": m["fig5_decay_dva"],
-        "bare_peak_g": float(bare[k]), "bare_peak_per_rev": int(s.harmonics[k]),
+        "bare_peak_g": float(bare[k]), "bare_peak_per_rev": int(s.system.harmonics[k]),
         "plausible": bool(bare[k] <= PLAUSIBLE_G),
     }
     sig["text"] = (
@@ -335,10 +335,11 @@ def _ga_record(r: GAResult) -> dict[str, Any]:
 
 
 def _scenario_numbers(s: Scenario) -> dict[str, Any]:
-    return {"f_rot": s.f_rot, "BPF": s.BPF, "f_n": s.omega_n / (2.0 * math.pi),
-            "n_blades": s.n_blades, "m1": s.m1, "m2": s.m2, "zeta1": s.zeta1,
-            "zeta2": s.zeta2, "k1": s.k1, "k2": s.k2,
-            "F0": [float(v) for v in s.F0], "t_end": s.t_end}
+    return {"f_rot": s.system.f_rot, "BPF": s.system.BPF, "f_n": s.system.omega_n / (2.0 * math.pi),
+            "n_blades": s.system.n_blades, "m1": s.system.m1, "m2": s.ndva.m2,
+            "zeta1": s.system.zeta1,
+            "zeta2": s.ndva.zeta2, "k1": s.system.k1, "k2": s.dva.a1,
+            "F0": [float(v) for v in s.system.F0], "t_end": s.settings.t_end}
 
 
 def run_reading(name: str, statement: str, scenario: Scenario, seeds: Sequence[int],

@@ -128,7 +128,8 @@ def paper_residual(scenario: Scenario) -> tuple[float, dict[str, float]]:
     """RMS difference (percentage points) of the paper's three percentages from ours.
 
     Ours are measured the paper's way: the FFT of x1 over the whole record from rest
-    (``scenario.t_end``), no window (:func:`ndva_study.studies.replication.paper_measures`).
+    (``scenario.settings.t_end``), no window
+    (:func:`ndva_study.studies.replication.paper_measures`).
 
     Parameters
     ----------
@@ -171,7 +172,7 @@ def optimality_gap(scenario: Scenario, bounds: GABounds | None = None,
         The step as a fraction of each gene's range.
     """
     bounds = load_bounds() if bounds is None else bounds
-    t1 = [scenario.m2, TABLE1["a1"], TABLE1["a3"], TABLE1["a5"]]
+    t1 = [scenario.ndva.m2, TABLE1["a1"], TABLE1["a3"], TABLE1["a5"]]
     g0 = design_to_genes([t1], scenario)[0]
     span = bounds.xu - bounds.xl
     G = np.vstack([g0] + [g0 + sign * step * span[j] * np.eye(4)[j]

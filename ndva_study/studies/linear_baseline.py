@@ -78,13 +78,13 @@ def linear_eq12(scenario: Scenario, r: float | NDArray) -> NDArray:
     r = np.asarray(r, dtype=float)
     if np.any(~np.isfinite(r)) or np.any(r <= 0):
         raise ValueError(f"r: expected positive finite tuning ratios, got {r!r}")
-    m2, z2 = scenario.m2, scenario.zeta2
-    k2 = m2 * (2.0 * math.pi * scenario.BPF * r) ** 2
+    m2, z2 = scenario.ndva.m2, scenario.ndva.zeta2
+    k2 = m2 * (2.0 * math.pi * scenario.system.BPF * r) ** 2
     c2 = 2.0 * z2 * np.sqrt(m2 * k2)
-    w = 2.0 * math.pi * np.asarray(scenario.f, dtype=float)
-    H = _amplitude_ratio(w[:, None], scenario.m1, scenario.k1, scenario.c1, m2,
+    w = 2.0 * math.pi * np.asarray(scenario.system.f, dtype=float)
+    H = _amplitude_ratio(w[:, None], scenario.system.m1, scenario.system.k1, scenario.system.c1, m2,
                          k2.reshape(1, -1), c2.reshape(1, -1))
-    A = H * np.asarray(scenario.F0, dtype=float)[:, None]
+    A = H * np.asarray(scenario.system.F0, dtype=float)[:, None]
     I = np.sum(equal_weights(scenario)[:, None] * A, axis=0)
     return I.reshape(r.shape)
 
@@ -166,11 +166,11 @@ def best_linear_absorber(scenario: Scenario, r_bounds: tuple[float, float] = R_B
                           method="bounded", options={"xatol": 1e-10})
     r = float(res.x) if res.fun <= I[j] else float(grid[j])
     eq12 = float(linear_eq12(scenario, r))
-    wr = 2.0 * math.pi * scenario.BPF * r
-    k2 = scenario.m2 * (wr * wr)   # a product, not libm's pow: the same bits on every CPU
+    wr = 2.0 * math.pi * scenario.system.BPF * r
+    k2 = scenario.ndva.m2 * (wr * wr)   # a product, not libm's pow: the same bits on every CPU
     edge = min(abs(r - lo), abs(r - hi)) <= 1e-6 * r
     return LinearBaseline(reading=reading or scenario.name, r=r, k2=k2, eq12=eq12,
-                          m2=scenario.m2, zeta2=scenario.zeta2, r_bounds=(lo, hi),
+                          m2=scenario.ndva.m2, zeta2=scenario.ndva.zeta2, r_bounds=(lo, hi),
                           on_edge=bool(edge), grid_r=grid, grid_eq12=I)
 
 

@@ -290,7 +290,7 @@ def _execute(optimiser: Optimiser, obj: _Counted, seed: int, budget: int, popula
     genes = obj.best_genes
     X = (genes_to_design(genes, s, bounds.a3_sign)[0] if np.all(np.isfinite(genes))
          else np.full(4, np.nan))
-    settings = {**settings, "budget": budget, "max_windows": s.max_windows,
+    settings = {**settings, "budget": budget, "max_windows": s.settings.max_windows,
                 "bounds": bounds.as_dict()}
     counts = {st.slug: int(obj.status_counts[st]) for st in Status}
     best = obj.best if math.isfinite(obj.best) else math.nan

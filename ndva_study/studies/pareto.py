@@ -59,7 +59,7 @@ def _design_table(scenario: Scenario, X: NDArray, A0: NDArray, bounds: GABounds 
     ev = evaluate(X, scenario, not_converged=not_converged, not_periodic=not_converged,
                   k_eff_margin=k_margin)
     att = attenuation_ratio(ev.amplitudes, A0)
-    b = scenario.bpf_index
+    b = scenario.system.bpf_index
     genes = design_to_genes(X, scenario)
     df = pd.DataFrame({
         **{g: genes[:, j] for j, g in enumerate(GENES)},
@@ -103,7 +103,7 @@ class TradeOffProblem(Problem):
         X = genes_to_design(x, self.scenario, self.ga_bounds.a3_sign)
         ev = evaluate(X, self.scenario, k_eff_margin=self.ga_bounds.k_eff_margin)
         att = attenuation_ratio(ev.amplitudes, self.A0)
-        b = self.scenario.bpf_index
+        b = self.scenario.system.bpf_index
         F = np.column_stack([-att[:, b], -np.mean(np.delete(att, b, axis=1), axis=1)])
         ok = ev.valid & np.all(np.isfinite(F), axis=1)
         out["F"] = np.where(ok[:, None], F, self.penalty)
@@ -211,7 +211,7 @@ def pareto_front(scenario: Scenario, *, pop_size: int = 40, n_gen: int = 30, see
     settings = {"algorithm": "pymoo NSGA2", "pop_size": pop_size, "n_gen": n_gen,
                 "seed": seed, **operator_settings(),
                 "objectives": ["-att_bpf", "-att_mean_other"], "bounds": bounds.as_dict(),
-                "max_windows": s.max_windows}
+                "max_windows": s.settings.max_windows}
     return ParetoResult(front=front, evaluated=evaluated, A0=A0,
                         n_evals=int(res.algorithm.evaluator.n_eval), wall_time=wall,
                         settings=settings, scenario=s)
@@ -286,9 +286,9 @@ def linear_family(pareto: ParetoResult, r: ArrayLike = DEFAULT_TUNING_RATIOS,
     else:
         mus = list(positive_grid(mu, "mu", np.array([s.mu])))
     frames = []
-    w = 2.0 * math.pi * s.BPF
+    w = 2.0 * math.pi * s.system.BPF
     for m in dict.fromkeys(round(v, 12) for v in mus):
-        m2 = m * s.m1
+        m2 = m * s.system.m1
         X = np.column_stack([np.full(rr.size, m2), m2 * (rr * w) ** 2, np.zeros(rr.size),
                              np.zeros(rr.size)])
         df = _design_table(s, X, pareto.A0, None, not_converged="keep")

@@ -479,29 +479,29 @@ def reading_scenario(prior: Prior, values: Mapping[str, Any], name: str,
     f_rot = float(values["bpf"]) / n_blades
     shape = prior.shapes[str(values["force_shape"])]
     params = {p: float(values[f"force_{p}"]) for p in shape.parameters}
-    F0 = force_amplitudes(shape, [int(h) for h in ref.harmonics], n_blades,
+    F0 = force_amplitudes(shape, [int(h) for h in ref.system.harmonics], n_blades,
                           float(values["force_bpf"]), params)
     u = prior.unknowns
     why = {k: f"sampled from data/prior.toml [unknowns.{k}]: {u[k].reason}" for k in u}
     changes: dict[str, Change] = {}
-    if f_rot != ref.f_rot:
+    if f_rot != ref.system.f_rot:
         changes["f_rot"] = Change(f_rot, f"BPF / N = {float(values['bpf']):.6g} Hz / "
                                          f"{n_blades}; {why['bpf']}")
-    if n_blades != ref.n_blades:
+    if n_blades != ref.system.n_blades:
         changes["n_blades"] = Change(n_blades, why["n_blades"])
     r = float(values["frequency_ratio"])
     if r != TABLE1["freq_ratio"]:
         changes["frequency_ratio"] = Change(r, why["frequency_ratio"])
-    if float(values["zeta1"]) != ref.zeta1:
+    if float(values["zeta1"]) != ref.system.zeta1:
         changes["zeta1"] = Change(float(values["zeta1"]), why["zeta1"])
     if values["damping_convention"] != "ratio":
         changes["damping_convention"] = Change(str(values["damping_convention"]),
                                                why["damping_convention"])
-    if ref.F0.tolist() != F0:
+    if ref.system.F0.tolist() != F0:
         changes["F0"] = Change(F0, f"shape {shape.name!r} ({shape.reason}) at F_BPF = "
                                    f"{float(values['force_bpf']):.6g} N")
     periods = int(values["record_periods"])
-    if "f_rot" in changes or periods != round(ref.t_end * ref.f_rot):
+    if "f_rot" in changes or periods != round(ref.settings.t_end * ref.system.f_rot):
         changes["t_end"] = Change(periods / f_rot, f"{periods} rotor periods; "
                                                    f"{why['record_periods']}")
     doc = scenario_document(Reading(name, "A reading sampled from data/prior.toml.",
@@ -523,10 +523,11 @@ def bare_peak_g(scenario: Scenario) -> tuple[float, int]:
         The acceleration amplitude (g) and the harmonic order at which it is reached.
     """
     s = scenario
-    x = np.abs(receptance_1dof(2.0 * np.pi * s.f, s.m1, s.k1, s.c1)) * s.F0
-    a = acceleration_g(s.f, x)
+    sy = s.system
+    x = np.abs(receptance_1dof(2.0 * np.pi * sy.f, sy.m1, sy.k1, sy.c1)) * sy.F0
+    a = acceleration_g(s.system.f, x)
     k = int(np.argmax(a))
-    return float(a[k]), int(s.harmonics[k])
+    return float(a[k]), int(s.system.harmonics[k])
 
 
 @dataclass(frozen=True, eq=False)

@@ -376,7 +376,7 @@ def key_numbers_markdown(results: Mapping[str, ReadingResult],
         f"attenuation at the BPF is {dva_bpf_attenuation_exact(s):.1f} % for any forces; "
         f"{REPORTED['dva_bpf']:g} % needs ζ2 = {dva_damping_for_attenuation(s):.4f} instead "
         f"of Table 1's "
-        f"{s.zeta2:g}, or another reading of the damping convention.",
+        f"{s.ndva.zeta2:g}, or another reading of the damping convention.",
         f"- **The paper's own optimum loses on the paper's own objective.** In the reference "
         f"reading the Table 1 NDVA scores {I[TABLE1_NDVA]:.1f} µm on Eq. (12), the DVA "
         f"{I[DVA]:.1f} µm; our GA at the paper's equal mass reaches "

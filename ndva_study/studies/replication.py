@@ -13,7 +13,6 @@ search for the unreported values that best reproduce all three at once is
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import NamedTuple
@@ -66,7 +65,7 @@ def dva_bpf_attenuation_exact(scenario: Scenario) -> float:
     """
     A = linear_amplitudes(scenario, "linear")
     A0 = linear_amplitudes(scenario, "none")
-    return float(attenuation_ratio(A, A0)[scenario.bpf_index])
+    return float(attenuation_ratio(A, A0)[scenario.system.bpf_index])
 
 
 def dva_damping_for_attenuation(scenario: Scenario, target: float | None = None) -> float:
@@ -94,7 +93,7 @@ def dva_damping_for_attenuation(scenario: Scenario, target: float | None = None)
     goal = REPORTED["dva_bpf"] if target is None else target
 
     def gap(z: float) -> float:
-        return dva_bpf_attenuation_exact(dataclasses.replace(scenario, zeta2=z)) - goal
+        return dva_bpf_attenuation_exact(scenario.with_values(zeta2=z)) - goal
 
     lo, hi = 1e-6, 1.0
     if gap(lo) * gap(hi) > 0:
@@ -119,12 +118,12 @@ def force_profile(scenario: Scenario, F_bpf: float, r_2bpf: float, r_other: floa
     Returns
     -------
     numpy.ndarray, shape (n_harmonics,)
-        F0 (N), in the order of ``scenario.f``.
+        F0 (N), in the order of ``scenario.system.f``.
     """
-    h = scenario.harmonics
+    h = scenario.system.harmonics
     F0 = np.full(h.size, r_other * F_bpf)
-    F0[h == scenario.n_blades] = F_bpf
-    F0[h == 2 * scenario.n_blades] = r_2bpf * F_bpf
+    F0[h == scenario.system.n_blades] = F_bpf
+    F0[h == 2 * scenario.system.n_blades] = r_2bpf * F_bpf
     return F0
 
 
@@ -139,14 +138,14 @@ def neighbour_indices(scenario: Scenario) -> list[int]:
     Returns
     -------
     list of int
-        Indices into ``scenario.f``.
+        Indices into ``scenario.system.f``.
     """
-    b = scenario.bpf_index
-    return [i for i in (b - 1, b + 1) if 0 <= i < scenario.f.size]
+    b = scenario.system.bpf_index
+    return [i for i in (b - 1, b + 1) if 0 <= i < scenario.system.f.size]
 
 
 def _measures(scenario: Scenario, att_dva: NDArray, att_ndva: NDArray) -> dict[str, float]:
-    b = scenario.bpf_index
+    b = scenario.system.bpf_index
     return {"dva_bpf": float(att_dva[b]), "ndva_bpf": float(att_ndva[b]),
             "ndva_neighbour": float(max(att_ndva[i] for i in neighbour_indices(scenario)))}
 
@@ -154,7 +153,7 @@ def _measures(scenario: Scenario, att_dva: NDArray, att_ndva: NDArray) -> dict[s
 def _bins(x1: NDArray, scenario: Scenario, n: int, n_skip: int, window: str) -> NDArray:
     """Amplitudes at f_i of samples ``x1[n_skip:n]`` (nearest FFT bin, window-corrected)."""
     freq, amp = amplitude_spectrum(x1[n_skip:n], scenario.dt, window)
-    return amp[np.rint(scenario.f / freq[1]).astype(np.int64)]
+    return amp[np.rint(scenario.system.f / freq[1]).astype(np.int64)]
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -216,7 +215,7 @@ def paper_measures(scenario: Scenario, ndva: Absorber | None = None, *,
         The NDVA; default the paper's Table 1 absorber with the scenario's m2 and zeta2
         (:func:`ndva_study.paper.table1_absorber`).
     t_end : float, optional
-        Record length from rest (s); default ``scenario.t_end``.
+        Record length from rest (s); default ``scenario.settings.t_end``.
     t_start : float
         Start of the analysed part of the record (s), rounded to a sample.
     window : str
@@ -227,7 +226,7 @@ def paper_measures(scenario: Scenario, ndva: Absorber | None = None, *,
     dict of str to float
     """
     ndva = table1_absorber(scenario) if ndva is None else ndva
-    t_end = scenario.t_end if t_end is None else t_end
+    t_end = scenario.settings.t_end if t_end is None else t_end
     r = paper_records(scenario, ndva, t_end)
     n = r.x_none.size - 1
     skip = int(round(t_start / scenario.dt))
@@ -273,7 +272,7 @@ def measurement_sensitivity(scenario: Scenario, ndva: Absorber | None = None, *,
         n = int(round(T / scenario.dt))
         for skip in skip_transient:
             # Skipping keeps the last whole periods of the second half of the record.
-            n_per = scenario.steps_per_period
+            n_per = scenario.settings.steps_per_period
             n_skip = n - (n // 2 // n_per) * n_per if skip else 0
             for w in windows:
                 A0, A1, A2 = (_bins(x, scenario, n, n_skip, w)
@@ -282,7 +281,7 @@ def measurement_sensitivity(scenario: Scenario, ndva: Absorber | None = None, *,
                 rows.append({"record_s": T, "transient": "skipped" if skip else "included",
                              "window": w, **m})
     exact = attenuation_ratio(linear_amplitudes(scenario, "linear"),
-                              linear_amplitudes(scenario, "none"))[scenario.bpf_index]
+                              linear_amplitudes(scenario, "none"))[scenario.system.bpf_index]
     rows.append({"record_s": np.inf, "transient": "none (exact FRF)", "window": "-",
                  "dva_bpf": float(exact), "ndva_bpf": np.nan, "ndva_neighbour": np.nan})
     return pd.DataFrame(rows)
@@ -311,14 +310,14 @@ def table1_force_scan(scenario: Scenario,
     """
     t1 = table1_absorber(scenario)
     P = np.array([[t1.m2, t1.zeta2, t1.a1, t1.a3, t1.a5]])
-    b = scenario.bpf_index
+    b = scenario.system.bpf_index
     rows = []
     for g in scales:
         s = scenario.with_force_scale(g)
         res = steady_state_batch(s, P)
         A0 = linear_amplitudes(s, None)
         att = attenuation_ratio(res.amplitudes[0], A0)
-        rows.append({"scale": float(g), "F_bpf": float(s.F0[b]), "bpf": float(att[b]),
+        rows.append({"scale": float(g), "F_bpf": float(s.system.F0[b]), "bpf": float(att[b]),
                      "below": float(att[b - 1]) if b > 0 else np.nan,
                      "above": float(att[b + 1]) if b + 1 < att.size else np.nan,
                      "stroke": float(res.stroke[0]), "status": Status(int(res.status[0])).label})
@@ -360,7 +359,7 @@ class FigureData(NamedTuple):
     Attributes
     ----------
     histories : dict of str to TimeHistory
-        Fig. 5: the record of x1 from rest over ``scenario.t_end``, per absorber.
+        Fig. 5: the record of x1 from rest over ``scenario.settings.t_end``, per absorber.
     spectra : dict of str to (ndarray, ndarray)
         Fig. 6: the whole-record amplitude spectrum of x1 (Hz, m), per absorber.
     steady : dict of str to ndarray
@@ -415,8 +414,7 @@ def figure_data(scenario: Scenario, absorbers: Mapping[str, Absorber],
     for k, ab in absorbers.items():
         # compare_designs gives every design the scenario's zeta2; an absorber of its own
         # damping is measured in a scenario with that damping.
-        s_k = scenario if ab.zeta2 == scenario.zeta2 else dataclasses.replace(
-            scenario, zeta2=ab.zeta2)
+        s_k = scenario if ab.zeta2 == scenario.ndva.zeta2 else scenario.with_values(zeta2=ab.zeta2)
         bars[k] = (steady.attenuation[k] if s_k is scenario
                    else compare_designs(s_k, {k: designs[k]}).attenuation[k]).to_numpy()
         ticks[k] = compare_designs(s_k, {k: designs[k]},

@@ -70,7 +70,7 @@ def _measure(scenario: Scenario, absorbers: Mapping[str, Absorber], w: NDArray
     b = steady_state_batch(scenario, P)
     A0 = steady_state_batch(scenario, P[:1], has_absorber=False).amplitudes[0]
     I0 = float(np.sum(A0 * w))
-    bpf = scenario.bpf_index
+    bpf = scenario.system.bpf_index
     rows = []
     for i, name in enumerate(absorbers):
         A = b.amplitudes[i]
@@ -78,16 +78,16 @@ def _measure(scenario: Scenario, absorbers: Mapping[str, Absorber], w: NDArray
         st = int(b.status[i])
         I = float(np.sum(A * w)) if b.valid[i] else math.nan
         row = {
-            "absorber": name, "f_rot": scenario.f_rot, "BPF": scenario.BPF,
+            "absorber": name, "f_rot": scenario.system.f_rot, "BPF": scenario.system.BPF,
             "att_bpf": float(att[bpf]), "att_mean": float(np.mean(att)),
             "att_mean_other": float(np.mean(np.delete(att, bpf))),
             "fitness": I, "fitness_none": I0, "fitness_ratio": I / I0,
             "status": Status(st).label, "periodic": st in _PERIODIC,
             "stroke": float(b.stroke[i]), "windows": int(b.windows[i]),
         }
-        for h, a in zip(scenario.harmonics, att, strict=True):
+        for h, a in zip(scenario.system.harmonics, att, strict=True):
             row[f"att_{h}"] = float(a)
-        for h, a in zip(scenario.harmonics, A, strict=True):
+        for h, a in zip(scenario.system.harmonics, A, strict=True):
             row[f"A_{h}"] = float(a)
         rows.append(row)
     return rows
@@ -617,12 +617,12 @@ def periodic_rotor_sweep(scenario: Scenario, absorber: Absorber | str,
     ab = absorber_for(scenario, absorber) if isinstance(absorber, str) else absorber
     w = validate_weights(weights, scenario)
     df = natural_continuation(scenario, ab, fs, direction)
-    cols = [f"A_{h}" for h in scenario.harmonics]
+    cols = [f"A_{h}" for h in scenario.system.harmonics]
     A = df[cols].to_numpy(dtype=float)
     A0 = np.vstack([linear_amplitudes(scenario.with_rotor_speed(f), None)
                     for f in df["factor"]])
     att = attenuation_ratio(A, A0)
-    df["att_bpf"] = att[:, scenario.bpf_index]
+    df["att_bpf"] = att[:, scenario.system.bpf_index]
     df["att_mean"] = np.mean(att, axis=1)
     df["fitness"] = np.sum(A * w, axis=1)
     df["fitness_none"] = np.sum(A0 * w, axis=1)

@@ -141,16 +141,16 @@ def sampled_evidence(scenario: Scenario) -> dict[Judged, Evidence]:
     """
     s = scenario
     t1 = table1_absorber(s)
-    comp = compare_designs(s, {DVA: [s.m2, s.k2, 0.0, 0.0],
+    comp = compare_designs(s, {DVA: [s.ndva.m2, s.dva.a1, 0.0, 0.0],
                                TABLE1_NDVA: [t1.m2, t1.a1, t1.a3, t1.a5]})
     att = comp.attenuation.drop(columns=["F0"]).set_index("harmonic")
     amps = comp.amplitudes.drop(columns=["F0"]).set_index("harmonic")
-    r = paper_records(s, t1, s.t_end)
+    r = paper_records(s, t1, s.settings.t_end)
     # The bins of the paper's measurement, as replication.paper_measures reads them.
     freq, spec_dva = amplitude_spectrum(r.x_dva[:-1], s.dt)
     _, spec_t1 = amplitude_spectrum(r.x_ndva[:-1], s.dt)
     _, spec_none = amplitude_spectrum(r.x_none[:-1], s.dt)
-    k = np.rint(s.f / freq[1]).astype(np.int64)
+    k = np.rint(s.system.f / freq[1]).astype(np.int64)
     rec = pd.DataFrame({DVA: attenuation_ratio(spec_dva[k], spec_none[k]),
                         TABLE1_NDVA: attenuation_ratio(spec_t1[k], spec_none[k])},
                        index=att.index)
@@ -164,7 +164,7 @@ def sampled_evidence(scenario: Scenario) -> dict[Judged, Evidence]:
     def with_stand_in(table: pd.DataFrame) -> pd.DataFrame:
         return table.assign(**{STAND_IN: table[TABLE1_NDVA]})
 
-    b, near = s.bpf_index, neighbour_indices(s)
+    b, near = s.system.bpf_index, neighbour_indices(s)
 
     def paper_three(table: pd.DataFrame) -> dict[str, float]:
         return {"dva_bpf": float(table[DVA].iloc[b]),

@@ -251,11 +251,11 @@ def side_ratios(scenario: Scenario, freq: ArrayLike, spec_ndva: ArrayLike,
     s = scenario
     freq = np.asarray(freq, dtype=float)
     ndva, dva = np.asarray(spec_ndva, dtype=float), np.asarray(spec_dva, dtype=float)
-    b = s.bpf_index
-    away = 0.1 * s.f_rot
-    bands = {"below": (freq > s.f[b - 1] + away) & (freq < s.f[b] - away)}
-    if b + 1 < s.f.size:
-        bands["above"] = (freq > s.f[b] + away) & (freq < s.f[b + 1] - away)
+    b = s.system.bpf_index
+    away = 0.1 * s.system.f_rot
+    bands = {"below": (freq > s.system.f[b - 1] + away) & (freq < s.system.f[b] - away)}
+    if b + 1 < s.system.f.size:
+        bands["above"] = (freq > s.system.f[b] + away) & (freq < s.system.f[b + 1] - away)
     found = {}
     for key, band in bands.items():
         ratio = ndva[band] / dva[band]
@@ -287,7 +287,7 @@ def gather_evidence(scenario: Scenario, ga_equal: Sequence[GAResult | Optimum],
     """
     s = scenario
     t1 = table1_absorber(s)
-    designs: dict[str, Any] = {DVA: [s.m2, s.k2, 0.0, 0.0],
+    designs: dict[str, Any] = {DVA: [s.ndva.m2, s.dva.a1, 0.0, 0.0],
                                TABLE1_NDVA: [t1.m2, t1.a1, t1.a3, t1.a5]}
     variant = {DVA: "", TABLE1_NDVA: ""}
     bounds: dict[str, tuple[str, ...]] = {}
@@ -305,14 +305,14 @@ def gather_evidence(scenario: Scenario, ga_equal: Sequence[GAResult | Optimum],
                           measurement="record").attenuation.drop(columns=["F0"]).set_index(
                               "harmonic")
     paper_way = paper_measures(s, t1)
-    r = paper_records(s, t1, s.t_end)
+    r = paper_records(s, t1, s.settings.t_end)
     peak_ratio = float(np.max(np.abs(r.x_ndva)) / np.max(np.abs(r.x_dva)))
     freq, spec_dva = amplitude_spectrum(r.x_dva[:-1], s.dt)
     _, spec_t1 = amplitude_spectrum(r.x_ndva[:-1], s.dt)
     side = side_ratios(s, freq, spec_t1, spec_dva)
     scan = table1_force_scan(s)
-    fn = s.omega_n / (2.0 * np.pi)
-    bpf_bin = int(np.argmin(np.abs(freq - s.BPF)))
+    fn = s.system.omega_n / (2.0 * np.pi)
+    bpf_bin = int(np.argmin(np.abs(freq - s.system.BPF)))
     quarter = r.x_dva.size // 4
     measures = {
         "dva_exact": dva_bpf_attenuation_exact(s),

@@ -40,12 +40,12 @@ def _at(ev: Evidence, design: str, harmonic: int) -> float:
 
 def _neighbour_best(ev: Evidence, design: str) -> float:
     s = ev.scenario
-    return max(_at(ev, design, int(s.harmonics[i])) for i in neighbour_indices(s))
+    return max(_at(ev, design, int(s.system.harmonics[i])) for i in neighbour_indices(s))
 
 
 def _around(ev: Evidence, design: str) -> float:
     s = ev.scenario
-    rows = [int(s.harmonics[i]) for i in (s.bpf_index, *neighbour_indices(s))]
+    rows = [int(s.system.harmonics[i]) for i in (s.system.bpf_index, *neighbour_indices(s))]
     return float(np.mean([_at(ev, design, h) for h in rows]))
 
 
@@ -55,7 +55,7 @@ def _effective(ev: Evidence, design: str, limit: float) -> list[int]:
 
 def _low(ev: Evidence) -> list[int]:
     s = ev.scenario
-    return [int(h) for h in s.harmonics if h <= s.n_blades // 2]
+    return [int(h) for h in s.system.harmonics if h <= s.system.n_blades // 2]
 
 
 def _on_best(ev: Evidence, metric: Callable[[str], float]) -> tuple[float, Spread]:
@@ -115,13 +115,13 @@ def _t1_mu(ev: Evidence, c: Claim) -> Verdict:
         "same mass, so the equal-mass GA keeps it. With the mass free, Eq. (12), which has no "
         "mass penalty, drives the GA to a heavier absorber, up to the bound of its box: no "
         "evidence for or against the paper's choice.",
-        free_mass=_free_mass(ev, lambda d: float(ev.designs.loc[d, "m2"]) / s.m1, ".3f"))
+        free_mass=_free_mass(ev, lambda d: float(ev.designs.loc[d, "m2"]) / s.system.m1, ".3f"))
 
 
 def _input(ev: Evidence, c: Claim) -> Verdict:
     s = ev.scenario
-    value = (f"{s.omega_dva / s.omega_n:.3f}" if c.id == "T1-r"
-             else f"{s.zeta1:g} / {s.zeta2:g}")
+    value = (f"{s.dva.omega / s.system.omega_n:.3f}" if c.id == "T1-r"
+             else f"{s.system.zeta1:g} / {s.ndva.zeta2:g}")
     return _not_checkable(c, value, "An input of the reading, not a result; other values are "
                           "other readings.")
 
@@ -222,11 +222,11 @@ def _dva_bpf(ev: Evidence, c: Claim) -> Verdict:
                       c.thresholds["close"], c.thresholds["near"])
     return _verdict(
         c, f"{m['dva_exact']:.1f} % (steady state, exact FRF); "
-           f"{m['record_dva_bpf']:.1f} % (whole {s.t_end:g} s record)",
+           f"{m['record_dva_bpf']:.1f} % (whole {s.settings.t_end:g} s record)",
         close_or_near, conditions,
         "The steady-state value depends only on the mass ratio, the frequency ratio and the "
         "damping, not on the unreported forces: 67.1 % would need "
-        f"zeta2 = {m['zeta_for_paper']:.4f} instead of {s.zeta2:g}. A whole-record FFT from "
+        f"zeta2 = {m['zeta_for_paper']:.4f} instead of {s.ndva.zeta2:g}. A whole-record FFT from "
         "rest moves it by tens of points with the record's length and window.")
 
 
@@ -239,7 +239,7 @@ def _ndva_bpf_rule(flags: tuple[bool, ...]) -> Outcome:
 def _ndva_bpf(ev: Evidence, c: Claim) -> Verdict:
     s = ev.scenario
     m = ev.measures
-    ours = _at(ev, TABLE1_NDVA, s.n_blades)
+    ours = _at(ev, TABLE1_NDVA, s.system.n_blades)
     paper = REPORTED["ndva_bpf"]
     order = ours < m["dva_exact"]
     conditions = [*band(abs(ours - paper), [abs(m["record_ndva_bpf"] - paper)],
@@ -250,7 +250,7 @@ def _ndva_bpf(ev: Evidence, c: Claim) -> Verdict:
              " and ".join(f"{f:.0f} N" for f in ev.crossings) if ev.crossings
              else "; no force level reaches 55.4 %")
     return _verdict(
-        c, f"{ours:.1f} % (steady state, F_BPF = {s.F0[s.bpf_index]:g} N); "
+        c, f"{ours:.1f} % (steady state, F_BPF = {s.system.F0[s.system.bpf_index]:g} N); "
            f"DVA {m['dva_exact']:.1f} %; whole record {m['record_ndva_bpf']:.1f} "
            f"and {m['record_dva_bpf']:.1f} %",
         _ndva_bpf_rule, conditions,
@@ -284,7 +284,8 @@ def _f5(ev: Evidence, c: Claim) -> Verdict:
     ratio = ev.measures["peak_ratio"]
     conditions = [Condition.at_most(abs(ratio - 1.0), c.thresholds["close"])]
     return _verdict(
-        c, f"max|x1| over the {ev.scenario.t_end:g} s record: Table 1 NDVA / DVA = {ratio:.2f}",
+        c, f"max|x1| over the {ev.scenario.settings.t_end:g} s record: Table 1 NDVA / DVA = "
+           f"{ratio:.2f}",
         passes, conditions,
         "The record's envelope is set by its largest harmonic and the start-up transient, "
         "which a BPF absorber changes little.")
@@ -293,14 +294,14 @@ def _f5(ev: Evidence, c: Claim) -> Verdict:
 def _f6(ev: Evidence, c: Claim) -> Verdict:
     m = ev.measures
     s = ev.scenario
-    b = s.bpf_index
-    above = (f", {m['side_ratio_above']:.1f} x above it (to {s.f[b + 1]:.1f} Hz)"
+    b = s.system.bpf_index
+    above = (f", {m['side_ratio_above']:.1f} x above it (to {s.system.f[b + 1]:.1f} Hz)"
              if math.isfinite(m.get("side_ratio_above", math.nan)) else "")
     conditions = [Condition.at_least(m["side_ratio"], c.thresholds["close"], strict=True)]
     return _verdict(
-        c, f"whole-record FFT beside the BPF ({s.f[b]:.1f} Hz): Table 1 NDVA up to "
+        c, f"whole-record FFT beside the BPF ({s.system.f[b]:.1f} Hz): Table 1 NDVA up to "
            f"{m.get('side_ratio_below', m['side_ratio']):.1f} x the DVA's below it "
-           f"(from {s.f[b - 1]:.1f} Hz){above}; the largest, at {m['side_f']:.1f} Hz, is "
+           f"(from {s.system.f[b - 1]:.1f} Hz){above}; the largest, at {m['side_f']:.1f} Hz, is "
            f"{100 * m.get('side_share', math.nan):.1f} % of the NDVA's tallest line",
         passes, conditions,
         "The softening spring's own free oscillation rings through the record from rest "
@@ -330,14 +331,14 @@ def _wider(ev: Evidence, design: str, dva_set: Sequence[int], limit: float) -> f
     """Margin (points) by which ``design`` is effective at every harmonic of the DVA's set
     and at the BPF, and at one more: the smallest of those attenuations over ``limit``."""
     att = ev.attenuation[design]
-    must = sorted({*dva_set, ev.scenario.n_blades})
+    must = sorted({*dva_set, ev.scenario.system.n_blades})
     extra = [float(att[h]) - limit for h in att.index if int(h) not in dva_set]
     return min([float(att[h]) - limit for h in must] + [max(extra, default=-math.inf)])
 
 
 def _c2(ev: Evidence, c: Claim) -> Verdict:
     limit = c.thresholds["effective"]
-    bpf = ev.scenario.n_blades
+    bpf = ev.scenario.system.n_blades
     dva_att = ev.attenuation[DVA]
     dva = _effective(ev, DVA, limit)
     t1 = _effective(ev, TABLE1_NDVA, limit)
