@@ -9,7 +9,7 @@ export PYDEVD_DISABLE_FILE_VALIDATION := 1
 NOTEBOOKS := $(sort $(wildcard notebooks/[0-9][0-9]_*.ipynb)) notebooks/reading_chain.ipynb
 SWEEP ?= rotor_speed
 
-.PHONY: env figures readings ensemble test unit nbval lint bench sweep lab explore report browser clean
+.PHONY: env figures readings convergence ensemble test unit nbval lint bench sweep lab explore report browser clean
 
 env: $(STAMP)
 
@@ -29,12 +29,14 @@ $(STAMP): environment.txt pyproject.toml etc/ipython_kernel_config.py
 	  $(PY) -m ndva_study.pipeline.warm && wait $$compiling
 	touch $(STAMP)
 
-# Everything the study computes: the readings (from scratch), the best linear absorber of
-# each, then every notebook in order, then the README's findings table from the results,
-# then the claims' probabilities over the readings.
+# Everything the study computes: the readings (from scratch), their GA seeds doubled until
+# the best converges (from scratch too: the saved runs are the readings' GA's), the best
+# linear absorber of each, then every notebook in order, then the README's findings table
+# from the results, then the claims' probabilities over the readings.
 figures: $(STAMP)
-	rm -rf build/sweeps/readings
+	rm -rf build/sweeps/readings build/seed_convergence
 	$(MAKE) --no-print-directory readings
+	$(MAKE) --no-print-directory convergence
 	$(PY) -m ndva_study.studies.linear_baseline
 	$(PY) -m ndva_study.pipeline.notebooks $(NOTEBOOKS)
 	$(PY) -m ndva_study.studies.readings_report --update-readme
@@ -47,6 +49,13 @@ readings: $(STAMP)
 	$(PY) -m ndva_study.studies.consistency
 	$(PY) -m ndva_study.readings
 	$(PY) -m ndva_study.pipeline.sweep data/sweeps/readings.toml $(SWEEP_ARGS)
+
+# Per reading and GA variant, seeds doubled from the readings' five until one doubling
+# improves the best Eq. (12) by less than 0.5 % (at most 40), and the best polished:
+# data/results/seed_convergence.csv (some 40 min on 2 cores from scratch; resumable from
+# build/seed_convergence/ after an interruption). One numba thread per GA run.
+convergence: $(STAMP)
+	NUMBA_NUM_THREADS=1 OMP_WAIT_POLICY=PASSIVE $(PY) -m ndva_study.studies.seed_convergence
 
 # The probability of each claim over the readings, weighted by their plausibility
 # (data/readings.toml), from the saved results: data/results/claim_probability.csv; and

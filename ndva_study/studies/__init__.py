@@ -13,6 +13,9 @@
   the verdicts over readings sampled from the prior of :mod:`~ndva_study.studies.prior`;
 * :mod:`~ndva_study.studies.linear_baseline` — the best linear absorber of each reading,
   the bar an NDVA has to clear;
+* :mod:`~ndva_study.studies.polish` — a GA optimum polished by a bounded Nelder-Mead on
+  the GA's own Eq. (12); :mod:`~ndva_study.studies.seed_convergence` the GA's seeds
+  doubled until the best stops improving, and its polished best;
 * :mod:`~ndva_study.studies.robustness` — rotor-speed drift and excitation level;
 * :mod:`~ndva_study.studies.pareto` — the trade-off as an NSGA-II front;
 * :mod:`~ndva_study.studies.optimisers` — the GA against differential evolution and CMA-ES.

@@ -1,0 +1,504 @@
+"""Enough GA seeds, and the polished best: the seed-doubling rule per reading and variant.
+
+A GA optimum over five seeds says little about whether a sixth would find a better basin.
+For every reading (``data/readings.toml``) and GA variant (the paper's equal absorber mass,
+the mass free; :data:`~ndva_study.studies.across_readings.VARIANTS`), :func:`converge`
+starts from the five seeds saved in ``data/results/readings/<reading>.json`` and runs seeds
+5-9, then 10-19, then 20-39, with the same GA and settings (50 × 50, the variant's box), until
+one doubling improves the best Eq. (12) by less than :data:`TOLERANCE` (0.5 %), or the
+:data:`CAP` of 40 seeds is reached ("not converged"; :func:`doubling_rule`). The best seed
+of the final set is then polished (:func:`ndva_study.studies.polish.polish`), and the
+seeds' median and spread (min / max) are kept beside it as its uncertainty.
+
+``python -m ndva_study.studies.seed_convergence`` writes
+``data/results/seed_convergence.csv`` (:func:`convergence_table`, one row per reading and
+variant) atomically. Each extra GA run is saved in ``build/seed_convergence/`` (file names
+from :func:`ndva_study.paths.ga_result`), so that an interrupted run resumes where it
+stopped. Measured: 39 min for all 11 readings × 2 variants from an empty
+``build/seed_convergence/`` on the 2 shared cores (two processes, one numba thread each;
+some 7 s per GA run), and 3 min to rebuild the table from the saved runs (the polishes).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import time
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from ..design.ga import GAResult, read_ga_result, run_ga, write_ga_result
+from ..design.genes import GABounds, design_to_genes, load_bounds, with_fixed_mass_ratio
+from ..errors import DataError
+from ..io import write_text_atomic
+from ..paper import TABLE1
+from ..paths import BUILD, READINGS_RESULTS, RESULTS, ga_result
+from ..scenario import Scenario
+from ..tuning import tuned_scenario
+from .across_readings import VARIANTS, ReadingResult, read_reading_result
+from .polish import PolishResult, polish
+
+__all__ = ["CAP", "COLUMNS", "RUNS", "SEED_CONVERGENCE_CSV", "TOLERANCE", "Convergence",
+           "Doubling", "SeedRecord", "converge", "convergence_table", "doubling_rule",
+           "main", "saved_seeds", "variant_setup"]
+
+#: One doubling of the seeds must improve the best Eq. (12) by less than this (-).
+TOLERANCE = 0.005
+#: The most seeds per reading and variant.
+CAP = 40
+#: Where :func:`main` writes the table.
+SEED_CONVERGENCE_CSV = RESULTS / "seed_convergence.csv"
+#: Where the extra GA runs are saved, for a resumed run.
+RUNS = BUILD / "seed_convergence"
+#: The table's columns.
+COLUMNS = ("reading", "variant", "n_seeds", "converged", "gain_pct", "best_seed",
+           "best_eq12_um", "polished_eq12_um", "polish_gain_pct", "median_eq12_um",
+           "min_eq12_um", "max_eq12_um", "n_feasible", "first_best_seed",
+           "first_best_eq12_um", "best_r", "polished_r", "m2", "a1", "a3", "a5",
+           "active_bounds", "polish_evals")
+
+
+@dataclass(frozen=True, kw_only=True)
+class SeedRecord:
+    """One seed's GA optimum.
+
+    Attributes
+    ----------
+    seed : int
+    X : tuple of float
+        Its best design ``(m2, a1, a3, a5)`` (kg, N/m, N/m³, N/m⁵).
+    fitness : float
+        Its Eq. (12) (m); ``inf`` when the run found no feasible design.
+    status : str
+        The design's status label (``"ok"``, ...).
+    """
+
+    seed: int
+    X: tuple[float, ...]
+    fitness: float
+    status: str
+
+    @classmethod
+    def of(cls, run: GAResult | Mapping[str, Any]) -> SeedRecord:
+        """The record of a GA run, or of a seed's entry in a reading's result file.
+
+        Parameters
+        ----------
+        run : GAResult or mapping
+            A run, or a mapping with ``seed``, ``X``, ``fitness`` (m, None or NaN when
+            infeasible) and ``status``.
+        """
+        if isinstance(run, GAResult):
+            seed, X, f, st = run.seed, run.best_X, run.best_fitness, run.best_status.label
+            f = f if run.best_feasible else math.nan
+        else:
+            seed, X, f, st = run["seed"], run["X"], run["fitness"], run["status"]
+        f = math.inf if f is None or not math.isfinite(float(f)) else float(f)
+        return cls(seed=int(seed), X=tuple(float(v) for v in X), fitness=f, status=str(st))
+
+
+@dataclass(frozen=True, kw_only=True)
+class Doubling:
+    """The seed-doubling rule's course.
+
+    Attributes
+    ----------
+    stages : tuple of (int, float)
+        ``(n_seeds, best Eq. (12) over seeds 0 .. n_seeds - 1)`` (-, m), one per stage.
+    gain : float
+        The last doubling's relative improvement of the best, ``1 - new / old`` (-); NaN
+        when no stage had a feasible seed.
+    converged : bool
+        The last doubling improved the best by less than the tolerance.
+    fitness : tuple of float
+        Eq. (12) of every seed run (m), seed order.
+    """
+
+    stages: tuple[tuple[int, float], ...]
+    gain: float
+    converged: bool
+    fitness: tuple[float, ...]
+
+    @property
+    def n_seeds(self) -> int:
+        """The seeds of the final set."""
+        return self.stages[-1][0]
+
+
+def _gain(old: float, new: float) -> float:
+    if math.isinf(old) and math.isinf(new):
+        return math.nan
+    return 1.0 - new / old
+
+
+def doubling_rule(run: Callable[[range], Sequence[float]], n_start: int = 5, cap: int = CAP,
+                  tolerance: float = TOLERANCE) -> Doubling:
+    """Double the seeds until one doubling improves the best by less than ``tolerance``.
+
+    Seeds ``0 .. n_start - 1`` first, then ``n .. 2n - 1`` at each stage (the last stage
+    stops at ``cap``), until the best Eq. (12) of the set improves by less than
+    ``tolerance`` (converged) or the set holds ``cap`` seeds (not converged).
+
+    Parameters
+    ----------
+    run : callable
+        ``run(range(a, b))`` gives Eq. (12) (m, ``inf`` for an infeasible seed) of seeds
+        ``a .. b - 1``; it is asked for each seed once, in order.
+    n_start : int
+        Seeds of the first set.
+    cap : int
+        Largest set, more than ``n_start``.
+    tolerance : float
+        Relative improvement of one doubling below which the best has converged (-).
+
+    Returns
+    -------
+    Doubling
+
+    Raises
+    ------
+    ValueError
+        For ``n_start < 1``, ``cap <= n_start``, a tolerance that is not positive, or a
+        ``run`` that does not give one value per seed.
+    """
+    if int(n_start) != n_start or n_start < 1:
+        raise ValueError(f"n_start: expected a positive whole number, got {n_start!r}")
+    if int(cap) != cap or cap <= n_start:
+        raise ValueError(f"cap: expected a whole number above n_start = {n_start}, got "
+                         f"{cap!r}")
+    if not (math.isfinite(tolerance) and tolerance > 0):
+        raise ValueError(f"tolerance: expected a positive number, got {tolerance!r}")
+
+    values: list[float] = []
+
+    def more(a: int, b: int) -> None:
+        got = [float(v) for v in run(range(a, b))]
+        if len(got) != b - a:
+            raise ValueError(f"run: expected {b - a} values for seeds {a}-{b - 1}, got "
+                             f"{len(got)}")
+        values.extend(got)
+
+    n = int(n_start)
+    more(0, n)
+    stages = [(n, min(values))]
+    while True:
+        new = min(2 * n, int(cap))
+        more(n, new)
+        stages.append((new, min(values)))
+        gain = _gain(stages[-2][1], stages[-1][1])
+        n = new
+        if gain < tolerance or n >= cap:
+            # NaN (no feasible seed yet) is not below the tolerance: keep doubling.
+            return Doubling(stages=tuple(stages), gain=gain, converged=bool(gain < tolerance),
+                            fitness=tuple(values))
+
+
+def variant_setup(scenario: Scenario, variant: str, bounds: GABounds | None = None
+                  ) -> tuple[Scenario, GABounds]:
+    """The scenario and gene box a GA variant runs in, as in ``across_readings.ga_variants``.
+
+    ``"equal"``: the reading's scenario with ``m2/m1`` set to Table 1's 0.055 (when it
+    differs) and the mass-ratio gene pinned to it; ``"free"``: the reading's scenario and
+    the whole box.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The reading's scenario.
+    variant : {"equal", "free"}
+        The GA variant.
+    bounds : GABounds, optional
+        Default :func:`ndva_study.design.genes.load_bounds`.
+
+    Returns
+    -------
+    (Scenario, GABounds)
+
+    Raises
+    ------
+    ValueError
+        For a variant not in :data:`~ndva_study.studies.across_readings.VARIANTS`.
+    """
+    if variant not in VARIANTS:
+        raise ValueError(f"variant: expected one of {VARIANTS}, got {variant!r}")
+    bounds = load_bounds() if bounds is None else bounds
+    if variant == "free":
+        return scenario, bounds
+    mu = TABLE1["mu"]
+    s = scenario if math.isclose(scenario.mu, mu, rel_tol=1e-9) else \
+        tuned_scenario(scenario, "bpf", mu=mu)
+    return s, with_fixed_mass_ratio(bounds, mu)
+
+
+def saved_seeds(result: ReadingResult, variant: str, pop_size: int = 50,
+                n_gen: int = 50) -> list[SeedRecord]:
+    """The seeds a reading's result file holds for one variant, checked against the GA's.
+
+    Parameters
+    ----------
+    result : ReadingResult
+        :func:`~ndva_study.studies.across_readings.read_reading_result`.
+    variant : {"equal", "free"}
+        The GA variant.
+    pop_size, n_gen : int
+        The GA settings the doubling runs with; the saved seeds must have used them.
+
+    Returns
+    -------
+    list of SeedRecord
+        Seeds ``0 .. n - 1``, in order.
+
+    Raises
+    ------
+    DataError
+        If the file's GA settings differ, or its seeds are not ``0 .. n - 1``.
+    """
+    st = result.settings
+    for key, want in (("pop_size", pop_size), ("n_gen", n_gen)):
+        if int(st.get(key, -1)) != int(want):
+            raise DataError(f"reading {result.name!r}: saved GA {key} = {st.get(key)!r}; "
+                            f"expected {want} (the seeds' settings must be the same)")
+    records = [SeedRecord.of(g) for g in result.ga.get(variant, [])]
+    seeds = [r.seed for r in records]
+    if not records or seeds != list(range(len(seeds))):
+        raise DataError(f"reading {result.name!r}: saved {variant}-mass seeds {seeds}; "
+                        "expected 0 .. n - 1")
+    return records
+
+
+def _saved_run(path: Path, bounds: GABounds, pop_size: int, n_gen: int) -> GAResult | None:
+    if not path.is_file():
+        return None
+    r = read_ga_result(path)
+    st = r.settings
+    got = {"pop_size": st.get("pop_size"), "n_gen": st.get("n_gen"),
+           "bounds": {k: v for k, v in st.get("bounds", {}).items()}}
+    want = {"pop_size": int(pop_size), "n_gen": int(n_gen),
+            "bounds": {k: (list(v) if isinstance(v, tuple) else v)
+                       for k, v in bounds.as_dict().items()}}
+    for key in want:
+        if got[key] != want[key]:
+            raise DataError(f"{path}: saved GA {key} = {got[key]!r}; expected "
+                            f"{want[key]!r} (delete the file to run it again)")
+    return r
+
+
+@dataclass(frozen=True, kw_only=True)
+class Convergence:
+    """The seed-doubling rule and the polish, for one reading and GA variant.
+
+    Attributes
+    ----------
+    reading, variant : str
+    doubling : Doubling
+    records : tuple of SeedRecord
+        Every seed of the final set.
+    first : int
+        Seeds saved before the doubling (the reading's own).
+    polished : PolishResult
+        The final set's best seed, polished.
+    best_r, polished_r : float
+        The best seed's and the polished design's tuning ratio ``r`` (-).
+    """
+
+    reading: str
+    variant: str
+    doubling: Doubling
+    records: tuple[SeedRecord, ...]
+    first: int
+    polished: PolishResult
+    best_r: float
+    polished_r: float
+
+    def row(self) -> dict[str, Any]:
+        """One row of :data:`COLUMNS` (Eq. (12) in µm, gains in %)."""
+        f = np.array([r.fitness for r in self.records])
+        best = min(self.records, key=lambda r: (r.fitness, r.seed))
+        first = min(self.records[:self.first], key=lambda r: (r.fitness, r.seed))
+        p = self.polished
+        return {"reading": self.reading, "variant": self.variant,
+                "n_seeds": self.doubling.n_seeds, "converged": self.doubling.converged,
+                "gain_pct": 100.0 * self.doubling.gain, "best_seed": best.seed,
+                "best_eq12_um": 1e6 * best.fitness, "polished_eq12_um": 1e6 * p.fitness,
+                "polish_gain_pct": 100.0 * p.gain,
+                "median_eq12_um": 1e6 * float(np.median(f)),
+                "min_eq12_um": 1e6 * float(f.min()), "max_eq12_um": 1e6 * float(f.max()),
+                "n_feasible": int(np.isfinite(f).sum()), "first_best_seed": first.seed,
+                "first_best_eq12_um": 1e6 * first.fitness, "best_r": self.best_r,
+                "polished_r": self.polished_r,
+                **dict(zip(("m2", "a1", "a3", "a5"), p.X, strict=True)),
+                "active_bounds": "; ".join(p.active_bounds), "polish_evals": p.n_evals}
+
+
+def converge(reading: str, variant: str, scenario: Scenario, *,
+             saved: Sequence[SeedRecord] | None = None, n_start: int = 5,
+             pop_size: int = 50, n_gen: int = 50, cap: int = CAP,
+             tolerance: float = TOLERANCE, folder: str | Path = RUNS,
+             bounds: GABounds | None = None, progress: bool = False) -> Convergence:
+    """The seed-doubling rule for one reading and variant, then the polish of its best.
+
+    Parameters
+    ----------
+    reading : str
+        The reading's name (for the file names of the runs).
+    variant : {"equal", "free"}
+        The GA variant (:func:`variant_setup`).
+    scenario : Scenario
+        The reading's scenario.
+    saved : sequence of SeedRecord, optional
+        Seeds ``0 .. n - 1`` already run (:func:`saved_seeds`); ``n`` is then the first
+        set. Without them, seeds ``0 .. n_start - 1`` are run too.
+    n_start : int
+        The first set's seeds when nothing is saved.
+    pop_size, n_gen : int
+        Population and generations of each GA run.
+    cap : int
+        The most seeds.
+    tolerance : float
+        Relative improvement of one doubling below which the best has converged (-).
+    folder : str or pathlib.Path
+        Where each run is saved, and found again by a resumed run.
+    bounds : GABounds, optional
+        The box before the variant pins the mass; default ``data/ga_bounds.toml``.
+    progress : bool
+        Print a line per GA run and per doubling.
+
+    Returns
+    -------
+    Convergence
+
+    Raises
+    ------
+    DataError
+        If a saved run in ``folder`` had other GA settings.
+    """
+    s, b = variant_setup(scenario, variant, bounds)
+    saved = list(saved or [])
+    if [r.seed for r in saved] != list(range(len(saved))):
+        raise ValueError(f"saved: expected seeds 0 .. n - 1, got {[r.seed for r in saved]}")
+    records: dict[int, SeedRecord] = {r.seed: r for r in saved}
+
+    def one(seed: int) -> SeedRecord:
+        if seed in records:
+            return records[seed]
+        path = ga_result(reading, variant, seed, folder)
+        r = _saved_run(path, b, pop_size, n_gen)
+        if r is None:
+            r = run_ga(s, seed, pop_size=pop_size, n_gen=n_gen, bounds=b, verbose=False)
+            write_ga_result(r, path)
+            if progress:
+                print(f"  {reading} {variant} seed {seed}: {1e6 * r.best_fitness:.3f} um "
+                      f"({r.best_status.label}, {r.wall_time:.1f} s)", flush=True)
+        records[seed] = SeedRecord.of(r)
+        return records[seed]
+
+    def run(seeds: range) -> list[float]:
+        out = [one(k).fitness for k in seeds]
+        if progress:
+            best = min(records.values(), key=lambda r: (r.fitness, r.seed))
+            print(f"{reading} {variant}: seeds 0-{seeds[-1]}: best {1e6 * best.fitness:.3f} "
+                  f"um (seed {best.seed})", flush=True)
+        return out
+
+    doubling = doubling_rule(run, len(saved) or n_start, cap, tolerance)
+    final = [records[k] for k in range(doubling.n_seeds)]
+    best = min(final, key=lambda r: (r.fitness, r.seed))
+    if not math.isfinite(best.fitness):
+        raise DataError(f"reading {reading!r}, {variant}-mass GA: no feasible seed in "
+                        f"{doubling.n_seeds}")
+    p = polish(best.X, s, b)
+    best_r = float(design_to_genes(best.X, s)[0, 1])
+    return Convergence(reading=reading, variant=variant, doubling=doubling,
+                       records=tuple(final), first=len(saved) or n_start, polished=p,
+                       best_r=best_r, polished_r=p.genes[1])
+
+
+def convergence_table(readings: Iterable[str] | None = None, *, folder: str | Path = RUNS,
+                      results: str | Path = READINGS_RESULTS,
+                      progress: bool = False) -> pd.DataFrame:
+    """:func:`converge` for every reading and variant: ``seed_convergence.csv``'s table.
+
+    Parameters
+    ----------
+    readings : iterable of str, optional
+        Reading names; default all of ``data/readings.toml``, in file order.
+    folder : str or pathlib.Path
+        Where the extra GA runs are saved (:func:`converge`).
+    results : str or pathlib.Path
+        Where the readings' result files (their five saved seeds) are.
+    progress : bool
+        Print progress.
+
+    Returns
+    -------
+    pandas.DataFrame
+        :data:`COLUMNS`: per reading and variant ``n_seeds``, ``converged``, ``gain_pct``
+        (the last doubling's improvement, %), the best seed and its Eq. (12)
+        (``best_eq12_um``, µm), the polished one (µm) and the polish's gain (%), the seeds'
+        median, min and max Eq. (12) (µm), the feasible seeds, the best of the first five
+        seeds and its Eq. (12) (µm), the best seed's and the polished tuning ratio ``r``
+        (-), the polished ``m2`` (kg), ``a1`` (N/m), ``a3`` (N/m³), ``a5`` (N/m⁵), its
+        active bounds and the polish's steady states.
+    """
+    from ..readings import load_readings, reading_scenario
+
+    names = list(load_readings()) if readings is None else list(readings)
+    rows = []
+    for name in names:
+        result = read_reading_result(Path(results) / f"{name}.json")
+        scenario = reading_scenario(name)
+        for variant in VARIANTS:
+            t0 = time.perf_counter()
+            c = converge(name, variant, scenario, saved=saved_seeds(result, variant),
+                         pop_size=int(result.settings["pop_size"]),
+                         n_gen=int(result.settings["n_gen"]), folder=folder,
+                         progress=progress)
+            row = c.row()
+            rows.append(row)
+            if progress:
+                print(f"{name} {variant}: {row['n_seeds']} seeds, "
+                      f"{'converged' if row['converged'] else 'not converged'} "
+                      f"(last doubling {row['gain_pct']:.2f} %), best "
+                      f"{row['best_eq12_um']:.3f} um (seed {row['best_seed']}, r = "
+                      f"{row['best_r']:.3f}), polished {row['polished_eq12_um']:.3f} um "
+                      f"(r = {row['polished_r']:.3f}), {time.perf_counter() - t0:.0f} s",
+                      flush=True)
+    return pd.DataFrame(rows, columns=list(COLUMNS))
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """``python -m ndva_study.studies.seed_convergence [READING ...] [--output PATH]``.
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        Command-line arguments (default ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        0; the table (default ``data/results/seed_convergence.csv``) is written
+        atomically.
+    """
+    p = argparse.ArgumentParser(prog="python -m ndva_study.studies.seed_convergence",
+                                description=__doc__.splitlines()[0])
+    p.add_argument("readings", nargs="*", help="the readings (default: all)")
+    p.add_argument("--output", type=Path, default=SEED_CONVERGENCE_CSV)
+    p.add_argument("--runs-dir", type=Path, default=RUNS,
+                   help="where the extra GA runs are saved and resumed from")
+    a = p.parse_args(argv)
+    t0 = time.perf_counter()
+    table = convergence_table(a.readings or None, folder=a.runs_dir, progress=True)
+    write_text_atomic(a.output, table.to_csv(index=False, float_format="%.10g",
+                                             lineterminator="\n"))
+    print(f"wrote {a.output} ({len(table)} rows, {time.perf_counter() - t0:.0f} s)")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,166 @@
+"""Tests of ndva_study.studies.seed_convergence: the seed-doubling rule on synthetic
+fitnesses, a tiny real run that resumes from its saved runs, and the committed table."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from ndva_study.design.ga import optimiser_scenario, read_ga_result, run_ga
+from ndva_study.design.objective import evaluate
+from ndva_study.errors import DataError
+from ndva_study.paths import READINGS_RESULTS, ga_result
+from ndva_study.readings import reading_scenario
+from ndva_study.status import Status
+from ndva_study.studies import seed_convergence as SC
+from ndva_study.studies.across_readings import VARIANTS, ga_variants, read_reading_result
+
+
+class _Seeds:
+    """Synthetic per-seed fitnesses, recording which seeds the rule asked for."""
+
+    def __init__(self, f):
+        self.f, self.asked = f, []
+
+    def __call__(self, seeds):
+        self.asked += list(seeds)
+        return [self.f(k) for k in seeds]
+
+
+def test_the_rule_stops_at_the_first_doubling_below_the_tolerance():
+    # best 100 (seeds 0-4), 90 with seed 7 (10 % better), 89.9 with seed 13 (0.11 %)
+    f = {7: 90.0, 13: 89.9}
+    run = _Seeds(lambda k: f.get(k, 100.0 + k))
+    d = SC.doubling_rule(run)
+    assert d.stages == ((5, 100.0), (10, 90.0), (20, 89.9))
+    assert d.converged and d.n_seeds == 20
+    assert d.gain == pytest.approx(1 - 89.9 / 90.0)
+    assert run.asked == list(range(20))              # each seed once, in order
+    assert d.fitness == tuple(run.f(k) for k in range(20))
+
+
+def test_a_doubling_that_gains_more_than_the_tolerance_doubles_again():
+    # 100 -> 99.4 (0.6 %) with seed 5: not converged; 99.4 -> 99.0 (0.4 %) with seed 12
+    f = {5: 99.4, 12: 99.0}
+    d = SC.doubling_rule(_Seeds(lambda k: f.get(k, 100.0)))
+    assert d.stages == ((5, 100.0), (10, 99.4), (20, 99.0))
+    assert d.converged and d.gain == pytest.approx(1 - 99.0 / 99.4)
+
+
+def test_the_rule_caps_at_forty_seeds_and_says_not_converged():
+    # every new set holds a seed 10 % better than the last best
+    run = _Seeds(lambda k: 0.9 ** k)
+    d = SC.doubling_rule(run)
+    assert [n for n, _ in d.stages] == [5, 10, 20, 40]
+    assert not d.converged and d.n_seeds == SC.CAP
+    assert d.gain == pytest.approx(1 - 0.9 ** 39 / 0.9 ** 19)
+    assert run.asked == list(range(40))
+    # a cap between doublings is the last set
+    assert [n for n, _ in SC.doubling_rule(_Seeds(lambda k: 0.9 ** k), cap=30).stages] == \
+        [5, 10, 20, 30]
+
+
+def test_infeasible_seeds_never_count_as_converged():
+    # No feasible seed in the first five, then one: a gain of 100 %; never any: to the cap.
+    d = SC.doubling_rule(_Seeds(lambda k: math.inf if k < 5 else 50.0))
+    assert d.stages[1] == (10, 50.0) and d.gain == 0.0 and d.converged
+    assert d.n_seeds == 20
+    none = SC.doubling_rule(_Seeds(lambda k: math.inf))
+    assert none.n_seeds == SC.CAP and not none.converged and math.isnan(none.gain)
+
+
+def test_bad_rule_settings_are_named():
+    with pytest.raises(ValueError, match="cap: expected a whole number above n_start = 5"):
+        SC.doubling_rule(_Seeds(float), cap=5)
+    with pytest.raises(ValueError, match="n_start"):
+        SC.doubling_rule(_Seeds(float), n_start=0)
+    with pytest.raises(ValueError, match="tolerance"):
+        SC.doubling_rule(_Seeds(float), tolerance=0.0)
+    with pytest.raises(ValueError, match="run: expected 5 values"):
+        SC.doubling_rule(lambda seeds: [1.0])
+    with pytest.raises(ValueError, match="variant: expected one of"):
+        SC.variant_setup(reading_scenario("reference"), "wide")
+
+
+def test_each_variant_runs_as_the_readings_chain_runs_it(ref):
+    # The same GA as across_readings.ga_variants, seed for seed (a tiny budget).
+    chain = ga_variants(ref, [3], pop_size=6, n_gen=2)
+    for variant in VARIANTS:
+        s, b = SC.variant_setup(ref, variant)
+        r = run_ga(s, 3, pop_size=6, n_gen=2, bounds=b, verbose=False)
+        np.testing.assert_array_equal(r.best_X, chain[variant][0].best_X)
+        assert r.best_fitness == chain[variant][0].best_fitness
+
+
+def test_the_saved_seeds_are_the_reading_files_and_their_settings_checked():
+    result = read_reading_result(READINGS_RESULTS / "reference.json")
+    recs = SC.saved_seeds(result, "free")
+    assert [r.seed for r in recs] == [0, 1, 2, 3, 4]
+    assert [r.fitness for r in recs] == [g["fitness"] for g in result.ga["free"]]
+    with pytest.raises(DataError, match="saved GA pop_size = 50; expected 20"):
+        SC.saved_seeds(result, "free", pop_size=20)
+
+
+TINY = {"pop_size": 6, "n_gen": 2, "n_start": 2, "cap": 8}
+
+
+@pytest.fixture(scope="module")
+def tiny(ref, tmp_path_factory):
+    folder = tmp_path_factory.mktemp("seed_convergence")
+    return folder, SC.converge("reference", "equal", ref, folder=folder, **TINY)
+
+
+def test_a_tiny_real_run_end_to_end(ref, tiny):
+    folder, c = tiny
+    row = c.row()
+    assert list(row) == list(SC.COLUMNS)
+    n = row["n_seeds"]
+    assert n in (4, 8) and len(c.records) == n
+    # every seed's run saved under the paths' name, and the rows are its optimum
+    for rec in c.records:
+        saved = read_ga_result(ga_result("reference", "equal", rec.seed, folder))
+        assert saved.settings["pop_size"] == 6 and tuple(saved.best_X) == rec.X
+    f = [r.fitness for r in c.records]
+    assert row["best_eq12_um"] == 1e6 * min(f) == row["min_eq12_um"]
+    assert row["max_eq12_um"] == 1e6 * max(f)
+    assert row["median_eq12_um"] == pytest.approx(1e6 * float(np.median(f)))
+    assert row["converged"] == (row["gain_pct"] < 100 * SC.TOLERANCE)
+    # the polish starts from the best seed, never worsens it, and keeps the mass
+    best = c.records[row["best_seed"]]
+    assert c.polished.start_X == best.X and c.polished.start_fitness == best.fitness
+    assert row["polished_eq12_um"] <= row["best_eq12_um"]
+    assert row["m2"] == pytest.approx(best.X[0], rel=1e-14)
+    s, _ = SC.variant_setup(ref, "equal")
+    ev = evaluate([[row["m2"], row["a1"], row["a3"], row["a5"]]], optimiser_scenario(s))
+    assert ev.status[0] == Status.OK and 1e6 * ev.fitness[0] == row["polished_eq12_um"]
+
+
+def test_a_rerun_resumes_from_the_saved_runs(ref, tiny, monkeypatch):
+    folder, c = tiny
+    calls = []
+    real = SC.run_ga
+
+    def counted(*args, **kwargs):
+        calls.append(args[1])
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(SC, "run_ga", counted)
+    again = SC.converge("reference", "equal", ref, folder=folder, **TINY)
+    assert calls == [] and again.row() == c.row()
+    # an interrupted run: the last seed's file missing, only that seed runs again
+    last = c.records[-1].seed
+    ga_result("reference", "equal", last, folder).unlink()
+    resumed = SC.converge("reference", "equal", ref, folder=folder, **TINY)
+    assert calls == [last] and resumed.row() == c.row()
+
+
+def test_saved_seeds_start_the_rule_and_a_stale_run_is_refused(ref, tiny):
+    folder, c = tiny
+    saved = c.records[:2]
+    again = SC.converge("reference", "equal", ref, saved=saved, folder=folder, **TINY)
+    assert again.row() == c.row()
+    with pytest.raises(DataError, match="saved GA pop_size = 6; expected 7"):
+        SC.converge("reference", "equal", ref, saved=saved, folder=folder,
+                    **{**TINY, "pop_size": 7})
