@@ -55,6 +55,71 @@ def test_bad_spec_is_refused_before_any_point_runs(square_spec, tmp_path, case):
     assert not out.exists()
 
 
+def _function_spec(write_spec, folder, function, vary, fixed="", extra=""):
+    return write_spec(folder, f'function = "{function}"\n{extra}\n[fixed]\n{fixed}\n'
+                              f"[vary]\n{vary}\n")
+
+
+BAD_FUNCTION_SPECS = {
+    "unknown parameter": ("sweep_tasks:square", "x = [1.0]", "colour = 'red'", "",
+                          ["fixed.colour", "'colour'", "sweep_tasks:square", "'fail_at'"]),
+    "unknown varied parameter": ("sweep_tasks:square", "y = [1.0]", "", "",
+                                 ["vary.y", "'y'", "'x'"]),
+    "string for a float": ("sweep_tasks:square", 'x = [1.0, "fast"]', "", "",
+                           ["vary.x[1]", "'fast'", "float"]),
+    "float for an int": ("sweep_tasks:square", "n = [1, 2.5]", "", "",
+                         ["vary.n[1]", "2.5", "int"]),
+    "non-finite value": ("sweep_tasks:square", "x = [nan]", "", "", ["vary.x[0]", "finite"]),
+    "results_path is the sweep's": ("sweep_tasks:square", "x = [1.0]", "results_path = 'a'",
+                                    "", ["fixed.results_path", "sweep sets it"]),
+    "required parameter left out": ("sweep_tasks:needs_x", "n = [1]", "", "",
+                                    ["fixed.x", "'x'", "no default", "sweep_tasks:needs_x"]),
+    "unimportable module": ("no_such_module:f", "x = [1.0]", "", "",
+                            ["function", "'no_such_module:f'", "ModuleNotFoundError"]),
+    "unknown attribute": ("sweep_tasks:cube", "x = [1.0]", "", "",
+                          ["function", "'sweep_tasks:cube'", "AttributeError"]),
+    "not callable": ("sweep_tasks:NOT_CALLABLE", "x = [1.0]", "", "",
+                     ["function", "names a int", "callable"]),
+    "no colon": ("sweep_tasks.square", "x = [1.0]", "", "", ["'package.module:callable'"]),
+    "no results_path": ("json:dumps", "obj = [1.0]", "", "", ["function", "'results_path'"]),
+    "notebook and function": ("sweep_tasks:square", "x = [1.0]", "", f'notebook = "{SQUARE}"',
+                              ["notebook and function", "exactly one of"]),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD_FUNCTION_SPECS))
+def test_bad_function_spec_is_refused_before_any_point_runs(write_spec, tmp_path, case):
+    function, vary, fixed, extra, fragments = BAD_FUNCTION_SPECS[case]
+    spec = _function_spec(write_spec, tmp_path, function, vary, fixed, extra)
+    with pytest.raises(SweepError) as info:
+        load_sweep(spec)
+    message = str(info.value)
+    assert str(spec) in message
+    for fragment in fragments:
+        assert fragment in message, (fragment, message)
+    out = tmp_path / "out"
+    assert main([str(spec), "--out", str(out), "--no-progress"]) == 2
+    assert not out.exists()
+
+
+def test_a_spec_without_notebook_or_function_is_refused(write_spec, tmp_path):
+    spec = write_spec(tmp_path, "[vary]\nx = [1.0]\n")
+    with pytest.raises(SweepError, match=r"exactly one of notebook .* and function"):
+        load_sweep(spec)
+
+
+def test_a_function_spec_is_typed_by_the_signature(write_spec, tmp_path):
+    spec = load_sweep(_function_spec(write_spec, tmp_path, "sweep_tasks:square",
+                                     "x = [1, 2]\nn = [3, 4]", 'label = "{point_dir}"'))
+    assert spec.notebook is None
+    assert spec.function == "sweep_tasks:square"
+    assert spec.vary == {"x": (1.0, 2.0), "n": (3, 4)}   # ints where the default is a float
+    assert isinstance(spec.vary["x"][0], float)
+    params = spec.parameters(1, tmp_path / "out")
+    assert params["label"] == str((tmp_path / "out" / "point_001").resolve())
+    assert params["results_path"] == str((tmp_path / "out" / "point_001.json").resolve())
+
+
 def test_unknown_notebook_is_named(write_spec, tmp_path):
     spec = write_spec(tmp_path, 'notebook = "notebooks/no_such.ipynb"\n[vary]\nx = [1.0]\n')
     with pytest.raises(SweepError, match=r"notebook = 'notebooks/no_such.ipynb'.*existing"):
@@ -99,6 +164,20 @@ SHIPPED = {
     "mass_ratio": ("03_ga_optimisation", "mass_ratio", None, 0.02, 0.10),
     "seed": ("03_ga_optimisation", "seeds", 10, [0], [9]),
 }
+
+
+def test_the_shipped_ga_sweep_is_every_reading_variant_and_seed_of_the_readings_sweep():
+    spec = load_sweep(ROOT / "data" / "sweeps" / "readings_ga.toml")
+    chain = load_sweep(ROOT / "data" / "sweeps" / "readings.toml")
+    assert spec.function == "ndva_study.studies.across_readings:ga_task"
+    assert spec.mode == "grid"
+    assert spec.vary == {"reading": chain.vary["reading"], "variant": ("equal", "free"),
+                         "seed": (0, 1, 2, 3, 4)}
+    assert spec.n_points == 11 * 2 * 5
+    assert (spec.fixed["pop_size"], spec.fixed["n_gen"]) == (50, 50)
+    # The readings sweep reads the runs where the GA sweep writes them.
+    assert spec.parameters(0, spec.default_out_dir())["ga_dir"] == chain.parameters(
+        0, chain.default_out_dir())["ga_dir"]
 
 
 @pytest.mark.parametrize("name", sorted(SHIPPED))

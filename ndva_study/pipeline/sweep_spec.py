@@ -1,4 +1,4 @@
-"""Parameter sweeps of the study notebooks: one papermill execution per point.
+"""Parameter sweeps of the study notebooks or functions: one execution per point.
 
 A sweep asks "what if" of a notebook: another rotor speed, another excitation level,
 another mass ratio, another GA seed. It is data, a TOML file in ``data/sweeps/``::
@@ -18,6 +18,13 @@ another mass ratio, another GA seed. It is data, a TOML file in ``data/sweeps/``
     x = "rotor_speed_factor"                  # default: the first [vary] key
     y = ["att_bpf", "att_mean", "fitness"]    # default: every numeric result
 
+Instead of ``notebook``, a specification may name a Python function, exactly one of the
+two keys: ``function = "package.module:callable"``. Its keyword parameters play the role
+of the notebook's ``parameters`` cell (their defaults and annotations give the types), it
+receives ``results_path`` and writes its scalar results there as a JSON object, and it
+runs in the worker process itself, without a kernel's start-up: the form for many short
+tasks, such as one GA run per reading, variant and seed (``data/sweeps/readings_ga.toml``).
+
 Every ``[vary]`` entry is either a list of values (``seeds = [[0], [1], [2]]``) or a range
 ``{ start, stop, num, spacing = "linear" | "log" }`` (``num`` points, both ends included;
 values rounded to 12 significant digits). With ``mode = "zip"`` the lists are taken
@@ -28,18 +35,22 @@ together, point *i* gets the *i*-th value of each (they must have one length); w
 paths; other relative paths are read by the notebook from its own folder, where it runs.
 
 :func:`load_sweep` checks a specification against the notebook's ``parameters`` cell
-(:func:`papermill.inspect_notebook`) before anything runs: an unknown notebook or
-parameter, an empty list, a value of another type than the notebook's default or a
-non-finite number raises :class:`SweepError` naming the file, the key and the value.
+(:func:`papermill.inspect_notebook`), or the function's signature
+(:func:`inspect.signature`), before anything runs: an unknown notebook, function or
+parameter, a required parameter of the function left out, an empty list, a value of another
+type than the default or a non-finite number raises :class:`SweepError` naming the file,
+the key and the value.
 """
 
 from __future__ import annotations
 
 import ast
 import dataclasses
+import importlib
+import inspect
 import itertools
 import math
-from collections.abc import Iterator, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -58,6 +69,7 @@ __all__ = [
     "SUMMARY_COLUMNS",
     "SweepSpec",
     "load_sweep",
+    "resolve_function",
 ]
 
 KERNEL_NAME = "python3"
@@ -72,7 +84,7 @@ MODES = ("zip", "grid")
 SPACINGS = ("linear", "log")
 
 
-_TOP_KEYS = {"notebook", "description", "mode", "fixed", "vary", "plot"}
+_TOP_KEYS = {"notebook", "function", "description", "mode", "fixed", "vary", "plot"}
 
 
 _RANGE_KEYS = {"start", "stop", "num", "spacing"}
@@ -86,7 +98,7 @@ SUMMARY_COLUMNS = ("point", "status", "error", "duration_s")
 
 @dataclass(frozen=True)
 class SweepSpec:
-    """A validated sweep: a notebook, fixed parameters and the points to run.
+    """A validated sweep: a notebook or a function, fixed parameters and the points to run.
 
     Parameters
     ----------
@@ -95,8 +107,8 @@ class SweepSpec:
         ``build/sweeps/NAME/`` by default.
     path : pathlib.Path
         The specification file.
-    notebook : pathlib.Path
-        Absolute path of the notebook to execute.
+    notebook : pathlib.Path or None
+        Absolute path of the notebook to execute; None for a sweep of a function.
     root : pathlib.Path
         Repository root (relative notebook paths and ``{root}`` are resolved against it).
     mode : str
@@ -114,11 +126,14 @@ class SweepSpec:
         Logarithmic abscissa (default: when ``plot_x`` is a log-spaced range).
     description : str
         Free text.
+    function : str
+        ``"package.module:callable"`` of a sweep of a function (called with each point's
+        parameters as keywords, in the worker process); empty for a sweep of a notebook.
     """
 
     name: str
     path: Path
-    notebook: Path
+    notebook: Path | None
     root: Path
     mode: str
     fixed: dict[str, Any]
@@ -127,6 +142,7 @@ class SweepSpec:
     plot_y: tuple[str, ...] = ()
     logx: bool = False
     description: str = ""
+    function: str = ""
     points: tuple[dict[str, Any], ...] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -138,7 +154,7 @@ class SweepSpec:
 
     @property
     def n_points(self) -> int:
-        """Number of points (notebook executions)."""
+        """Number of points (notebook executions or function calls)."""
         return len(self.points)
 
     def default_out_dir(self) -> Path:
@@ -161,7 +177,7 @@ class SweepSpec:
         return f"point_{index:0{width}d}"
 
     def parameters(self, index: int, out_dir: str | Path) -> dict[str, Any]:
-        """Every parameter passed to the notebook for point ``index``.
+        """Every parameter passed to the notebook (or function) for point ``index``.
 
         The fixed and varied parameters with their placeholders filled in, and
         ``results_path``, the absolute path of the point's JSON.
@@ -177,7 +193,7 @@ class SweepSpec:
         Returns
         -------
         dict
-            Parameter values by name, for papermill.
+            Parameter values by name, for papermill or as the function's keywords.
         """
         out_dir = Path(out_dir).resolve()
         label = self.label(index)
@@ -293,7 +309,7 @@ def _check_value(path: Path, key: str, value: Any, expected: _Expected) -> Any:
     if kind == "int" and "float" in expected.kinds and "int" not in expected.kinds:
         return float(value)
     if kind not in expected.kinds:
-        raise _fail(path, key, value, f"{expected.describe()}, like the notebook's default")
+        raise _fail(path, key, value, f"{expected.describe()}, like the default")
     if kind == "list" and expected.item is not None:
         return [_check_value(path, f"{key}[{i}]", v, expected.item)
                 for i, v in enumerate(value)]
@@ -380,14 +396,80 @@ def _inspect(path: Path, notebook: Path) -> dict[str, _Expected]:
     return expected
 
 
-def _parameter_expected(path: Path, table: str, key: str,
-                        known: Mapping[str, _Expected]) -> _Expected:
+def resolve_function(text: str) -> Callable[..., Any]:
+    """The callable that ``"package.module:callable"`` names, imported.
+
+    Parameters
+    ----------
+    text : str
+        A module importable where the sweep runs, a colon, and a (dotted) attribute of it.
+
+    Returns
+    -------
+    callable
+
+    Raises
+    ------
+    ValueError
+        If ``text`` is not of that form, or names something that is not callable.
+    ImportError
+        If the module cannot be imported.
+    AttributeError
+        If the module has no such attribute.
+    """
+    module_name, sep, attribute = text.partition(":") if isinstance(text, str) else ("", "", "")
+    if not (sep and module_name and attribute):
+        raise ValueError(f"function = {text!r}: expected 'package.module:callable'")
+    obj: Any = importlib.import_module(module_name)
+    for part in attribute.split("."):
+        obj = getattr(obj, part)
+    if not callable(obj):
+        raise ValueError(f"function = {text!r}: names a {type(obj).__name__}, expected a "
+                         "callable")
+    return obj
+
+
+def _inspect_function(path: Path, text: Any) -> tuple[dict[str, _Expected], set[str]]:
+    """The function's keyword parameters and their types, and those without a default."""
+    if not isinstance(text, str):
+        raise _fail(path, "function", text, "'package.module:callable' as a string")
+    try:
+        signature = inspect.signature(resolve_function(text))
+    except (ImportError, AttributeError, ValueError, TypeError) as exc:
+        raise _fail(path, "function", text, "an importable 'package.module:callable' "
+                    f"({type(exc).__name__}: {exc})") from exc
+    expected, required = {}, set()
+    for name, p in signature.parameters.items():
+        if p.kind is inspect.Parameter.POSITIONAL_ONLY:
+            raise _fail(path, "function", text, f"a function of keyword parameters ({name!r} "
+                        "is positional-only)")
+        if p.kind in (inspect.Parameter.VAR_POSITIONAL, inspect.Parameter.VAR_KEYWORD):
+            continue   # a sweep names every parameter it passes
+        annotation = p.annotation
+        if annotation is inspect.Parameter.empty:
+            annotation = "None"
+        elif not isinstance(annotation, str):   # a module without postponed annotations
+            annotation = inspect.formatannotation(annotation)
+        if p.default is inspect.Parameter.empty:
+            required.add(name)
+        # The same rules as a notebook's parameters: the annotation, else the default.
+        expected[name] = _expected_type({"inferred_type_name": annotation,
+                                         "default": "" if p.default is inspect.Parameter.empty
+                                         else repr(p.default)})
+    if RESULTS_PARAMETER not in expected:
+        raise _fail(path, "function", text, f"a function with a '{RESULTS_PARAMETER}' "
+                    "parameter, where it writes its scalar results as JSON")
+    return expected, required - {RESULTS_PARAMETER}
+
+
+def _parameter_expected(path: Path, table: str, key: str, known: Mapping[str, _Expected],
+                        where: str) -> _Expected:
     if key == RESULTS_PARAMETER:
         raise _fail(path, f"{table}.{key}", key, "no results_path: the sweep sets it for "
                     "every point")
     if key not in known:
-        raise _fail(path, f"{table}.{key}", key, "a parameter of the notebook's 'parameters' "
-                    f"cell: one of {sorted(set(known) - {RESULTS_PARAMETER})}")
+        raise _fail(path, f"{table}.{key}", key, f"a parameter of {where}: one of "
+                    f"{sorted(set(known) - {RESULTS_PARAMETER})}")
     return known[key]
 
 
@@ -409,9 +491,11 @@ def load_sweep(path: str | Path, root: str | Path | None = None) -> SweepSpec:
     Raises
     ------
     SweepError
-        Unreadable TOML, an unknown key or notebook, a parameter the notebook does not
-        have, an empty list, zipped lists of unequal lengths, a value of another type than
-        the notebook's default, a non-finite number. Nothing has run.
+        Unreadable TOML, an unknown key, notebook or function, both ``notebook`` and
+        ``function`` or neither, a parameter the notebook or function does not have, a
+        required parameter of the function left out, an empty list, zipped lists of
+        unequal lengths, a value of another type than the default, a non-finite number.
+        Nothing has run.
     """
     path = Path(path)
     root = Path(root).resolve() if root is not None else ROOT
@@ -421,14 +505,24 @@ def load_sweep(path: str | Path, root: str | Path | None = None) -> SweepSpec:
     if unknown:
         key = sorted(unknown)[0]
         raise _fail(path, key, data[key], f"one of the keys {sorted(_TOP_KEYS)}")
-    if "notebook" not in data:
-        raise _fail(path, "notebook", None, "the path of the notebook to run")
-    nb_text = data["notebook"]
-    if not isinstance(nb_text, str) or not nb_text.endswith(".ipynb"):
-        raise _fail(path, "notebook", nb_text, "a path to an .ipynb file")
-    notebook = (root / nb_text).resolve()
-    if not notebook.is_file():
-        raise _fail(path, "notebook", nb_text, f"an existing notebook (looked for {notebook})")
+    targets = [k for k in ("notebook", "function") if k in data]
+    if len(targets) != 1:
+        raise _fail(path, " and ".join(targets) or "notebook", [data[k] for k in targets],
+                    "exactly one of notebook (the path of the notebook to run) and function "
+                    "('package.module:callable')")
+    notebook: Path | None = None
+    function = ""
+    required: set[str] = set()
+    if "notebook" in data:
+        nb_text = data["notebook"]
+        if not isinstance(nb_text, str) or not nb_text.endswith(".ipynb"):
+            raise _fail(path, "notebook", nb_text, "a path to an .ipynb file")
+        notebook = (root / nb_text).resolve()
+        if not notebook.is_file():
+            raise _fail(path, "notebook", nb_text,
+                        f"an existing notebook (looked for {notebook})")
+    else:
+        function = data["function"]
     mode = data.get("mode", "zip")
     if mode not in MODES:
         raise _fail(path, "mode", mode, f"one of {MODES}")
@@ -442,16 +536,19 @@ def load_sweep(path: str | Path, root: str | Path | None = None) -> SweepSpec:
     if not raw_vary:
         raise _fail(path, "vary", raw_vary, "at least one parameter to vary")
 
-    known = _inspect(path, notebook)
+    if notebook is not None:
+        known, where = _inspect(path, notebook), "the notebook's 'parameters' cell"
+    else:
+        (known, required), where = _inspect_function(path, function), f"the function {function}"
     fixed = {}
     for key, value in raw_fixed.items():
-        expected = _parameter_expected(path, "fixed", key, known)
+        expected = _parameter_expected(path, "fixed", key, known, where)
         fixed[key] = _check_value(path, f"fixed.{key}", value, expected)
 
     vary: dict[str, tuple[Any, ...]] = {}
     log_keys = set()
     for key, value in raw_vary.items():
-        expected = _parameter_expected(path, "vary", key, known)
+        expected = _parameter_expected(path, "vary", key, known, where)
         if key in fixed:
             raise _fail(path, f"vary.{key}", value, f"a parameter not also in [fixed] "
                         f"(fixed.{key} = {fixed[key]!r})")
@@ -462,7 +559,7 @@ def load_sweep(path: str | Path, root: str | Path | None = None) -> SweepSpec:
             if expected.kinds == frozenset({"int"}):
                 if not all(v.is_integer() for v in values):
                     raise _fail(path, f"vary.{key}", value, "a range of whole numbers (the "
-                                "notebook's default is an int)")
+                                "parameter is an int)")
                 values = [int(v) for v in values]
         elif isinstance(value, list):
             values = value
@@ -473,6 +570,10 @@ def load_sweep(path: str | Path, root: str | Path | None = None) -> SweepSpec:
             raise _fail(path, f"vary.{key}", value, "a non-empty list of values")
         vary[key] = tuple(_check_value(path, f"vary.{key}[{i}]", v, expected)
                           for i, v in enumerate(values))
+    missing = sorted(required - set(fixed) - set(vary))
+    if missing:
+        raise _fail(path, f"fixed.{missing[0]}", None, f"a value for {function}'s parameter "
+                    f"{missing[0]!r}, which has no default (in [fixed] or [vary])")
     if mode == "zip":
         lengths = {k: len(v) for k, v in vary.items()}
         if len(set(lengths.values())) > 1:
@@ -495,4 +596,4 @@ def load_sweep(path: str | Path, root: str | Path | None = None) -> SweepSpec:
         raise _fail(path, "plot.logx", logx, "true or false")
     return SweepSpec(name=path.stem, path=path.resolve(), notebook=notebook, root=root,
                      mode=mode, fixed=fixed, vary=vary, plot_x=plot_x, plot_y=tuple(plot_y),
-                     logx=logx, description=description)
+                     logx=logx, description=description, function=function)
