@@ -34,7 +34,7 @@ $(STAMP): environment.txt pyproject.toml etc/ipython_kernel_config.py
 # linear absorber of each, then every notebook in order, then the README's findings table
 # from the results, then the claims' probabilities over the readings.
 figures: $(STAMP)
-	rm -rf build/sweeps/readings build/seed_convergence
+	rm -rf build/sweeps/readings build/sweeps/readings_ga build/seed_convergence
 	$(MAKE) --no-print-directory readings
 	$(MAKE) --no-print-directory convergence
 	$(PY) -m ndva_study.studies.linear_baseline
@@ -42,12 +42,14 @@ figures: $(STAMP)
 	$(PY) -m ndva_study.studies.readings_report --update-readme
 	$(MAKE) --no-print-directory ensemble
 
-# The paper-consistent reading (a search), every reading's scenario file, and the whole
-# chain per reading (a sweep, resumable: rerun after an interruption; SWEEP_ARGS passes
-# e.g. --scheduler tcp://host:8786 for a Dask cluster).
+# The paper-consistent reading (a search), every reading's scenario file, the GA runs of
+# every reading (a sweep of 110 tasks, reading x variant x seed), and the whole chain per
+# reading from those runs (a sweep of 11). Both resumable: rerun after an interruption;
+# SWEEP_ARGS passes e.g. --scheduler tcp://host:8786 for a Dask cluster.
 readings: $(STAMP)
 	$(PY) -m ndva_study.studies.consistency
 	$(PY) -m ndva_study.readings
+	$(PY) -m ndva_study.pipeline.sweep data/sweeps/readings_ga.toml $(SWEEP_ARGS)
 	$(PY) -m ndva_study.pipeline.sweep data/sweeps/readings.toml $(SWEEP_ARGS)
 
 # Per reading and GA variant, seeds doubled from the readings' five until one doubling

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import dataclasses
 import io
+import json
 import math
 import tomllib
 from types import MappingProxyType
@@ -16,6 +17,7 @@ import pytest
 from ndva_study import readings
 from ndva_study.design import evaluate, read_ga_result
 from ndva_study.errors import DataError
+from ndva_study.io import to_jsonable
 from ndva_study.model import Absorber
 from ndva_study.paths import READINGS, READINGS_RESULTS, RESULTS, ga_result
 from ndva_study.periodic import solve_periodic
@@ -244,6 +246,47 @@ def test_rejudge_gives_the_verdicts_of_a_run_from_its_saved_optima(tiny, referen
                                *tiny.ga["equal"][1:]]}
     with pytest.raises(DataError, match=r"'reference': its designs .*make readings"):
         A.rejudge(dataclasses.replace(tiny, ga=ga), reference)
+
+
+@pytest.fixture(scope="module")
+def ga_dir(tmp_path_factory):
+    """The runs of ``tiny``, one ga_task each (as the GA sweep runs them), in a folder."""
+    folder = tmp_path_factory.mktemp("ga")
+    for variant in A.VARIANTS:
+        for seed in (0, 1):
+            A.ga_task("reference", variant, seed, pop_size=6, n_gen=2, ga_dir=str(folder),
+                      results_path=str(folder / f"{variant}_{seed}.json"))
+    return folder
+
+
+def test_the_ga_tasks_joined_give_the_result_of_one_run(tiny, reference, ga_dir):
+    joined = A.run_reading("reference", "the reference", reference, [0, 1], pop_size=6,
+                           n_gen=2, ga_dir=ga_dir)
+    # As the file holds it, bit for bit: what `make readings` must leave unchanged.
+    assert to_jsonable(joined.to_dict()) == to_jsonable(tiny.to_dict())
+    assert sorted(p.name for p in ga_dir.glob("ga_*.json")) == [
+        "ga_reference_free_seed0.json", "ga_reference_free_seed1.json",
+        "ga_reference_seed0.json", "ga_reference_seed1.json"]
+    for variant in A.VARIANTS:
+        run = read_ga_result(ga_result("reference", variant, 1, ga_dir))
+        scalars = json.loads((ga_dir / f"{variant}_1.json").read_text(encoding="utf-8"))
+        assert set(scalars) == {"fitness", "status", "wall_time_s"}
+        assert scalars["fitness"] == run.best_fitness == tiny.ga[variant][1]["fitness"]
+        assert scalars["status"] == run.best_status.label
+        assert scalars["wall_time_s"] > 0
+        assert (run.settings["pop_size"], run.settings["n_gen"], run.seed) == (6, 2, 1)
+
+
+def test_the_join_refuses_a_missing_run_or_one_of_another_budget(reference, ga_dir):
+    with pytest.raises(DataError, match=r"ga_reference_seed2\.json: no GA result .*"
+                                        r"'reference', equal mass, seed 2"):
+        A.run_reading("reference", "", reference, [0, 2], pop_size=6, n_gen=2, ga_dir=ga_dir)
+    with pytest.raises(DataError, match=r"ga_reference_seed0\.json: .*n_gen\) = "
+                                        r"\('reference', 0, 6, 2\); expected "
+                                        r"\('reference', 0, 6, 3\)"):
+        A.run_reading("reference", "", reference, [0], pop_size=6, n_gen=3, ga_dir=ga_dir)
+    with pytest.raises(ValueError, match=r"variant = 'fixed': expected one of \('equal', "):
+        A.ga_task("reference", "fixed", 0, pop_size=6, n_gen=2)
 
 
 def test_an_optimum_from_a_saved_record():

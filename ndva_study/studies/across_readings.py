@@ -9,6 +9,11 @@ and states what the paper's Fig. 5 and Fig. 6 would have to show under that read
 (:func:`figure_signature`), so that a reader with the published figures can tell the
 readings apart. :func:`write_reading_result` saves it as one JSON file per reading.
 
+The GA runs may also run apart, one task per reading, variant and seed (:func:`ga_task`,
+the sweep ``data/sweeps/readings_ga.toml``), each writing its :class:`GAResult`; given
+their folder (``ga_dir``), :func:`run_reading` reads them instead of running the GA, and
+gives the same result.
+
 Across readings, :func:`verdict_matrix` puts the verdicts side by side,
 :func:`readings_table` gives the long table of ``data/results/readings.csv``, and
 :func:`robustness` says, per claim, whether its verdict holds in every reading or on which
@@ -32,12 +37,12 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from ..design.ga import GAResult, run_ga
+from ..design.ga import GAResult, read_ga_result, run_ga, write_ga_result
 from ..design.genes import GABounds, load_bounds, with_fixed_mass_ratio
 from ..errors import DataError
 from ..io import read_json, to_jsonable, write_json_atomic
 from ..paper import TABLE1
-from ..paths import READINGS_RESULTS
+from ..paths import READINGS_RESULTS, ga_result
 from ..scenario import Scenario
 from ..spectrum import acceleration_g
 from ..tuning import tuned_scenario
@@ -63,6 +68,8 @@ __all__ = [
     "ReadingResult",
     "acceleration_table",
     "figure_signature",
+    "ga_run",
+    "ga_task",
     "ga_variants",
     "median_seed",
     "read_reading_result",
@@ -86,6 +93,51 @@ VARIANTS = ("equal", "free")
 #: The labels of the designs in the tables of this module.
 PRIMARY_ALONE = "primary alone"
 EQUAL_GA, FREE_GA = "GA, equal mass", "GA, free mass"
+
+
+def _variant_setup(scenario: Scenario, variant: str, bounds: GABounds
+                   ) -> tuple[Scenario, GABounds]:
+    """The scenario and bounds a GA variant runs on."""
+    if variant not in VARIANTS:
+        raise ValueError(f"variant = {variant!r}: expected one of {VARIANTS}")
+    if variant == "free":
+        return scenario, bounds
+    mu = TABLE1["mu"]
+    equal_s = scenario if math.isclose(scenario.mu, mu, rel_tol=1e-9) else \
+        tuned_scenario(scenario, "bpf", mu=mu)
+    return equal_s, with_fixed_mass_ratio(bounds, mu)
+
+
+def ga_run(scenario: Scenario, variant: str, seed: int, pop_size: int = 50, n_gen: int = 50,
+           bounds: GABounds | None = None) -> GAResult:
+    """One GA run of a reading: one variant, one seed (what :func:`ga_variants` runs).
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The reading's scenario (its ``m2/m1`` is set to 0.055 for the equal-mass GA).
+    variant : {"equal", "free"}
+        The paper's equal absorber mass (the mass-ratio gene fixed at Table 1's 0.055), or
+        the bounds' mass range (``data/ga_bounds.toml``).
+    seed : int
+        The GA's seed.
+    pop_size, n_gen : int
+        Population and generations.
+    bounds : GABounds, optional
+        Default :func:`ndva_study.design.genes.load_bounds`.
+
+    Returns
+    -------
+    GAResult
+
+    Raises
+    ------
+    ValueError
+        For a variant not in :data:`VARIANTS`.
+    """
+    bounds = load_bounds() if bounds is None else bounds
+    s, b = _variant_setup(scenario, variant, bounds)
+    return run_ga(s, int(seed), pop_size=pop_size, n_gen=n_gen, bounds=b, verbose=False)
 
 
 def ga_variants(scenario: Scenario, seeds: Sequence[int], pop_size: int = 50,
@@ -116,20 +168,81 @@ def ga_variants(scenario: Scenario, seeds: Sequence[int], pop_size: int = 50,
         ``{"equal": [GAResult, ...], "free": [...]}``, in seed order.
     """
     bounds = load_bounds() if bounds is None else bounds
-    mu = TABLE1["mu"]
-    equal_s = scenario if math.isclose(scenario.mu, mu, rel_tol=1e-9) else \
-        tuned_scenario(scenario, "bpf", mu=mu)
-    setups = {"equal": (equal_s, with_fixed_mass_ratio(bounds, mu)), "free": (scenario, bounds)}
     out: dict[str, list[GAResult]] = {}
-    for variant, (s, b) in setups.items():
+    for variant in VARIANTS:
         out[variant] = []
         for seed in seeds:
-            r = run_ga(s, int(seed), pop_size=pop_size, n_gen=n_gen, bounds=b, verbose=False)
+            r = ga_run(scenario, variant, seed, pop_size, n_gen, bounds)
             out[variant].append(r)
             if progress:
                 print(f"{scenario.name}: {variant}-mass GA seed {seed}: I = "
                       f"{1e6 * r.best_fitness:.2f} um ({r.best_status.label}, {r.wall_time:.1f} s)",
                       flush=True)
+    return out
+
+
+def ga_task(reading: str = "reference", variant: str = "equal", seed: int = 0,
+            pop_size: int = 50, n_gen: int = 50, ga_dir: str = "", results_path: str = ""
+            ) -> GAResult:
+    """One GA run of one reading, as a sweep's task: reading × variant × seed.
+
+    Runs :func:`ga_run` on the reading's scenario file and writes the :class:`GAResult`
+    to ``ga_result(reading, variant, seed, ga_dir)``
+    (:func:`ndva_study.paths.ga_result`, :func:`ndva_study.design.ga.write_ga_result`),
+    where :func:`run_reading` given ``ga_dir`` finds it.
+
+    Parameters
+    ----------
+    reading : str
+        A reading of ``data/readings.toml``.
+    variant : {"equal", "free"}
+        The GA variant.
+    seed : int
+        The GA's seed.
+    pop_size, n_gen : int
+        Population and generations.
+    ga_dir : str
+        The folder of the GA results (created if missing); empty: write none.
+    results_path : str
+        Where the scalars go, as JSON: ``fitness`` (Eq. (12), m), ``status`` (the best
+        design's), ``wall_time_s`` (s, the GA's); empty: write none.
+
+    Returns
+    -------
+    GAResult
+    """
+    from ..readings import reading_scenario
+
+    r = ga_run(reading_scenario(reading), variant, seed, pop_size, n_gen)
+    if ga_dir:
+        Path(ga_dir).mkdir(parents=True, exist_ok=True)
+        write_ga_result(r, ga_result(reading, variant, int(seed), ga_dir))
+    if results_path:
+        write_json_atomic(results_path, {"fitness": r.best_fitness,
+                                         "status": r.best_status.label,
+                                         "wall_time_s": round(r.wall_time, 3)})
+    return r
+
+
+def _read_ga_runs(name: str, scenario: Scenario, seeds: Sequence[int], pop_size: int,
+                  n_gen: int, ga_dir: str | Path) -> dict[str, list[GAResult]]:
+    """The runs :func:`ga_task` wrote, checked to be this reading's at these settings."""
+    out: dict[str, list[GAResult]] = {}
+    for variant in VARIANTS:
+        out[variant] = []
+        for seed in seeds:
+            path = ga_result(name, variant, int(seed), ga_dir)
+            if not path.is_file():
+                raise DataError(f"{path}: no GA result of reading {name!r}, {variant} mass, "
+                                f"seed {seed}; expected one from ga_task (make readings)")
+            r = read_ga_result(path)
+            ran = (r.scenario_name, r.seed, r.settings.get("pop_size"),
+                   r.settings.get("n_gen"))
+            due = (scenario.name, int(seed), int(pop_size), int(n_gen))
+            if ran != due:
+                raise DataError(f"{path}: (scenario, seed, pop_size, n_gen) = {ran}; "
+                                f"expected {due} (run the GA sweep again)")
+            out[variant].append(r)
     return out
 
 
@@ -343,8 +456,8 @@ def _scenario_numbers(s: Scenario) -> dict[str, Any]:
 
 
 def run_reading(name: str, statement: str, scenario: Scenario, seeds: Sequence[int],
-                pop_size: int = 50, n_gen: int = 50, progress: bool = False
-                ) -> ReadingResult:
+                pop_size: int = 50, n_gen: int = 50, progress: bool = False,
+                ga_dir: str | Path = "") -> ReadingResult:
     """The whole chain in one reading: the GA variants, the evidence, every verdict.
 
     Parameters
@@ -359,12 +472,21 @@ def run_reading(name: str, statement: str, scenario: Scenario, seeds: Sequence[i
         Population and generations of each GA run.
     progress : bool
         Print one line per GA run.
+    ga_dir : str or pathlib.Path
+        A folder of the GA runs :func:`ga_task` wrote for this reading, read instead of
+        running the GA (the same result); empty: run them here.
 
     Returns
     -------
     ReadingResult
+
+    Raises
+    ------
+    DataError
+        With ``ga_dir``: a run missing, or one of another scenario, seed or budget.
     """
-    ga = ga_variants(scenario, seeds, pop_size, n_gen, progress=progress)
+    ga = (_read_ga_runs(name, scenario, seeds, pop_size, n_gen, ga_dir) if str(ga_dir) else
+          ga_variants(scenario, seeds, pop_size, n_gen, progress=progress))
     ev = gather_evidence(scenario, ga["equal"], ga["free"])
     return ReadingResult(
         name=name, statement=statement, scenario=_scenario_numbers(scenario),
