@@ -58,7 +58,7 @@ def truth(scenario, row: np.ndarray, n_periods: int) -> np.ndarray:
     """x1 amplitudes from DOP853 at rtol 1e-11, from rest over ``n_periods`` periods."""
     T, N = 1.0 / scenario.system.f_rot, scenario.settings.steps_per_period
     t_eval = (n_periods - 1) * T + np.arange(N) * (T / N)
-    sol = solve_ivp(equations_of_motion(scenario, Absorber(*row)), (0.0, n_periods * T),
+    sol = solve_ivp(equations_of_motion(scenario.system, Absorber(*row)), (0.0, n_periods * T),
                     np.zeros(4), method="DOP853", rtol=TRUTH_RTOL, atol=1e-16, t_eval=t_eval)
     if not sol.success:
         raise RuntimeError(f"DOP853 failed for {row.tolist()}: {sol.message}")
@@ -123,7 +123,7 @@ def loop_dop853(scenario, row: np.ndarray, n_periods: int, rtol: float) -> np.nd
     """One candidate's amplitudes from its own DOP853 run (the per-candidate loop)."""
     T, N = 1.0 / scenario.system.f_rot, scenario.settings.steps_per_period
     t_eval = (n_periods - 1) * T + np.arange(N) * (T / N)
-    sol = solve_ivp(equations_of_motion(scenario, Absorber(*row)), (0.0, n_periods * T),
+    sol = solve_ivp(equations_of_motion(scenario.system, Absorber(*row)), (0.0, n_periods * T),
                     np.zeros(4), method="DOP853", rtol=rtol, atol=rtol * 1e-6, t_eval=t_eval)
     return _last_period_amplitudes(scenario, sol.y[0])
 

@@ -65,7 +65,7 @@ def straightforward(scenario, row: np.ndarray, n_periods: int) -> tuple[np.ndarr
     t_end = n_periods * T
     t_eval = (n_periods - M) * T + np.arange(M * N + 1) * (T / N)
     t_eval[-1] = t_end
-    sol = solve_ivp(equations_of_motion(scenario, Absorber(*row)), (0.0, t_end), np.zeros(4),
+    sol = solve_ivp(equations_of_motion(scenario.system, Absorber(*row)), (0.0, t_end), np.zeros(4),
                     method="RK45", rtol=RTOL, atol=ATOL, t_eval=t_eval)
     if not sol.success:
         raise RuntimeError(f"solve_ivp failed for {row.tolist()}: {sol.message}")

@@ -39,9 +39,9 @@ _HOMES = {
     "design": ("GAResult", "evaluate_table1", "fitness", "read_ga_result", "run_ga"),
     "errors": ("ScenarioError", "ScenarioWarning", "SimulationError", "SteadyStateWarning"),
     "frf": ("linear_amplitudes", "receptance"),
-    "model": ("CONFIGURATIONS", "Absorber", "absorber_for"),
+    "model": ("CONFIGURATIONS", "Absorber"),
     "periodic": ("PeriodicSolution", "natural_continuation", "solve_periodic"),
-    "scenario": ("Scenario", "load_scenario", "reference_scenario_path"),
+    "scenario": ("Scenario", "absorber_for", "load_scenario", "reference_scenario_path"),
     "settings": ("SolverSettings",),
     "simulate": ("TimeHistory", "simulate"),
     "spectrum": ("attenuation", "attenuation_ratio", "harmonic_amplitudes",
@@ -58,9 +58,9 @@ if TYPE_CHECKING:
     from .design import GAResult, evaluate_table1, fitness, read_ga_result, run_ga
     from .errors import ScenarioError, ScenarioWarning, SimulationError, SteadyStateWarning
     from .frf import linear_amplitudes, receptance
-    from .model import CONFIGURATIONS, Absorber, absorber_for
+    from .model import CONFIGURATIONS, Absorber
     from .periodic import PeriodicSolution, natural_continuation, solve_periodic
-    from .scenario import Scenario, load_scenario, reference_scenario_path
+    from .scenario import Scenario, absorber_for, load_scenario, reference_scenario_path
     from .settings import SolverSettings
     from .simulate import TimeHistory, simulate
     from .spectrum import attenuation, attenuation_ratio, harmonic_amplitudes, record_amplitudes

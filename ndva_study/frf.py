@@ -13,8 +13,8 @@ import numpy as np
 import pandas as pd
 from numpy.typing import ArrayLike, NDArray
 
-from .model import Absorber, absorber_for
-from .scenario import Scenario
+from .model import Absorber
+from .scenario import Scenario, absorber_for
 
 if TYPE_CHECKING:  # the steady state stands above the FRF; its option set is a hint here
     from .simulate import IntegrationMethod

@@ -20,23 +20,21 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .errors import ScenarioError
 
-if TYPE_CHECKING:  # the scenario checks its springs here: model stands below scenario
-    from .scenario import Scenario
+if TYPE_CHECKING:  # a type only: the system stands beside the model, below the scenario
+    from .system import System
 
 __all__ = [
     "CONFIGURATIONS",
     "Absorber",
     "Configuration",
-    "absorber_for",
     "absorber_rows",
-    "as_absorbers",
     "c_eff",
     "check_spring",
     "damping_force",
@@ -198,73 +196,6 @@ class Absorber:
             absorber, and :attr:`c2` at zero stroke.
         """
         return c_eff(x_rel, self.m2, self.zeta2, self.a1, self.a3, self.a5)
-
-
-def absorber_for(scenario: Scenario, configuration: str | Absorber | None) -> Absorber | None:
-    """The absorber of a named configuration of ``scenario``.
-
-    Parameters
-    ----------
-    scenario : Scenario
-    configuration : {"none", "linear", "nonlinear"} or Absorber or None
-        ``"linear"`` gives ``scenario.dva``, Eq. (4); ``"nonlinear"`` gives
-        ``scenario.ndva``, Eq. (5)–(8); ``"none"`` and None give None.
-        An :class:`Absorber` is returned as is.
-    """
-    if configuration is None or isinstance(configuration, Absorber):
-        return configuration
-    if configuration == "none":
-        return None
-    if configuration == "linear":
-        return scenario.dva
-    if configuration == "nonlinear":
-        return scenario.ndva
-    raise ValueError(
-        f"absorber: unknown configuration {configuration!r}; expected one of "
-        f"{list(CONFIGURATIONS)} or an Absorber"
-    )
-
-
-def as_absorbers(scenario: Scenario, absorbers: Mapping[str, Any]) -> dict[str, Absorber]:
-    """Named absorbers, each given as an Absorber, a configuration name or a design row.
-
-    Parameters
-    ----------
-    scenario : Scenario
-        Resolves configuration names (:func:`absorber_for`) and supplies ``zeta2`` for
-        design rows.
-    absorbers : mapping of str to Absorber, str or array_like
-        An :class:`Absorber`; ``"linear"`` or ``"nonlinear"``; or a design
-        ``(m2, a1, a3, a5)`` (kg, N/m, N/m³, N/m⁵).
-
-    Returns
-    -------
-    dict of str to Absorber
-
-    Raises
-    ------
-    ValueError
-        For an empty mapping, ``"none"`` (no absorber) or a row of another length.
-    """
-    if not isinstance(absorbers, Mapping) or len(absorbers) == 0:
-        raise ValueError(f"absorbers: expected a non-empty mapping of names to Absorber, "
-                         f"got {absorbers!r}")
-    out = {}
-    for name, ab in absorbers.items():
-        if isinstance(ab, Absorber):
-            out[str(name)] = ab
-        elif isinstance(ab, str):
-            a = absorber_for(scenario, ab)
-            if a is None:
-                raise ValueError(f"absorbers[{name!r}]: expected an absorber, got {ab!r}")
-            out[str(name)] = a
-        else:
-            row = np.asarray(ab, dtype=float).ravel()
-            if row.size != 4:
-                raise ValueError(f"absorbers[{name!r}]: expected an Absorber, a configuration "
-                                 f"name or a design (m2, a1, a3, a5), got {ab!r}")
-            out[str(name)] = Absorber.from_design_row(row, scenario.ndva.zeta2)
-    return out
 
 
 def absorber_rows(absorbers: Mapping[str, Absorber]) -> NDArray:
@@ -452,13 +383,13 @@ def excitation(t: ArrayLike, f: ArrayLike, F0: ArrayLike) -> NDArray:
     return np.cos(phase) @ np.asarray(F0, dtype=float)
 
 
-def equations_of_motion(scenario: Scenario, absorber: Absorber | None):
+def equations_of_motion(system: System, absorber: Absorber | None):
     """Right-hand side ``dy/dt = g(t, y)`` of Eq. (10)–(11) for ``solve_ivp``.
 
     Parameters
     ----------
-    scenario : Scenario
-        Supplies the primary (m1, k1, c1) and the excitation harmonics, Eq. (9).
+    system : System
+        The primary (m1, k1, c1) and the excitation harmonics, Eq. (9).
     absorber : Absorber or None
         The absorber on the primary; None for the primary alone.
 
@@ -469,9 +400,9 @@ def equations_of_motion(scenario: Scenario, absorber: Absorber | None):
         an absorber and ``(x1, ẋ1, x2, ẋ2)`` with one. Where ``k_eff <= 0`` the absorber's
         accelerations are NaN.
     """
-    m1, k1, c1 = scenario.system.m1, scenario.system.k1, scenario.system.c1
-    w = 2.0 * np.pi * scenario.system.f
-    F0 = scenario.system.F0
+    m1, k1, c1 = system.m1, system.k1, system.c1
+    w = 2.0 * np.pi * system.f
+    F0 = system.F0
 
     if absorber is None:
         def rhs_primary(t: float, y: NDArray) -> NDArray:
@@ -492,13 +423,13 @@ def equations_of_motion(scenario: Scenario, absorber: Absorber | None):
     return rhs
 
 
-def mechanical_energy(scenario: Scenario, absorber: Absorber | None, y: NDArray) -> NDArray:
+def mechanical_energy(system: System, absorber: Absorber | None, y: NDArray) -> NDArray:
     """Kinetic plus potential energy of the system (J).
 
     Parameters
     ----------
-    scenario : Scenario
-        Supplies the primary (m1, k1).
+    system : System
+        The primary (m1, k1).
     absorber : Absorber or None
         The absorber on the primary; None for the primary alone.
     y : numpy.ndarray, shape (..., 2) or (..., 4)
@@ -510,7 +441,7 @@ def mechanical_energy(scenario: Scenario, absorber: Absorber | None, y: NDArray)
         The energy (J) of each state.
     """
     y = np.asarray(y, dtype=float)
-    E = 0.5 * scenario.system.m1 * y[..., 1] ** 2 + 0.5 * scenario.system.k1 * y[..., 0] ** 2
+    E = 0.5 * system.m1 * y[..., 1] ** 2 + 0.5 * system.k1 * y[..., 0] ** 2
     if absorber is not None:
         xr = y[..., 2] - y[..., 0]
         E = E + 0.5 * absorber.m2 * y[..., 3] ** 2 + spring_potential(
@@ -519,7 +450,7 @@ def mechanical_energy(scenario: Scenario, absorber: Absorber | None, y: NDArray)
     return E
 
 
-def power_balance(scenario: Scenario, absorber: Absorber | None, t: NDArray,
+def power_balance(system: System, absorber: Absorber | None, t: NDArray,
                   y: NDArray) -> tuple[NDArray, NDArray]:
     """Input power ``F ẋ1`` and dissipated power ``c1 ẋ1² + c_eff ẋ_rel²`` (W).
 
@@ -527,8 +458,8 @@ def power_balance(scenario: Scenario, absorber: Absorber | None, t: NDArray,
 
     Parameters
     ----------
-    scenario : Scenario
-        Supplies the primary (m1, k1, c1) and, for the input power, the excitation.
+    system : System
+        The primary (m1, k1, c1) and, for the input power, the excitation.
     absorber : Absorber or None
         The absorber on the primary; None for the primary alone.
     t : numpy.ndarray, shape (...)
@@ -542,8 +473,8 @@ def power_balance(scenario: Scenario, absorber: Absorber | None, t: NDArray,
         Input and dissipated power (W) at each state.
     """
     y = np.asarray(y, dtype=float)
-    P_in = excitation(t, scenario.system.f, scenario.system.F0) * y[..., 1]
-    P_diss = scenario.system.c1 * y[..., 1] ** 2
+    P_in = excitation(t, system.f, system.F0) * y[..., 1]
+    P_diss = system.c1 * y[..., 1] ** 2
     if absorber is not None:
         xr, vr = y[..., 2] - y[..., 0], y[..., 3] - y[..., 1]
         ce = c_eff(xr, *absorber.kernel_row)

@@ -36,7 +36,7 @@ import numpy as np
 from ._kernels import OMEGA_DT_LIMIT
 from .errors import ScenarioError, ScenarioWarning
 from .io import read_toml
-from .model import Absorber
+from .model import CONFIGURATIONS, Absorber
 from .paths import REFERENCE_SCENARIO, repo_relative
 from .settings import SolverSettings
 from .system import System, rotor_frequency
@@ -45,6 +45,8 @@ __all__ = [
     "PROVENANCES",
     "SCENARIO_KEYS",
     "Scenario",
+    "absorber_for",
+    "as_absorbers",
     "load_scenario",
     "min_steps_per_period",
     "provenance_table",
@@ -107,7 +109,8 @@ class Scenario:
     dva: Absorber
     ndva: Absorber
     settings: SolverSettings = field(default_factory=SolverSettings)
-    name: str = "scenario"
+    # Two scenarios are equal when their values are: labels and records do not count.
+    name: str = field(default="scenario", compare=False)
     statement: str = field(default="", repr=False, compare=False)
     provenance: dict[str, dict[str, Any]] = field(default_factory=dict, repr=False,
                                                   compare=False)
@@ -365,6 +368,73 @@ def min_steps_per_period(s: Scenario) -> int:
     b = m1 * k2 + m2 * (k1 + k2)
     w_mode = math.sqrt((b + math.sqrt(b * b - 4.0 * m1 * m2 * k1 * k2)) / (2.0 * m1 * m2))
     return math.ceil(max(w_harm, w_mode) / (sy.f_rot * OMEGA_DT_LIMIT) - 1e-9)
+
+
+def absorber_for(scenario: Scenario, configuration: str | Absorber | None) -> Absorber | None:
+    """The absorber of a named configuration of ``scenario``.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    configuration : {"none", "linear", "nonlinear"} or Absorber or None
+        ``"linear"`` gives ``scenario.dva``, Eq. (4); ``"nonlinear"`` gives
+        ``scenario.ndva``, Eq. (5)–(8); ``"none"`` and None give None.
+        An :class:`Absorber` is returned as is.
+    """
+    if configuration is None or isinstance(configuration, Absorber):
+        return configuration
+    if configuration == "none":
+        return None
+    if configuration == "linear":
+        return scenario.dva
+    if configuration == "nonlinear":
+        return scenario.ndva
+    raise ValueError(
+        f"absorber: unknown configuration {configuration!r}; expected one of "
+        f"{list(CONFIGURATIONS)} or an Absorber"
+    )
+
+
+def as_absorbers(scenario: Scenario, absorbers: Mapping[str, Any]) -> dict[str, Absorber]:
+    """Named absorbers, each given as an Absorber, a configuration name or a design row.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Resolves configuration names (:func:`absorber_for`) and supplies ``zeta2`` for
+        design rows.
+    absorbers : mapping of str to Absorber, str or array_like
+        An :class:`Absorber`; ``"linear"`` or ``"nonlinear"``; or a design
+        ``(m2, a1, a3, a5)`` (kg, N/m, N/m³, N/m⁵).
+
+    Returns
+    -------
+    dict of str to Absorber
+
+    Raises
+    ------
+    ValueError
+        For an empty mapping, ``"none"`` (no absorber) or a row of another length.
+    """
+    if not isinstance(absorbers, Mapping) or len(absorbers) == 0:
+        raise ValueError(f"absorbers: expected a non-empty mapping of names to Absorber, "
+                         f"got {absorbers!r}")
+    out = {}
+    for name, ab in absorbers.items():
+        if isinstance(ab, Absorber):
+            out[str(name)] = ab
+        elif isinstance(ab, str):
+            a = absorber_for(scenario, ab)
+            if a is None:
+                raise ValueError(f"absorbers[{name!r}]: expected an absorber, got {ab!r}")
+            out[str(name)] = a
+        else:
+            row = np.asarray(ab, dtype=float).ravel()
+            if row.size != 4:
+                raise ValueError(f"absorbers[{name!r}]: expected an Absorber, a configuration "
+                                 f"name or a design (m2, a1, a3, a5), got {ab!r}")
+            out[str(name)] = Absorber.from_design_row(row, scenario.ndva.zeta2)
+    return out
 
 
 # -- file reading ---------------------------------------------------------------

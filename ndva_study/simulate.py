@@ -23,9 +23,9 @@ from ._kernels import OMEGA_DT_LIMIT
 from ._kernels import record_batch as kernel_record_batch
 from .checks import check_choice
 from .errors import ScenarioError, SimulationError
-from .model import Absorber, absorber_for, equations_of_motion, k_eff
+from .model import Absorber, equations_of_motion, k_eff
 from .portable import harmonic_sum
-from .scenario import Scenario
+from .scenario import Scenario, absorber_for
 from .status import Status
 
 __all__ = [
@@ -416,7 +416,7 @@ def solve_reference(scenario: Scenario, absorber: Absorber | None, t_eval: NDArr
 
     ndof = 1 if absorber is None else 2
     y0 = np.zeros(2 * ndof) if y0 is None else y0
-    sol = solve_ivp(equations_of_motion(scenario, absorber), (t_eval[0], t_eval[-1]), y0,
+    sol = solve_ivp(equations_of_motion(scenario.system, absorber), (t_eval[0], t_eval[-1]), y0,
                     method=solver, t_eval=t_eval, rtol=rtol, atol=atol)
     y = sol.y
     limit = divergence_limit(scenario)

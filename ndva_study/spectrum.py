@@ -23,8 +23,8 @@ import pandas as pd
 from numpy.typing import ArrayLike, NDArray
 
 from .checks import check_choice
-from .model import Absorber, absorber_for
-from .scenario import Scenario
+from .model import Absorber
+from .scenario import Scenario, absorber_for
 from .simulate import IntegrationMethod, absorber_rows, record_batch, simulate
 from .status import Status
 from .steady import settle_periods, steady_state_amplitudes

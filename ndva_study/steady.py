@@ -31,9 +31,9 @@ from ._kernels import return_residual as kernel_return_residual
 from ._kernels import window_change as kernel_window_change
 from .checks import check_choice, check_count
 from .errors import SimulationError, SteadyStateWarning
-from .model import Absorber, absorber_for, k_eff_minimum
+from .model import Absorber, k_eff_minimum
 from .portable import cos_sin_2pi, slowest_decay
-from .scenario import Scenario
+from .scenario import Scenario, absorber_for
 from .simulate import (
     MAX_REFINEMENTS,
     IntegrationMethod,

@@ -166,7 +166,7 @@ def _dop853_periodic_fixture():
 
     def periodic(scenario, absorber, y0, *, tol=1e-9, max_iter=8, samples=2048):
         ab = absorber_for(scenario, absorber)
-        rhs = equations_of_motion(scenario, ab)
+        rhs = equations_of_motion(scenario.system, ab)
         T = 1.0 / scenario.system.f_rot
 
         def flow(y, t_eval=None):
@@ -246,7 +246,7 @@ def _dop853_flow_fixture():
     def flow(scenario, absorber, y0, periods=1.0, n_eval=None):
         T = periods / scenario.system.f_rot
         t_eval = None if n_eval is None else np.linspace(0.0, T, n_eval + 1)
-        sol = solve_ivp(equations_of_motion(scenario, absorber_for(scenario, absorber)),
+        sol = solve_ivp(equations_of_motion(scenario.system, absorber_for(scenario, absorber)),
                         (0.0, T), np.asarray(y0, dtype=float), method="DOP853", rtol=1e-10,
                         atol=1e-14, t_eval=t_eval)
         assert sol.success

@@ -121,7 +121,7 @@ def test_linear_equations_of_motion_match_the_matrix_form(reference):
     M = np.diag([s.system.m1, s.ndva.m2])
     C = np.array([[s.system.c1 + s.dva.c2, -s.dva.c2], [-s.dva.c2, s.dva.c2]])
     K = np.array([[s.system.k1 + s.dva.a1, -s.dva.a1], [-s.dva.a1, s.dva.a1]])
-    rhs = equations_of_motion(s, absorber_for(s, "linear"))
+    rhs = equations_of_motion(s.system, absorber_for(s, "linear"))
     rng = np.random.default_rng(7)
     for _ in range(5):
         t = rng.uniform(0, 1)
@@ -130,7 +130,7 @@ def test_linear_equations_of_motion_match_the_matrix_form(reference):
         acc = np.linalg.solve(M, F - C @ v - K @ x)
         np.testing.assert_allclose(rhs(t, np.array([x[0], v[0], x[1], v[1]])),
                                    [v[0], acc[0], v[1], acc[1]], rtol=1e-12)
-    rhs1 = equations_of_motion(s, None)
+    rhs1 = equations_of_motion(s.system, None)
     x1, v1 = 1e-3, 0.1
     np.testing.assert_allclose(
         rhs1(0.3, np.array([x1, v1])),
@@ -143,7 +143,7 @@ def test_nonlinear_equations_of_motion_conserve_internal_forces(reference):
     # and the absorber alone obeys m2 ẍ2 = -F_s - F_d, Eq. (11).
     s = reference
     ab = absorber_for(s, "nonlinear")
-    rhs = equations_of_motion(s, ab)
+    rhs = equations_of_motion(s.system, ab)
     rng = np.random.default_rng(11)
     for _ in range(5):
         t = rng.uniform(0, 1)
@@ -167,12 +167,12 @@ def test_energy_balance_along_a_solution(reference, configuration):
     ab = absorber_for(s, configuration)
     t = np.linspace(0.0, 1.5, 3 * 4096 + 1)
     n = 2 if ab is None else 4
-    sol = solve_ivp(equations_of_motion(s, ab), (t[0], t[-1]), np.zeros(n), method="DOP853",
+    sol = solve_ivp(equations_of_motion(s.system, ab), (t[0], t[-1]), np.zeros(n), method="DOP853",
                     t_eval=t, rtol=1e-10, atol=1e-14)
     assert sol.success
     y = sol.y.T
-    E = mechanical_energy(s, ab, y)
-    P_in, P_diss = power_balance(s, ab, t, y)
+    E = mechanical_energy(s.system, ab, y)
+    P_in, P_diss = power_balance(s.system, ab, t, y)
     work = cumulative_simpson(P_in - P_diss, x=t, initial=0.0)
     dissipated = cumulative_simpson(P_diss, x=t, initial=0.0)
     assert dissipated[-1] > 0.05 * np.max(E)  # the damping terms matter in the balance

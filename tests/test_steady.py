@@ -158,7 +158,7 @@ def test_the_settled_transient_is_what_the_settling_promises(reference):
     n = settle_periods(reference, _row(ab))[0]
     yp = linear_guess(reference, "linear")
     span = (0.0, n / reference.system.f_rot)
-    sol = solve_ivp(equations_of_motion(reference, ab), span, np.zeros(4),
+    sol = solve_ivp(equations_of_motion(reference.system, ab), span, np.zeros(4),
                     method="DOP853", rtol=1e-11, atol=1e-16)
     sx, sv = max(abs(yp[0]), abs(yp[2])), max(abs(yp[1]), abs(yp[3]))
     left = np.abs(sol.y[:, -1] - yp) / np.array([sx, sv, sx, sv])
@@ -244,7 +244,7 @@ def test_a_twin_that_closes_in_before_it_separates_is_still_sensitive(reference)
     # perturbation, their separation at the rotor-period boundaries where the twin is read.
     T = 1.0 / reference.system.f_rot
     t = np.arange(13) * T
-    rhs = equations_of_motion(reference, ab)
+    rhs = equations_of_motion(reference.system, ab)
 
     def run(y0):
         return solve_ivp(rhs, (0.0, t[-1]), y0, method="DOP853", rtol=1e-10, atol=1e-14,
@@ -334,7 +334,7 @@ def _returns_dop853(scenario, absorber, periods=200, k_max=3):
     """Independent truth: DOP853 from rest over ``periods`` rotor periods, then how far
     the state misses itself after k = 1 .. k_max periods (scaled by its range)."""
     T = 1.0 / scenario.system.f_rot
-    rhs = equations_of_motion(scenario, absorber)
+    rhs = equations_of_motion(scenario.system, absorber)
     y = solve_ivp(rhs, (0.0, periods * T), np.zeros(4), method="DOP853", rtol=1e-10,
                   atol=1e-14).y[:, -1]
     misses = []
@@ -393,7 +393,7 @@ def test_a_chaotic_start_up_is_sensitive_not_ok(reference):
     assert res.status is Status.SENSITIVE and res.growth > reference.settings.sensitivity_limit
     # Independent: DOP853 from rest and from the absorber displaced by 0.1 nm.
     T = 1.0 / reference.system.f_rot
-    rhs = equations_of_motion(reference, ab)
+    rhs = equations_of_motion(reference.system, ab)
     t = np.arange(121) * T
 
     def run(y0):

@@ -10,7 +10,8 @@ from scipy.integrate import solve_ivp
 from ndva_study import design as O
 from ndva_study import paper
 from ndva_study.frf import linear_amplitudes
-from ndva_study.model import Absorber, absorber_for, equations_of_motion
+from ndva_study.model import Absorber, equations_of_motion
+from ndva_study.scenario import absorber_for
 from ndva_study.studies import replication as R
 
 
@@ -94,7 +95,7 @@ def test_figure_data_normalises_by_the_dvas_largest_displacement(figures, refere
     h = fd.histories["DVA"]
     assert fd.x_max_dva == float(np.max(np.abs(h.x1)))
     # Independent: the same record from rest on DOP853.
-    ivp = solve_ivp(equations_of_motion(reference, absorbers["DVA"]), (0.0, h.t[-1]),
+    ivp = solve_ivp(equations_of_motion(reference.system, absorbers["DVA"]), (0.0, h.t[-1]),
                     np.zeros(4), method="DOP853", rtol=1e-10, atol=1e-14, t_eval=h.t)
     assert fd.x_max_dva == pytest.approx(np.max(np.abs(ivp.y[0])), rel=1e-3)
     assert h.t[-1] == pytest.approx(reference.settings.t_end)

@@ -16,8 +16,7 @@ from scipy.optimize import brentq, minimize, minimize_scalar
 
 from ndva_study import tuning
 from ndva_study.frf import receptance, receptance_2dof
-from ndva_study.model import absorber_for
-from ndva_study.scenario import provenance_table
+from ndva_study.scenario import absorber_for, provenance_table
 
 MU = 0.055
 

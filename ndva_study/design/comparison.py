@@ -19,10 +19,10 @@ from numpy.typing import ArrayLike
 
 from ..errors import DataError
 from ..io import read_toml
-from ..model import Absorber, absorber_for, k_eff_minimum
+from ..model import Absorber, k_eff_minimum
 from ..paper import TABLE1, table1_absorber
 from ..paths import REJECTED_DESIGNS, GAFile, ga_result
-from ..scenario import Scenario
+from ..scenario import Scenario, absorber_for
 from ..simulate import candidate_params
 from ..spectrum import (
     Measurement,

@@ -16,9 +16,9 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .._kernels import OMEGA_DT_LIMIT
-from ..model import Absorber, absorber_for
+from ..model import Absorber
 from ..portable import cos_sin_2pi
-from ..scenario import Scenario, min_steps_per_period
+from ..scenario import Scenario, absorber_for, min_steps_per_period
 from ..simulate import divergence_limit, force_table
 from ..steady import settle_periods
 from ._kernels import flow as kernel_flow

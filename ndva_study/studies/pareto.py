@@ -27,8 +27,7 @@ from ..design.ga import GA_MAX_WINDOWS, operator_settings, optimiser_scenario, v
 from ..design.genes import GENES, GABounds, design_to_genes, genes_to_design, load_bounds
 from ..design.objective import Policy, evaluate
 from ..design.operators import PortableRankAndCrowding
-from ..model import as_absorbers
-from ..scenario import Scenario
+from ..scenario import Scenario, as_absorbers
 from ..spectrum import attenuation_ratio
 from ..status import Status
 from ..steady import steady_state_batch

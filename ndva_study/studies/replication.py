@@ -23,9 +23,9 @@ from numpy.typing import NDArray
 
 from ..design.comparison import DesignComparison, compare_designs
 from ..frf import linear_amplitudes
-from ..model import Absorber, absorber_for
+from ..model import Absorber
 from ..paper import REPORTED, table1_absorber
-from ..scenario import Scenario
+from ..scenario import Scenario, absorber_for
 from ..simulate import TimeHistory, record_batch, simulate
 from ..spectrum import amplitude_spectrum, attenuation_ratio
 from ..status import Status

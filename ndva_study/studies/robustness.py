@@ -28,9 +28,9 @@ from tqdm import tqdm
 from ..checks import check_choice, positive_grid
 from ..design.objective import validate_weights
 from ..frf import linear_amplitudes
-from ..model import Absorber, absorber_for, absorber_rows, as_absorbers
+from ..model import Absorber, absorber_rows
 from ..periodic.continuation import SweepDirection, natural_continuation
-from ..scenario import Scenario
+from ..scenario import Scenario, absorber_for, as_absorbers
 from ..spectrum import attenuation_ratio
 from ..status import Status
 from ..steady import steady_state_batch

@@ -34,10 +34,10 @@ Every name below is importable from here, as it was from the single module befor
 
 from ...design.comparison import DVA as DVA  # across_readings takes the design names here
 from ...design.comparison import TABLE1_NDVA as TABLE1_NDVA
-from .claims import Claim, claims_table, load_claims
+from .claims import claims_table, load_claims
 from .evidence import Evidence, Optimum, Spread, best_seed, gather_evidence, side_ratios
 from .judges import JUDGES
-from .outcome import PROBABILITY_COLUMNS, VERDICTS, Outcome, Verdict, verdict_for
+from .outcome import PROBABILITY_COLUMNS, VERDICTS, Claim, Outcome, Verdict, verdict_for
 from .rules import Condition, all_or_some, band, close_or_near, passes, settle
 from .table import judge, verdict_table
 

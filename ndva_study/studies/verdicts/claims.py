@@ -1,16 +1,15 @@
 """The paper's claims and how each is judged, as ``data/claims.toml`` holds them.
 
-A :class:`Claim` is one statement of the paper: what the study measures for it, when it
-counts as reproduced, and the thresholds that criterion names (data, not code).
-:func:`load_claims` reads the file and checks that every claim has a judging function in
-:data:`~ndva_study.studies.verdicts.judges.JUDGES`; :func:`claims_table` puts the claims
-in a table for the reader.
+A :class:`~ndva_study.studies.verdicts.outcome.Claim` is one statement of the paper: what
+the study measures for it, when it counts as reproduced, and the thresholds that criterion
+names (data, not code). :func:`load_claims` reads the file and checks that every claim has
+a judging function in :data:`~ndva_study.studies.verdicts.judges.JUDGES`;
+:func:`claims_table` puts the claims in a table for the reader.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
 from pathlib import Path
 from types import MappingProxyType
 
@@ -20,50 +19,9 @@ from ...errors import DataError
 from ...io import read_toml
 from ...paths import CLAIMS
 from .judges import JUDGES
+from .outcome import Claim
 
-__all__ = ["Claim", "claims_table", "load_claims"]
-
-
-@dataclass(frozen=True)
-class Claim:
-    """One statement of the paper and how the study judges it (``data/claims.toml``).
-
-    Parameters
-    ----------
-    id : str
-        Short identifier (``"R-dva-bpf"``, ``"C1"``, ...).
-    statement : str
-        What the paper says, in brief.
-    paper : str
-        The paper's value or "yes".
-    metric : str
-        What the study measures for it.
-    criterion : str
-        When it counts as reproduced, in words.
-    short : str
-        A few words for the claim's row of a figure (``"DVA at the BPF"``).
-    thresholds : mapping of str to float
-        The numbers the criterion names (``close``, ``near``, ``effect``, ``lead``,
-        ``effective``; units as the metric's).
-    unit : str
-        The unit of the verdict's margin and uncertainty ("" for a claim that is never
-        checkable).
-    uncertainty : str
-        What the uncertainty is made of, in words.
-    rationale : str
-        Why the thresholds are where they are, where the criterion does not say.
-    """
-
-    id: str
-    statement: str
-    paper: str
-    metric: str
-    criterion: str
-    short: str
-    thresholds: Mapping[str, float]
-    unit: str = ""
-    uncertainty: str = ""
-    rationale: str = ""
+__all__ = ["claims_table", "load_claims"]
 
 
 _TEXTS = ("statement", "paper", "metric", "criterion", "short")

@@ -1,7 +1,7 @@
 """One small judging function per claim of ``data/claims.toml``, side by side.
 
 Each function turns one reading's :class:`~.evidence.Evidence` and its
-:class:`~.claims.Claim` into a :class:`~.outcome.Verdict`: it measures the claim's metric,
+:class:`~.outcome.Claim` into a :class:`~.outcome.Verdict`: it measures the claim's metric,
 states the claim's conditions on it (:mod:`~ndva_study.studies.verdicts.rules`) and
 settles them. They sit next to each other so that a reader can compare how the claims are
 judged; :data:`JUDGES` maps each claim's identifier to its function.
@@ -12,7 +12,6 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Mapping, Sequence
 from types import MappingProxyType
-from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
@@ -21,12 +20,8 @@ from ...design.comparison import DVA, TABLE1_NDVA
 from ...paper import REPORTED, TABLE1
 from ..replication import neighbour_indices
 from .evidence import Evidence, Spread, best_seed
-from .outcome import Outcome, Verdict
+from .outcome import Claim, Outcome, Verdict
 from .rules import Condition, all_or_some, band, close_or_near, passes, settle
-
-if TYPE_CHECKING:
-    # Only a type here: the claims file is checked against JUDGES, so claims imports us.
-    from .claims import Claim
 
 __all__ = ["JUDGES"]
 

@@ -1,4 +1,7 @@
-"""The verdict vocabulary: the five outcomes and the verdict on one claim.
+"""The verdict vocabulary: the claim, the five outcomes and the verdict on one claim.
+
+A :class:`Claim` is one statement of the paper as ``data/claims.toml`` holds it (read by
+:func:`~ndva_study.studies.verdicts.claims.load_claims`).
 
 An :class:`Outcome` is what a verdict says ("reproduced", "partly", "undecided", "not
 reproduced", "not checkable"); :data:`VERDICTS` lists them from best to worst. A
@@ -15,7 +18,49 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["PROBABILITY_COLUMNS", "VERDICTS", "Outcome", "Verdict", "verdict_for"]
+__all__ = ["PROBABILITY_COLUMNS", "VERDICTS", "Claim", "Outcome", "Verdict", "verdict_for"]
+
+
+@dataclass(frozen=True)
+class Claim:
+    """One statement of the paper and how the study judges it (``data/claims.toml``).
+
+    Parameters
+    ----------
+    id : str
+        Short identifier (``"R-dva-bpf"``, ``"C1"``, ...).
+    statement : str
+        What the paper says, in brief.
+    paper : str
+        The paper's value or "yes".
+    metric : str
+        What the study measures for it.
+    criterion : str
+        When it counts as reproduced, in words.
+    short : str
+        A few words for the claim's row of a figure (``"DVA at the BPF"``).
+    thresholds : mapping of str to float
+        The numbers the criterion names (``close``, ``near``, ``effect``, ``lead``,
+        ``effective``; units as the metric's).
+    unit : str
+        The unit of the verdict's margin and uncertainty ("" for a claim that is never
+        checkable).
+    uncertainty : str
+        What the uncertainty is made of, in words.
+    rationale : str
+        Why the thresholds are where they are, where the criterion does not say.
+    """
+
+    id: str
+    statement: str
+    paper: str
+    metric: str
+    criterion: str
+    short: str
+    thresholds: Mapping[str, float]
+    unit: str = ""
+    uncertainty: str = ""
+    rationale: str = ""
 
 
 class Outcome(enum.StrEnum):

@@ -13,10 +13,10 @@ from collections.abc import Mapping
 
 import pandas as pd
 
-from .claims import Claim, load_claims
+from .claims import load_claims
 from .evidence import Evidence
 from .judges import JUDGES
-from .outcome import Verdict
+from .outcome import Claim, Verdict
 
 __all__ = ["judge", "verdict_table"]
 
