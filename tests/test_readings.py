@@ -412,3 +412,28 @@ def test_a_record_the_reading_does_not_set_is_a_whole_number_of_rotor_periods(na
     assert periods == pytest.approx(round(periods), abs=1e-9)
     # the nearest to the reference's 10 s
     assert abs(s.settings.t_end - 10.0) < 0.5 / s.system.f_rot
+
+
+@pytest.mark.parametrize("scale", [0.8, 1.3])
+def test_the_bpf_only_rescales_time_when_the_masses_follow_a1(scale):
+    """With m2 = a1 / (2 pi BPF)^2 and the ratios of Table 1, the stiffnesses do not depend on
+    the BPF and the masses go as 1 / BPF^2: in the time tau = 2 pi BPF t the equations are
+    the same. So every displacement verdict is the same at any BPF (rotor speed at a fixed
+    blade count), and accelerations go as BPF^2. Checked on the steady state of both
+    absorbers, against the reference moved to another BPF by hand."""
+    from ndva_study import steady_state_amplitudes
+    from ndva_study.spectrum import acceleration_g
+
+    ref = load_scenario(REFERENCE_SCENARIO)
+    m = 1.0 / scale**2
+    moved = ref.with_values(f=ref.system.f * scale, m1=ref.system.m1 * m, m2=ref.ndva.m2 * m,
+                            t_end=ref.settings.t_end / scale)
+    assert moved.dva.a1 == ref.dva.a1 and moved.system.k1 == ref.system.k1
+    bpf = moved.system.BPF
+    assert bpf == pytest.approx(scale * ref.system.BPF, rel=1e-15)
+    for config in ("linear", "nonlinear"):
+        x_ref = steady_state_amplitudes(ref, config)
+        x_moved = steady_state_amplitudes(moved, config)
+        np.testing.assert_allclose(x_moved, x_ref, rtol=1e-9, atol=0)
+        np.testing.assert_allclose(acceleration_g(moved.system.f, x_moved),
+                                   scale**2 * acceleration_g(ref.system.f, x_ref), rtol=1e-9)
