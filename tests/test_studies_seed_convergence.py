@@ -94,13 +94,17 @@ def test_each_variant_runs_as_the_readings_chain_runs_it(ref):
         assert r.best_fitness == chain[variant][0].best_fitness
 
 
-def test_the_saved_seeds_are_the_reading_files_and_their_settings_checked():
+def test_the_saved_seeds_are_the_reading_files_and_their_settings_checked(ref):
     result = read_reading_result(READINGS_RESULTS / "reference.json")
-    recs = SC.saved_seeds(result, "free")
+    recs = SC.saved_seeds(result, "free", ref)
     assert [r.seed for r in recs] == [0, 1, 2, 3, 4]
     assert [r.fitness for r in recs] == [g["fitness"] for g in result.ga["free"]]
     with pytest.raises(DataError, match="saved GA pop_size = 50; expected 20"):
-        SC.saved_seeds(result, "free", pop_size=20)
+        SC.saved_seeds(result, "free", ref, pop_size=20)
+    # a result file of another scenario (a reading changed since `make readings`)
+    with pytest.raises(DataError, match=r"its saved result has zeta1 = 0\.005, its scenario "
+                                        r"0\.02; expected the same"):
+        SC.saved_seeds(result, "free", ref.with_values(zeta1=0.02))
 
 
 TINY = {"pop_size": 6, "n_gen": 2, "n_start": 2, "cap": 8}
@@ -156,11 +160,30 @@ def test_a_rerun_resumes_from_the_saved_runs(ref, tiny, monkeypatch):
     assert calls == [last] and resumed.row() == c.row()
 
 
-def test_saved_seeds_start_the_rule_and_a_stale_run_is_refused(ref, tiny):
+def test_saved_seeds_start_the_rule_and_a_stale_run_is_run_again(ref, tiny, tmp_path,
+                                                                  monkeypatch, capsys):
     folder, c = tiny
     saved = c.records[:2]
     again = SC.converge("reference", "equal", ref, saved=saved, folder=folder, **TINY)
     assert again.row() == c.row()
-    with pytest.raises(DataError, match="saved GA pop_size = 6; expected 7"):
-        SC.converge("reference", "equal", ref, saved=saved, folder=folder,
-                    **{**TINY, "pop_size": 7})
+    # Saved runs of other GA settings or of another scenario are not this run's: each
+    # is run again (in copies of the folder, which the other tests share).
+    def copied(name):
+        out = tmp_path / name
+        out.mkdir()
+        for p in folder.iterdir():
+            (out / p.name).write_bytes(p.read_bytes())
+        return out
+
+    calls = []
+    real = SC.run_ga
+    monkeypatch.setattr(SC, "run_ga", lambda *a, **k: calls.append(a[1]) or real(*a, **k))
+    SC.converge("reference", "equal", ref, saved=saved, folder=copied("pop"),
+                **{**TINY, "pop_size": 7}, progress=True)
+    assert calls[:2] == [2, 3]
+    assert "stale (its pop_size was 6, now 7): run again" in capsys.readouterr().out
+    calls.clear()
+    SC.converge("reference", "equal", ref.with_values(zeta1=0.01), saved=saved,
+                folder=copied("scenario"), **TINY, progress=True)
+    assert calls[:2] == [2, 3]
+    assert "stale (its scenario's zeta1 was 0.005): run again" in capsys.readouterr().out

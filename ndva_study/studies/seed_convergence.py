@@ -32,10 +32,10 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from ..design.ga import GAResult, read_ga_result, run_ga, write_ga_result
+from ..design.ga import GAResult, optimiser_scenario, read_ga_result, run_ga, write_ga_result
 from ..design.genes import GABounds, design_to_genes, load_bounds, with_fixed_mass_ratio
 from ..errors import DataError
-from ..io import write_text_atomic
+from ..io import to_jsonable, write_text_atomic
 from ..paper import TABLE1
 from ..paths import BUILD, READINGS_RESULTS, RESULTS, ga_result
 from ..scenario import Scenario
@@ -59,8 +59,8 @@ RUNS = BUILD / "seed_convergence"
 COLUMNS = ("reading", "variant", "n_seeds", "converged", "gain_pct", "best_seed",
            "best_eq12_um", "polished_eq12_um", "polish_gain_pct", "median_eq12_um",
            "min_eq12_um", "max_eq12_um", "n_feasible", "first_best_seed",
-           "first_best_eq12_um", "best_r", "polished_r", "m2", "a1", "a3", "a5",
-           "active_bounds", "polish_evals")
+           "first_best_eq12_um", "first_best_r", "best_r", "polished_r", "m2", "a1", "a3",
+           "a5", "active_bounds", "polish_evals", "polish_converged")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -235,7 +235,20 @@ def variant_setup(scenario: Scenario, variant: str, bounds: GABounds | None = No
     return s, with_fixed_mass_ratio(bounds, mu)
 
 
-def saved_seeds(result: ReadingResult, variant: str, pop_size: int = 50,
+#: The numbers of a reading's result file (``ReadingResult.scenario``) that must be its
+#: scenario's for its saved seeds to be this reading's.
+_READING_KEYS = ("m1", "k1", "zeta1", "m2", "zeta2", "k2", "F0", "n_blades", "t_end")
+
+
+def _differs(record: Mapping[str, Any], scenario: Scenario) -> str | None:
+    """The first key of ``record`` whose value is not the scenario's (as JSON holds it)."""
+    for key, saved in record.items():
+        if to_jsonable(scenario.value(key)) != to_jsonable(saved):
+            return key
+    return None
+
+
+def saved_seeds(result: ReadingResult, variant: str, scenario: Scenario, pop_size: int = 50,
                 n_gen: int = 50) -> list[SeedRecord]:
     """The seeds a reading's result file holds for one variant, checked against the GA's.
 
@@ -245,6 +258,8 @@ def saved_seeds(result: ReadingResult, variant: str, pop_size: int = 50,
         :func:`~ndva_study.studies.across_readings.read_reading_result`.
     variant : {"equal", "free"}
         The GA variant.
+    scenario : Scenario
+        The reading's scenario now: the file's must be the same.
     pop_size, n_gen : int
         The GA settings the doubling runs with; the saved seeds must have used them.
 
@@ -256,8 +271,14 @@ def saved_seeds(result: ReadingResult, variant: str, pop_size: int = 50,
     Raises
     ------
     DataError
-        If the file's GA settings differ, or its seeds are not ``0 .. n - 1``.
+        If the file's scenario or GA settings differ, or its seeds are not ``0 .. n - 1``.
     """
+    key = _differs({k: result.scenario[k] for k in _READING_KEYS if k in result.scenario},
+                   scenario)
+    if key is not None:
+        raise DataError(f"reading {result.name!r}: its saved result has {key} = "
+                        f"{result.scenario[key]!r}, its scenario {scenario.value(key)!r}; "
+                        "expected the same (run `make readings`)")
     st = result.settings
     for key, want in (("pop_size", pop_size), ("n_gen", n_gen)):
         if int(st.get(key, -1)) != int(want):
@@ -271,21 +292,25 @@ def saved_seeds(result: ReadingResult, variant: str, pop_size: int = 50,
     return records
 
 
-def _saved_run(path: Path, bounds: GABounds, pop_size: int, n_gen: int) -> GAResult | None:
+def _saved_run(path: Path, scenario: Scenario, bounds: GABounds, pop_size: int,
+               n_gen: int) -> tuple[GAResult | None, str]:
+    """A run saved at ``path`` if it is the run asked for, else None and why not."""
     if not path.is_file():
-        return None
+        return None, "none saved"
     r = read_ga_result(path)
     st = r.settings
     got = {"pop_size": st.get("pop_size"), "n_gen": st.get("n_gen"),
-           "bounds": {k: v for k, v in st.get("bounds", {}).items()}}
+           "bounds": st.get("bounds")}
     want = {"pop_size": int(pop_size), "n_gen": int(n_gen),
-            "bounds": {k: (list(v) if isinstance(v, tuple) else v)
-                       for k, v in bounds.as_dict().items()}}
+            "bounds": to_jsonable(bounds.as_dict())}
     for key in want:
         if got[key] != want[key]:
-            raise DataError(f"{path}: saved GA {key} = {got[key]!r}; expected "
-                            f"{want[key]!r} (delete the file to run it again)")
-    return r
+            return None, f"its {key} was {got[key]!r}, now {want[key]!r}"
+    # run_ga records the scenario its candidates were measured in, the optimiser's
+    key = _differs(st.get("scenario", {}), optimiser_scenario(scenario))
+    if key is not None:
+        return None, f"its scenario's {key} was {st['scenario'][key]!r}"
+    return r, ""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -302,8 +327,10 @@ class Convergence:
         Seeds saved before the doubling (the reading's own).
     polished : PolishResult
         The final set's best seed, polished.
-    best_r, polished_r : float
-        The best seed's and the polished design's tuning ratio ``r`` (-).
+    first_best_r, best_r, polished_r : float
+        The tuning ratio ``r`` (-) of the first set's best seed, of the final set's and of
+        the polished design: a change of basin (tuned to the BPF, to a higher harmonic, to
+        the box's edge) shows in them.
     """
 
     reading: str
@@ -312,6 +339,7 @@ class Convergence:
     records: tuple[SeedRecord, ...]
     first: int
     polished: PolishResult
+    first_best_r: float
     best_r: float
     polished_r: float
 
@@ -329,10 +357,12 @@ class Convergence:
                 "median_eq12_um": 1e6 * float(np.median(f)),
                 "min_eq12_um": 1e6 * float(f.min()), "max_eq12_um": 1e6 * float(f.max()),
                 "n_feasible": int(np.isfinite(f).sum()), "first_best_seed": first.seed,
-                "first_best_eq12_um": 1e6 * first.fitness, "best_r": self.best_r,
+                "first_best_eq12_um": 1e6 * first.fitness,
+                "first_best_r": self.first_best_r, "best_r": self.best_r,
                 "polished_r": self.polished_r,
                 **dict(zip(("m2", "a1", "a3", "a5"), p.X, strict=True)),
-                "active_bounds": "; ".join(p.active_bounds), "polish_evals": p.n_evals}
+                "active_bounds": "; ".join(p.active_bounds), "polish_evals": p.n_evals,
+                "polish_converged": p.converged}
 
 
 def converge(reading: str, variant: str, scenario: Scenario, *,
@@ -362,7 +392,8 @@ def converge(reading: str, variant: str, scenario: Scenario, *,
     tolerance : float
         Relative improvement of one doubling below which the best has converged (-).
     folder : str or pathlib.Path
-        Where each run is saved, and found again by a resumed run.
+        Where each run is saved, and found again by a resumed run; a saved run of other
+        GA settings or another scenario is stale, and run again.
     bounds : GABounds, optional
         The box before the variant pins the mass; default ``data/ga_bounds.toml``.
     progress : bool
@@ -375,7 +406,7 @@ def converge(reading: str, variant: str, scenario: Scenario, *,
     Raises
     ------
     DataError
-        If a saved run in ``folder`` had other GA settings.
+        If no seed of the final set is feasible.
     """
     s, b = variant_setup(scenario, variant, bounds)
     saved = list(saved or [])
@@ -387,8 +418,10 @@ def converge(reading: str, variant: str, scenario: Scenario, *,
         if seed in records:
             return records[seed]
         path = ga_result(reading, variant, seed, folder)
-        r = _saved_run(path, b, pop_size, n_gen)
+        r, why = _saved_run(path, s, b, pop_size, n_gen)
         if r is None:
+            if progress and path.is_file():
+                print(f"  {path.name} is stale ({why}): run again", flush=True)
             r = run_ga(s, seed, pop_size=pop_size, n_gen=n_gen, bounds=b, verbose=False)
             write_ga_result(r, path)
             if progress:
@@ -411,11 +444,14 @@ def converge(reading: str, variant: str, scenario: Scenario, *,
     if not math.isfinite(best.fitness):
         raise DataError(f"reading {reading!r}, {variant}-mass GA: no feasible seed in "
                         f"{doubling.n_seeds}")
+    n_first = len(saved) or n_start
+    first = min(final[:n_first], key=lambda r: (r.fitness, r.seed))
     p = polish(best.X, s, b)
-    best_r = float(design_to_genes(best.X, s)[0, 1])
+    r_of = design_to_genes([first.X, best.X], s)[:, 1]
     return Convergence(reading=reading, variant=variant, doubling=doubling,
-                       records=tuple(final), first=len(saved) or n_start, polished=p,
-                       best_r=best_r, polished_r=p.genes[1])
+                       records=tuple(final), first=n_first, polished=p,
+                       first_best_r=float(r_of[0]), best_r=float(r_of[1]),
+                       polished_r=p.genes[1])
 
 
 def convergence_table(readings: Iterable[str] | None = None, *, folder: str | Path = RUNS,
@@ -441,9 +477,10 @@ def convergence_table(readings: Iterable[str] | None = None, *, folder: str | Pa
         (the last doubling's improvement, %), the best seed and its Eq. (12)
         (``best_eq12_um``, µm), the polished one (µm) and the polish's gain (%), the seeds'
         median, min and max Eq. (12) (µm), the feasible seeds, the best of the first five
-        seeds and its Eq. (12) (µm), the best seed's and the polished tuning ratio ``r``
-        (-), the polished ``m2`` (kg), ``a1`` (N/m), ``a3`` (N/m³), ``a5`` (N/m⁵), its
-        active bounds and the polish's steady states.
+        seeds and its Eq. (12) (µm), the tuning ratio ``r`` (-) of that seed, of the best
+        and of the polished design, the polished ``m2`` (kg), ``a1`` (N/m), ``a3``
+        (N/m³), ``a5`` (N/m⁵), its active bounds, the polish's steady states
+        and whether its simplex met its tolerances within the budget.
     """
     from ..readings import load_readings, reading_scenario
 
@@ -454,7 +491,8 @@ def convergence_table(readings: Iterable[str] | None = None, *, folder: str | Pa
         scenario = reading_scenario(name)
         for variant in VARIANTS:
             t0 = time.perf_counter()
-            c = converge(name, variant, scenario, saved=saved_seeds(result, variant),
+            c = converge(name, variant, scenario,
+                         saved=saved_seeds(result, variant, scenario),
                          pop_size=int(result.settings["pop_size"]),
                          n_gen=int(result.settings["n_gen"]), folder=folder,
                          progress=progress)
