@@ -54,8 +54,9 @@ readings: $(STAMP)
 
 # Per reading and GA variant, seeds doubled from the readings' five until one doubling
 # improves the best Eq. (12) by less than 0.5 % (at most 40), and the best polished:
-# data/results/seed_convergence.csv (some 40 min on 2 cores from scratch; resumable from
-# build/seed_convergence/ after an interruption). One numba thread per GA run.
+# data/results/seed_convergence.csv (130 GA runs from scratch: 44 min measured on a loaded
+# machine, 45 s from the saved runs; resumable from build/seed_convergence/ after an
+# interruption). One numba thread per GA run.
 convergence: $(STAMP)
 	NUMBA_NUM_THREADS=1 OMP_WAIT_POLICY=PASSIVE $(PY) -m ndva_study.studies.seed_convergence
 

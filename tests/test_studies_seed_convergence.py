@@ -6,16 +6,18 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pandas as pd
 import pytest
 
-from ndva_study.design.ga import optimiser_scenario, read_ga_result, run_ga
+from ndva_study.design.ga import optimiser_scenario, read_ga_result
+from ndva_study.design.genes import design_to_genes
 from ndva_study.design.objective import evaluate
 from ndva_study.errors import DataError
 from ndva_study.paths import READINGS_RESULTS, ga_result
-from ndva_study.readings import reading_scenario
+from ndva_study.readings import load_readings, reading_scenario
 from ndva_study.status import Status
 from ndva_study.studies import seed_convergence as SC
-from ndva_study.studies.across_readings import VARIANTS, ga_variants, read_reading_result
+from ndva_study.studies.across_readings import VARIANTS, read_reading_result, variant_setup
 
 
 class _Seeds:
@@ -80,18 +82,6 @@ def test_bad_rule_settings_are_named():
         SC.doubling_rule(_Seeds(float), tolerance=0.0)
     with pytest.raises(ValueError, match="run: expected 5 values"):
         SC.doubling_rule(lambda seeds: [1.0])
-    with pytest.raises(ValueError, match="variant: expected one of"):
-        SC.variant_setup(reading_scenario("reference"), "wide")
-
-
-def test_each_variant_runs_as_the_readings_chain_runs_it(ref):
-    # The same GA as across_readings.ga_variants, seed for seed (a tiny budget).
-    chain = ga_variants(ref, [3], pop_size=6, n_gen=2)
-    for variant in VARIANTS:
-        s, b = SC.variant_setup(ref, variant)
-        r = run_ga(s, 3, pop_size=6, n_gen=2, bounds=b, verbose=False)
-        np.testing.assert_array_equal(r.best_X, chain[variant][0].best_X)
-        assert r.best_fitness == chain[variant][0].best_fitness
 
 
 def test_the_saved_seeds_are_the_reading_files_and_their_settings_checked(ref):
@@ -136,7 +126,7 @@ def test_a_tiny_real_run_end_to_end(ref, tiny):
     assert c.polished.start_X == best.X and c.polished.start_fitness == best.fitness
     assert row["polished_eq12_um"] <= row["best_eq12_um"]
     assert row["m2"] == pytest.approx(best.X[0], rel=1e-14)
-    s, _ = SC.variant_setup(ref, "equal")
+    s, _ = variant_setup(ref, "equal")
     ev = evaluate([[row["m2"], row["a1"], row["a3"], row["a5"]]], optimiser_scenario(s))
     assert ev.status[0] == Status.OK and 1e6 * ev.fitness[0] == row["polished_eq12_um"]
 
@@ -144,13 +134,13 @@ def test_a_tiny_real_run_end_to_end(ref, tiny):
 def test_a_rerun_resumes_from_the_saved_runs(ref, tiny, monkeypatch):
     folder, c = tiny
     calls = []
-    real = SC.run_ga
+    real = SC.ga_run
 
     def counted(*args, **kwargs):
-        calls.append(args[1])
+        calls.append(args[2])      # (scenario, variant, seed, ...)
         return real(*args, **kwargs)
 
-    monkeypatch.setattr(SC, "run_ga", counted)
+    monkeypatch.setattr(SC, "ga_run", counted)
     again = SC.converge("reference", "equal", ref, folder=folder, **TINY)
     assert calls == [] and again.row() == c.row()
     # an interrupted run: the last seed's file missing, only that seed runs again
@@ -176,8 +166,8 @@ def test_saved_seeds_start_the_rule_and_a_stale_run_is_run_again(ref, tiny, tmp_
         return out
 
     calls = []
-    real = SC.run_ga
-    monkeypatch.setattr(SC, "run_ga", lambda *a, **k: calls.append(a[1]) or real(*a, **k))
+    real = SC.ga_run
+    monkeypatch.setattr(SC, "ga_run", lambda *a, **k: calls.append(a[2]) or real(*a, **k))
     SC.converge("reference", "equal", ref, saved=saved, folder=copied("pop"),
                 **{**TINY, "pop_size": 7}, progress=True)
     assert calls[:2] == [2, 3]
@@ -187,3 +177,49 @@ def test_saved_seeds_start_the_rule_and_a_stale_run_is_run_again(ref, tiny, tmp_
                 folder=copied("scenario"), **TINY, progress=True)
     assert calls[:2] == [2, 3]
     assert "stale (its scenario's zeta1 was 0.005): run again" in capsys.readouterr().out
+
+
+CSV = SC.SEED_CONVERGENCE_CSV
+
+
+@pytest.fixture(scope="module")
+def table():
+    return pd.read_csv(CSV, keep_default_na=False)
+
+
+def test_the_committed_table_holds_both_variants_of_its_readings_in_file_order(table):
+    # Readings added to data/readings.toml after the table was made are not in it (run
+    # `make convergence`); every reading in it is one of the file's, in its order.
+    assert list(table.columns) == list(SC.COLUMNS)
+    names = [r for r in load_readings() if r in set(table.reading)]
+    assert "reference" in names and len(names) == table.reading.nunique()
+    assert list(zip(table.reading, table.variant, strict=True)) == [
+        (r, v) for r in names for v in VARIANTS]
+    assert set(table.n_seeds) <= {10, 20, 40}
+    ok = table.n_seeds < SC.CAP
+    assert (table.converged[ok]).all()
+    assert ((table.gain_pct < 100 * SC.TOLERANCE) == table.converged).all()
+    assert (table.polished_eq12_um <= table.best_eq12_um).all()
+    assert (table.best_eq12_um == table.min_eq12_um).all()
+    assert ((table.min_eq12_um <= table.median_eq12_um)
+            & (table.median_eq12_um <= table.max_eq12_um)).all()
+    assert (table.best_eq12_um <= table.first_best_eq12_um).all()
+
+
+def test_the_committed_polished_designs_re_evaluate_to_their_eq12(table):
+    for rec in table.to_dict("records"):
+        # the first set is the reading's own five seeds, as its result file holds them
+        saved = read_reading_result(READINGS_RESULTS / f"{rec['reading']}.json")
+        first = min(saved.ga[rec["variant"]], key=lambda g: (g["fitness"], g["seed"]))
+        assert rec["first_best_seed"] == first["seed"], rec["reading"]
+        assert rec["first_best_eq12_um"] == pytest.approx(1e6 * first["fitness"], rel=1e-9)
+        s, b = variant_setup(reading_scenario(rec["reading"]), rec["variant"])
+        X = [[rec["m2"], rec["a1"], rec["a3"], rec["a5"]]]
+        ev = evaluate(X, optimiser_scenario(s), k_eff_margin=b.k_eff_margin)
+        assert ev.status[0] == Status.OK, rec["reading"]
+        # the CSV keeps 10 digits
+        assert 1e6 * ev.fitness[0] == pytest.approx(rec["polished_eq12_um"], rel=1e-8)
+        # inside the variant's box (to the last bits of the genes' round trip)
+        g = design_to_genes(X, s)[0]
+        tol = 1e-9 * (b.xu - b.xl)
+        assert np.all((g >= b.xl - tol) & (g <= b.xu + tol)), rec["reading"]

@@ -14,9 +14,11 @@ seeds' median and spread (min / max) are kept beside it as its uncertainty.
 ``data/results/seed_convergence.csv`` (:func:`convergence_table`, one row per reading and
 variant) atomically. Each extra GA run is saved in ``build/seed_convergence/`` (file names
 from :func:`ndva_study.paths.ga_result`), so that an interrupted run resumes where it
-stopped. Measured: 39 min for all 11 readings × 2 variants from an empty
-``build/seed_convergence/`` on the 2 shared cores (two processes, one numba thread each;
-some 7 s per GA run), and 3 min to rebuild the table from the saved runs (the polishes).
+stopped. Measured for the 11 readings × 2 variants from an empty ``build/seed_convergence/``
+(130 extra GA runs; 18 December 2026, one numba thread per process, on 2 cores that other
+jobs kept at a load of 4 to 6): 44 min of one process's wall time in all, run as two
+processes of 25 and 19 min (some 12 s per GA run, against 5 to 8 s on an idle core); 45 s
+to rebuild the table from the saved runs (the 22 polishes, 1 to 4 s each).
 """
 
 from __future__ import annotations
@@ -32,20 +34,18 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from ..design.ga import GAResult, optimiser_scenario, read_ga_result, run_ga, write_ga_result
-from ..design.genes import GABounds, design_to_genes, load_bounds, with_fixed_mass_ratio
+from ..design.ga import GAResult, optimiser_scenario, read_ga_result, write_ga_result
+from ..design.genes import GABounds, design_to_genes
 from ..errors import DataError
 from ..io import to_jsonable, write_text_atomic
-from ..paper import TABLE1
 from ..paths import BUILD, READINGS_RESULTS, RESULTS, ga_result
 from ..scenario import Scenario
-from ..tuning import tuned_scenario
-from .across_readings import VARIANTS, ReadingResult, read_reading_result
+from .across_readings import VARIANTS, ReadingResult, ga_run, read_reading_result, variant_setup
 from .polish import PolishResult, polish
 
 __all__ = ["CAP", "COLUMNS", "RUNS", "SEED_CONVERGENCE_CSV", "TOLERANCE", "Convergence",
            "Doubling", "SeedRecord", "converge", "convergence_table", "doubling_rule",
-           "main", "saved_seeds", "variant_setup"]
+           "main", "saved_seeds"]
 
 #: One doubling of the seeds must improve the best Eq. (12) by less than this (-).
 TOLERANCE = 0.005
@@ -198,43 +198,6 @@ def doubling_rule(run: Callable[[range], Sequence[float]], n_start: int = 5, cap
                             fitness=tuple(values))
 
 
-def variant_setup(scenario: Scenario, variant: str, bounds: GABounds | None = None
-                  ) -> tuple[Scenario, GABounds]:
-    """The scenario and gene box a GA variant runs in, as in ``across_readings.ga_variants``.
-
-    ``"equal"``: the reading's scenario with ``m2/m1`` set to Table 1's 0.055 (when it
-    differs) and the mass-ratio gene pinned to it; ``"free"``: the reading's scenario and
-    the whole box.
-
-    Parameters
-    ----------
-    scenario : Scenario
-        The reading's scenario.
-    variant : {"equal", "free"}
-        The GA variant.
-    bounds : GABounds, optional
-        Default :func:`ndva_study.design.genes.load_bounds`.
-
-    Returns
-    -------
-    (Scenario, GABounds)
-
-    Raises
-    ------
-    ValueError
-        For a variant not in :data:`~ndva_study.studies.across_readings.VARIANTS`.
-    """
-    if variant not in VARIANTS:
-        raise ValueError(f"variant: expected one of {VARIANTS}, got {variant!r}")
-    bounds = load_bounds() if bounds is None else bounds
-    if variant == "free":
-        return scenario, bounds
-    mu = TABLE1["mu"]
-    s = scenario if math.isclose(scenario.mu, mu, rel_tol=1e-9) else \
-        tuned_scenario(scenario, "bpf", mu=mu)
-    return s, with_fixed_mass_ratio(bounds, mu)
-
-
 #: The numbers of a reading's result file (``ReadingResult.scenario``) that must be its
 #: scenario's for its saved seeds to be this reading's.
 _READING_KEYS = ("m1", "k1", "zeta1", "m2", "zeta2", "k2", "F0", "n_blades", "t_end")
@@ -377,7 +340,7 @@ def converge(reading: str, variant: str, scenario: Scenario, *,
     reading : str
         The reading's name (for the file names of the runs).
     variant : {"equal", "free"}
-        The GA variant (:func:`variant_setup`).
+        The GA variant (:func:`~ndva_study.studies.across_readings.variant_setup`).
     scenario : Scenario
         The reading's scenario.
     saved : sequence of SeedRecord, optional
@@ -422,7 +385,7 @@ def converge(reading: str, variant: str, scenario: Scenario, *,
         if r is None:
             if progress and path.is_file():
                 print(f"  {path.name} is stale ({why}): run again", flush=True)
-            r = run_ga(s, seed, pop_size=pop_size, n_gen=n_gen, bounds=b, verbose=False)
+            r = ga_run(scenario, variant, seed, pop_size, n_gen, bounds)
             write_ga_result(r, path)
             if progress:
                 print(f"  {reading} {variant} seed {seed}: {1e6 * r.best_fitness:.3f} um "
