@@ -43,8 +43,8 @@ figures: $(STAMP)
 	$(MAKE) --no-print-directory ensemble
 
 # The paper-consistent reading (a search), every reading's scenario file, the GA runs of
-# every reading (a sweep of 110 tasks, reading x variant x seed), and the whole chain per
-# reading from those runs (a sweep of 11). Both resumable: rerun after an interruption;
+# every reading (a sweep of 150 tasks, reading x variant x seed), and the whole chain per
+# reading from those runs (a sweep of 15). Both resumable: rerun after an interruption;
 # SWEEP_ARGS passes e.g. --scheduler tcp://host:8786 for a Dask cluster.
 readings: $(STAMP)
 	$(PY) -m ndva_study.studies.consistency

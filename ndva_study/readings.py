@@ -355,8 +355,11 @@ def scenario_document(reading: Reading, reference: Mapping[str, Any] | None = No
         accel = [abs(w**2 * receptance_1dof(w, m1, k1, c1)) for w in
                  (w_bpf, 2.0 * w_bpf)]
         F0[i2] = F0[ib] * accel[0] / accel[1]
+        # An F0 of the reading's own keeps its reason in the record that replaces it.
+        forces = (f"{ch['F0'].reason} These forces" if "F0" in ch else
+                  "the reference's forces")
         doc["F0"] = _record(F0, "N", "derived",
-                            f"the reference's forces with F0 at {2 * n_blades}/rev = F0_BPF "
+                            f"{forces} with F0 at {2 * n_blades}/rev = F0_BPF "
                             f"|w^2 H(w_BPF)| / |w^2 H(2 w_BPF)| = {F0[i2]:.4g} N (H the bare "
                             f"primary's receptance): {ch['F0_2bpf'].reason}")
     if "t_end" in ch:

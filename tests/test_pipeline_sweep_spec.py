@@ -173,7 +173,7 @@ def test_the_shipped_ga_sweep_is_every_reading_variant_and_seed_of_the_readings_
     assert spec.mode == "grid"
     assert spec.vary == {"reading": chain.vary["reading"], "variant": ("equal", "free"),
                          "seed": (0, 1, 2, 3, 4)}
-    assert spec.n_points == 11 * 2 * 5
+    assert spec.n_points == len(chain.vary["reading"]) * 2 * 5
     assert (spec.fixed["pop_size"], spec.fixed["n_gen"]) == (50, 50)
     # The readings sweep reads the runs where the GA sweep writes them.
     assert spec.parameters(0, spec.default_out_dir())["ga_dir"] == chain.parameters(

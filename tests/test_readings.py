@@ -300,20 +300,30 @@ def test_every_reading_re_derives_its_scenario_by_the_closed_forms(name):
     for key in touched:
         assert doc[key]["provenance"] in ("derived", "assumed"), key
     for key in ("n_blades", "zeta1", "F0", "t_end"):
-        if key in reading.changes:
+        if key == "F0" and "F0_2bpf" in reading.changes and "F0" in reading.changes:
+            # the 2 BPF force replaces one of the reading's forces: derived, both reasons kept
+            assert doc[key]["provenance"] == "derived"
+            assert reading.changes["F0"].reason in doc[key]["formula"]
+            assert reading.changes["F0_2bpf"].reason in doc[key]["formula"]
+        elif key in reading.changes:
             assert doc[key]["provenance"] == "assumed"
             assert doc[key]["reason"] == reading.changes[key].reason
 
 
 def test_the_bpf_stays_on_17_2_hz_for_other_blade_counts():
     got = readings.load_readings()
-    for name, n, resonance in (("blades_3", 3, 6.0), ("blades_5", 5, 10.0)):
+    for name, n, resonance in (("blades_3", 3, 6.0), ("blades_5", 5, 10.0),
+                               ("blades_6", 6, 12.0), ("blades_7", 7, 14.0)):
         s = _scenario(got[name])
         assert s.system.n_blades == n and pytest.approx(17.2, rel=1e-12) == s.system.BPF
         assert s.ndva.m2 == pytest.approx(A1 / (2 * math.pi * 17.2) ** 2, rel=1e-12)
         sy = s.system
         assert sy.omega_n / (2 * math.pi * sy.f_rot) == pytest.approx(resonance, rel=1e-12)
-        assert sy.F0[sy.bpf_index] == 1000.0 and sy.F0[sy.harmonics == 2 * n][0] == 250.0
+        assert sy.F0[sy.bpf_index] == 1000.0
+        if 2 * n <= sy.harmonics.max():
+            assert sy.F0[sy.harmonics == 2 * n][0] == 250.0
+        else:   # twice the BPF, the primary's resonance, is beyond the eleven harmonics
+            assert np.all(np.delete(sy.F0, sy.bpf_index) == 100.0)
 
 
 def test_conventions_and_equal_acceleration_combine_with_other_changes():
@@ -437,3 +447,15 @@ def test_the_bpf_only_rescales_time_when_the_masses_follow_a1(scale):
         np.testing.assert_allclose(x_moved, x_ref, rtol=1e-9, atol=0)
         np.testing.assert_allclose(acceleration_g(moved.system.f, x_moved),
                                    scale**2 * acceleration_g(ref.system.f, x_ref), rtol=1e-9)
+
+
+def test_the_loss_factor_reading_at_0455_gives_the_papers_dva_attenuation():
+    # The reading the README and data/readings.toml name for it: the DVA's steady state
+    # at the BPF, exact (frequency response), is the paper's 67.1 % to its one decimal.
+    from ndva_study.paper import REPORTED
+    from ndva_study.studies.replication import dva_bpf_attenuation_exact
+
+    s = readings.reading_scenario("loss_factor_0455")
+    assert round(dva_bpf_attenuation_exact(s), 1) == REPORTED["dva_bpf"]
+    assert round(dva_bpf_attenuation_exact(readings.reading_scenario("reference")), 1) != \
+        REPORTED["dva_bpf"]

@@ -45,8 +45,7 @@ def _evidence(scenario, amplitudes, designs):
     att = pd.DataFrame({k: np.zeros(11) for k in amplitudes if k != "none"}, index=idx)
     return Evidence(scenario=scenario, attenuation=att,
                     record_attenuation=att[["DVA", "Table 1 NDVA"]],
-                    amplitudes=pd.DataFrame(amplitudes,
-                                                                            index=idx),
+                    amplitudes=pd.DataFrame(amplitudes, index=idx),
                     designs=pd.DataFrame.from_dict(designs, orient="index"),
                     measures=MappingProxyType({}), crossings=())
 
@@ -194,8 +193,19 @@ def _check_accelerations(result):
 def test_a_tiny_run_has_both_variants_and_a_verdict_on_every_claim(tiny, reference):
     d = tiny.designs
     assert d.loc["DVA", "variant"] == "" and d.loc["Table 1 NDVA", "variant"] == ""
-    assert sorted(d.index[d.variant == "equal"]) == ["equal seed0", "equal seed1"]
-    assert sorted(d.index[d.variant == "free"]) == ["free seed0", "free seed1"]
+    assert sorted(d.index[d.variant == "equal"]) == ["equal polished", "equal seed0",
+                                                     "equal seed1"]
+    assert sorted(d.index[d.variant == "free"]) == ["free polished", "free seed0", "free seed1"]
+    # The polished best seed: never worse than the seed it starts from, by the GA's
+    # measure and by the evidence's (the full steady-state procedure).
+    for variant in ("equal", "free"):
+        p = tiny.polished[variant]
+        start = next(g for g in tiny.ga[variant] if g["seed"] == p["seed"])
+        assert p["start_fitness"] == start["fitness"]
+        assert p["fitness"] <= min(g["fitness"] for g in tiny.ga[variant])
+        assert d.loc[f"{variant} polished", "fitness"] <= d.loc[
+            f"{variant} seed{p['seed']}", "fitness"] * (1 + 1e-6)
+        assert A.median_seed(tiny, variant) != f"{variant} polished"
     _check_ga_records(tiny, reference)
     assert list(tiny.verdicts.id) == list(verdicts.load_claims())
     assert set(tiny.verdicts.verdict) <= set(verdicts.VERDICTS)
@@ -218,6 +228,27 @@ def test_the_bare_primary_in_g_against_its_exact_receptance(tiny, reference):
     assert sig["plausible"] is bool(g.max() <= A.PLAUSIBLE_G) is False
     bare = tiny.accelerations[tiny.accelerations.design == "primary alone"]
     np.testing.assert_allclose(bare.a_g, g, rtol=1e-3)
+
+
+def test_the_bare_peak_of_two_lines_equal_by_construction_does_not_hang_on_rounding(ref):
+    # weak_8rev sets the bare 8/rev acceleration equal to the BPF's: whichever rounding
+    # makes the larger, the peak is the lower harmonic, and a clear winner still wins.
+    s = ref
+    f = s.system.f
+    for nudge, peak in ((1.0, 4), (1.0 + 1e-12, 4), (1.0 - 1e-12, 4), (1.001, 8)):
+        x = 1e-6 * np.ones(11)
+        x[3] = 1e-4
+        x[7] = x[3] * (f[3] / f[7]) ** 2 * nudge   # the same acceleration, give or take
+        amps = {"none": x, "DVA": x, "Table 1 NDVA": x}
+        ev = dataclasses.replace(
+            _evidence(s, amps, {}),
+            measures=MappingProxyType(dict.fromkeys(
+                ("fig6_peak_dva", "fig6_peak_ndva", "fig6_bpf_share_dva", "peak_ratio",
+                 "fig5_decay_dva"), 1.0)))
+        sig = A.figure_signature(ev)
+        assert sig["bare_peak_per_rev"] == peak, nudge
+        assert sig["bare_peak_g"] == pytest.approx(_accel(f[3], 1e-4) * max(1.0, nudge),
+                                                   rel=1e-12)
 
 
 def test_a_reading_result_round_trips_through_json(tiny, tmp_path):

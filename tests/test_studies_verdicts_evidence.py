@@ -36,6 +36,23 @@ def test_best_seed_is_the_lowest_finite_eq12(ref):
     assert verdicts.best_seed(evidence(ref, {}), "equal") is None
 
 
+def test_the_polished_best_seed_is_the_best_design_but_not_a_seed(ref):
+    _, row = seed("equal", 0, fitness=0.9e-5)
+    polished = ("equal polished", row)
+    ev = evidence(ref, {}, [seed("equal", 0), seed("equal", 1), polished])
+    assert ev.seeds("equal") == ["equal seed0", "equal seed1"] and ev.polished("free") is None
+    assert ev.polished("equal") == "equal polished"
+    assert verdicts.best_seed(ev, "equal") == "equal polished"
+    # A polished design no better than its seed (the polish keeps its start): the seed.
+    same = ("equal polished", {**row, "fitness": 1e-5})
+    ev = evidence(ref, {}, [seed("equal", 0), seed("equal", 1), same])
+    assert verdicts.best_seed(ev, "equal") in ("equal seed0", "equal polished")
+    assert ev.over_seeds("equal", lambda d: ev.designs.loc[d, "fitness"]).min == 1e-5
+    opt = verdicts.Optimum(3, (1.0, 2.0, 0.0, 0.0), label=verdicts.POLISHED)
+    assert verdicts.design_name("free", opt) == "free polished"
+    assert verdicts.design_name("free", verdicts.Optimum(3, (1.0,))) == "free seed3"
+
+
 def test_side_ratios_measure_both_sides_of_the_bpf_away_from_the_lines(ref):
     s = ref                               # 4.3 Hz rotor, the BPF at 17.2 Hz
     freq = np.arange(0.0, 50.0, 0.1)

@@ -46,8 +46,10 @@ from ..paths import READINGS_RESULTS, ga_result
 from ..scenario import Scenario
 from ..spectrum import acceleration_g
 from ..tuning import tuned_scenario
+from .polish import polish
 from .verdicts import (
     DVA,
+    POLISHED,
     TABLE1_NDVA,
     VERDICTS,
     Evidence,
@@ -72,6 +74,8 @@ __all__ = [
     "ga_task",
     "ga_variants",
     "median_seed",
+    "polish_best",
+    "polished_evidence",
     "read_reading_result",
     "read_reading_results",
     "reading_scalars",
@@ -79,6 +83,7 @@ __all__ = [
     "rejudge",
     "robustness",
     "run_reading",
+    "variant_setup",
     "verdict_matrix",
     "write_reading_result",
 ]
@@ -95,9 +100,33 @@ PRIMARY_ALONE = "primary alone"
 EQUAL_GA, FREE_GA = "GA, equal mass", "GA, free mass"
 
 
-def _variant_setup(scenario: Scenario, variant: str, bounds: GABounds
-                   ) -> tuple[Scenario, GABounds]:
-    """The scenario and bounds a GA variant runs on."""
+def variant_setup(scenario: Scenario, variant: str, bounds: GABounds | None = None
+                  ) -> tuple[Scenario, GABounds]:
+    """The scenario and gene box a GA variant runs in.
+
+    ``"equal"``: the reading's scenario with ``m2/m1`` set to Table 1's 0.055 (when it
+    differs) and the mass-ratio gene pinned to it; ``"free"``: the reading's scenario and
+    the whole box.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The reading's scenario.
+    variant : {"equal", "free"}
+        The GA variant.
+    bounds : GABounds, optional
+        Default :func:`ndva_study.design.genes.load_bounds`.
+
+    Returns
+    -------
+    (Scenario, GABounds)
+
+    Raises
+    ------
+    ValueError
+        For a variant not in :data:`VARIANTS`.
+    """
+    bounds = load_bounds() if bounds is None else bounds
     if variant not in VARIANTS:
         raise ValueError(f"variant = {variant!r}: expected one of {VARIANTS}")
     if variant == "free":
@@ -136,7 +165,7 @@ def ga_run(scenario: Scenario, variant: str, seed: int, pop_size: int = 50, n_ge
         For a variant not in :data:`VARIANTS`.
     """
     bounds = load_bounds() if bounds is None else bounds
-    s, b = _variant_setup(scenario, variant, bounds)
+    s, b = variant_setup(scenario, variant, bounds)
     return run_ga(s, int(seed), pop_size=pop_size, n_gen=n_gen, bounds=b, verbose=False)
 
 
@@ -249,6 +278,8 @@ def _read_ga_runs(name: str, scenario: Scenario, seeds: Sequence[int], pop_size:
 def median_seed(result: Evidence | ReadingResult, variant: str) -> str | None:
     """The design name of a GA variant's median seed by Eq. (12) (the lower middle one).
 
+    Among the seeds: the polished best seed is not one.
+
     Parameters
     ----------
     result : Evidence or ReadingResult
@@ -262,7 +293,8 @@ def median_seed(result: Evidence | ReadingResult, variant: str) -> str | None:
         None when the variant has no seeds.
     """
     d = result.designs
-    names = sorted(d.index[d["variant"] == variant], key=lambda k: float(d.loc[k, "fitness"]))
+    seeds = [k for k in d.index[d["variant"] == variant] if k != f"{variant} {POLISHED}"]
+    names = sorted(seeds, key=lambda k: float(d.loc[k, "fitness"]))
     return names[(len(names) - 1) // 2] if names else None
 
 
@@ -329,7 +361,9 @@ def figure_signature(evidence: Evidence) -> dict[str, Any]:
     m = evidence.measures
     fn = s.system.omega_n / (2.0 * math.pi)
     bare = acceleration_g(s.system.f, evidence.amplitudes["none"].to_numpy())
-    k = int(np.argmax(bare))
+    # A reading may set two lines equal by construction (weak_8rev: 8/rev as the BPF): the
+    # lowest harmonic within 1e-9 of the largest is the peak, so rounding does not pick it.
+    k = int(np.flatnonzero(bare >= bare.max() * (1.0 - 1e-9))[0])
     sig = {
         "fig6_peak_dva": m["fig6_peak_dva"], "fig6_peak_ndva": m["fig6_peak_ndva"],
         "fig6_peak_dva_per_rev": m["fig6_peak_dva"] * fn / s.system.f_rot,
@@ -380,6 +414,9 @@ class ReadingResult:
         must give the same file).
     settings : dict
         ``seeds``, ``pop_size``, ``n_gen``.
+    polished : dict
+        Per variant, its best seed polished (:func:`polish_best`): the design the GA
+        claims are judged on, ``"<variant> polished"`` in ``designs``.
     """
 
     name: str
@@ -391,6 +428,7 @@ class ReadingResult:
     signature: dict[str, Any]
     ga: dict[str, list[dict[str, Any]]]
     settings: dict[str, Any]
+    polished: dict[str, dict[str, Any]] = dataclasses.field(default_factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
         """A JSON-ready document (tables as lists of records)."""
@@ -398,7 +436,8 @@ class ReadingResult:
                 "designs": self.designs.reset_index().to_dict("records"),
                 "verdicts": self.verdicts.to_dict("records"),
                 "accelerations": self.accelerations.to_dict("records"),
-                "signature": self.signature, "ga": self.ga, "settings": self.settings}
+                "signature": self.signature, "ga": self.ga, "settings": self.settings,
+                "polished": self.polished}
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> ReadingResult:
@@ -414,7 +453,8 @@ class ReadingResult:
         DataError
             Naming the first missing field.
         """
-        need = [f.name for f in dataclasses.fields(cls)]
+        # A result saved before the polish holds none: rejudge adds them.
+        need = [f.name for f in dataclasses.fields(cls) if f.name != "polished"]
         missing = [k for k in need if k not in d]
         if missing:
             raise DataError(f"reading result {d.get('name', '?')!r}: no {missing[0]!r}")
@@ -423,7 +463,7 @@ class ReadingResult:
                    verdicts=_table(d["verdicts"], VERDICT_COLUMNS),
                    accelerations=_table(d["accelerations"], ACCELERATION_COLUMNS),
                    signature=dict(d["signature"]), ga=dict(d["ga"]),
-                   settings=dict(d["settings"]))
+                   settings=dict(d["settings"]), polished=dict(d.get("polished", {})))
 
 
 #: The tables' columns in their documented order (a JSON file keeps records' keys sorted).
@@ -453,6 +493,88 @@ def _scenario_numbers(s: Scenario) -> dict[str, Any]:
             "zeta1": s.system.zeta1,
             "zeta2": s.ndva.zeta2, "k1": s.system.k1, "k2": s.dva.a1,
             "F0": [float(v) for v in s.system.F0], "t_end": s.settings.t_end}
+
+
+def polish_best(scenario: Scenario, variant: str, records: Sequence[Mapping[str, Any]],
+                bounds: GABounds | None = None) -> dict[str, Any] | None:
+    """The best seed of a GA variant, polished in the variant's box (issue 19's basis).
+
+    The seed with the lowest Eq. (12) among those the GA measured ``ok``, polished by
+    :func:`ndva_study.studies.polish.polish` on the variant's scenario and gene box
+    (:func:`variant_setup`): a bounded Nelder-Mead that keeps the design feasible and
+    T-periodic and never worsens it. Deterministic, so a saved reading polishes again to
+    the same design.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The reading's scenario.
+    variant : {"equal", "free"}
+        The GA variant.
+    records : sequence of mapping
+        The variant's GA records (:attr:`ReadingResult.ga`): ``seed``, ``X``, ``fitness``,
+        ``status``.
+    bounds : GABounds, optional
+        Default :func:`ndva_study.design.genes.load_bounds`.
+
+    Returns
+    -------
+    dict or None
+        ``seed`` (the seed it started from), ``X`` (kg, N/m, N/m³, N/m⁵), ``fitness`` and
+        ``start_fitness`` (Eq. (12), m, as the GA measures it), ``gain`` (-),
+        ``n_evals``, ``active_bounds``, ``converged``; None when no seed is ``ok``.
+    """
+    ok = [r for r in records if r["status"] == "ok" and math.isfinite(float(r["fitness"]))]
+    if not ok:
+        return None
+    start = min(ok, key=lambda r: (float(r["fitness"]), int(r["seed"])))
+    s, b = variant_setup(scenario, variant, bounds)
+    p = polish(start["X"], s, b)
+    return {"seed": int(start["seed"]), "X": [float(v) for v in p.X],
+            "fitness": float(p.fitness), "start_fitness": float(p.start_fitness),
+            "gain": float(p.gain), "n_evals": int(p.n_evals),
+            "active_bounds": list(p.active_bounds), "converged": bool(p.converged)}
+
+
+def _optima(records: Sequence[Mapping[str, Any]], polished: Mapping[str, Any] | None
+            ) -> list[Optimum]:
+    """A variant's saved runs and its polished best seed, as the evidence takes them."""
+    runs = [Optimum.of(g) for g in records]
+    if polished:
+        runs.append(Optimum(int(polished["seed"]), tuple(float(v) for v in polished["X"]),
+                            tuple(polished["active_bounds"]), label=POLISHED))
+    return runs
+
+
+def polished_evidence(scenario: Scenario,
+                      ga: Mapping[str, Sequence[GAResult | Mapping[str, Any]]]
+                      ) -> tuple[Evidence, dict[str, dict[str, Any]]]:
+    """The evidence of a reading with each GA variant's best seed polished beside its seeds.
+
+    What the GA claims are judged on (:func:`polish_best`): :func:`run_reading`,
+    :func:`rejudge` and notebook 05 all go through here.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The reading's scenario.
+    ga : mapping of str to sequence
+        Per variant (``"equal"``, ``"free"``), its runs: :class:`GAResult` or saved
+        records (:attr:`ReadingResult.ga`).
+
+    Returns
+    -------
+    (Evidence, dict)
+        The evidence (:func:`~ndva_study.studies.verdicts.gather_evidence`), and per
+        variant with an ``ok`` seed its polished design (:func:`polish_best`).
+    """
+    records = {v: [r if isinstance(r, Mapping) else _ga_record(r) for r in ga.get(v, [])]
+               for v in VARIANTS}
+    polished = {v: p for v in VARIANTS
+                if (p := polish_best(scenario, v, records[v])) is not None}
+    ev = gather_evidence(scenario, _optima(records["equal"], polished.get("equal")),
+                         _optima(records["free"], polished.get("free")))
+    return ev, polished
 
 
 def run_reading(name: str, statement: str, scenario: Scenario, seeds: Sequence[int],
@@ -487,21 +609,24 @@ def run_reading(name: str, statement: str, scenario: Scenario, seeds: Sequence[i
     """
     ga = (_read_ga_runs(name, scenario, seeds, pop_size, n_gen, ga_dir) if str(ga_dir) else
           ga_variants(scenario, seeds, pop_size, n_gen, progress=progress))
-    ev = gather_evidence(scenario, ga["equal"], ga["free"])
+    records = {v: [_ga_record(r) for r in runs] for v, runs in ga.items()}
+    ev, polished = polished_evidence(scenario, records)
     return ReadingResult(
         name=name, statement=statement, scenario=_scenario_numbers(scenario),
         designs=ev.designs, verdicts=verdict_table(ev), accelerations=acceleration_table(ev),
-        signature=figure_signature(ev),
-        ga={v: [_ga_record(r) for r in runs] for v, runs in ga.items()},
+        signature=figure_signature(ev), ga=records,
         settings={"seeds": [int(s) for s in seeds], "pop_size": int(pop_size),
-                  "n_gen": int(n_gen)})
+                  "n_gen": int(n_gen)},
+        polished=polished)
 
 
 def rejudge(result: ReadingResult, scenario: Scenario) -> ReadingResult:
     """The verdicts of a saved reading judged again, from its saved GA optima.
 
-    The evidence is measured again from the saved designs (no GA run); everything else
-    the result holds must come out as saved, so only the verdicts change.
+    The evidence is measured again from the saved designs (no GA run), each variant's best
+    seed polished again (:func:`polish_best`); everything else the result holds must come
+    out as saved, so only the verdicts change, with the polished designs where a result
+    saved before them had none.
 
     Parameters
     ----------
@@ -521,12 +646,13 @@ def rejudge(result: ReadingResult, scenario: Scenario) -> ReadingResult:
         If the measured designs, accelerations or figure signature differ from the saved
         ones: the saved result is stale, and ``make readings`` must make it again.
     """
-    runs = {v: [Optimum.of(g) for g in result.ga.get(v, [])] for v in VARIANTS}
-    ev = gather_evidence(scenario, runs["equal"], runs["free"])
-    fresh = {"designs": ev.designs[list(result.designs.columns)].reset_index(),
+    ev, made = polished_evidence(scenario, result.ga)
+    # The designs the saved result has (all of them, once it holds its polished ones).
+    kept = [k for k in ev.designs.index if k in result.designs.index]
+    fresh = {"designs": ev.designs.loc[kept, list(result.designs.columns)].reset_index(),
              "accelerations": acceleration_table(ev), "signature": figure_signature(ev)}
-    saved = {"designs": result.designs.reset_index(), "accelerations": result.accelerations,
-             "signature": result.signature}
+    saved = {"designs": result.designs.loc[kept].reset_index(),
+             "accelerations": result.accelerations, "signature": result.signature}
     for key, table in fresh.items():
         # As the file holds them: a non-finite number is a JSON null either way.
         now, then = ((table, saved[key]) if isinstance(table, dict) else
@@ -535,7 +661,13 @@ def rejudge(result: ReadingResult, scenario: Scenario) -> ReadingResult:
         if to_jsonable(now) != to_jsonable(then):
             raise DataError(f"reading {result.name!r}: its {key} measured again differ from "
                             "the saved ones; expected the same (run `make readings`)")
-    return dataclasses.replace(result, verdicts=verdict_table(ev))
+    if result.polished:
+        if to_jsonable(result.polished) != to_jsonable(made):
+            raise DataError(f"reading {result.name!r}: its polished designs made again differ "
+                            "from the saved ones; expected the same (run `make readings`)")
+        return dataclasses.replace(result, verdicts=verdict_table(ev))
+    return dataclasses.replace(result, designs=ev.designs, verdicts=verdict_table(ev),
+                               polished=made)
 
 
 def write_reading_result(result: ReadingResult, path: str | Path) -> Path:

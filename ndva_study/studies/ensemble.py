@@ -10,8 +10,8 @@ weights give each verdict ``v`` of a claim the probability::
 
 (dimensionless, 0 to 1; the five verdicts' probabilities add up to 1). A reading of weight
 0 counts for nothing. How much the weights concentrate the evidence is Kish's effective
-number of readings ``(sum w_r)^2 / sum w_r^2`` (E2): eleven readings of which five share one
-implausible assumption count for fewer than eleven.
+number of readings ``(sum w_r)^2 / sum w_r^2`` (E2): readings of which several share one
+implausible assumption count for fewer than their number.
 
 *Uncertainty: the weights are guesses.* Each is taken as good to a factor of
 :data:`WEIGHT_FACTOR` (``f = 2``) either way. Over every set of weights ``w'_r`` in

@@ -1,9 +1,10 @@
 """The verdicts of the claims that need no GA over readings sampled from the prior.
 
-Eleven readings (:mod:`~ndva_study.studies.ensemble`) are eleven points of a space of
-readings; the prior of ``data/prior.toml`` (:mod:`~ndva_study.studies.prior`) spans it. In
-each plausible reading drawn from it, :func:`sampled_verdict_probability` judges the claims
-that need no GA (:data:`SAMPLED_CLAIMS`) by the study's own rules
+The readings of ``data/readings.toml`` (:mod:`~ndva_study.studies.ensemble`) are a few
+points of a space of readings; the prior of ``data/prior.toml``
+(:mod:`~ndva_study.studies.prior`) spans it. In each plausible reading drawn from it,
+:func:`sampled_verdict_probability` judges the claims that need no GA
+(:data:`SAMPLED_CLAIMS`) by the study's own rules
 (:data:`ndva_study.studies.verdicts.JUDGES`), on the DVA and the Table 1 NDVA, by each
 measurement (:class:`Judged`): the steady state alone, the paper's whole-record FFT from
 rest alone, and both as the study judges them (the steady state, undecided where the

@@ -6,7 +6,8 @@ What each claim measures and its thresholds are data (``data/claims.toml``,
 evidence and its :class:`Claim` into a :class:`Verdict`. The verdicts compare the paper
 with designs of its equal absorber mass: the BPF-tuned DVA, the Table 1 NDVA and our GA
 at ``m2/m1 = 0.055``; the free-mass GA is shown beside them. A number that comes from a
-GA is judged on the best seed by Eq. (12), with its :class:`Spread` over the seeds beside.
+GA is judged on the best design by Eq. (12), the best seed polished
+(:mod:`ndva_study.studies.polish`), with its :class:`Spread` over the seeds beside.
 
 Every verdict carries a *margin*, the signed distance of the measured value from the
 threshold nearest to deciding it (positive on the passing side, in the claim's unit), and
@@ -35,7 +36,16 @@ Every name below is importable from here, as it was from the single module befor
 from ...design.comparison import DVA as DVA  # across_readings takes the design names here
 from ...design.comparison import TABLE1_NDVA as TABLE1_NDVA
 from .claims import claims_table, load_claims
-from .evidence import Evidence, Optimum, Spread, best_seed, gather_evidence, side_ratios
+from .evidence import (
+    POLISHED,
+    Evidence,
+    Optimum,
+    Spread,
+    best_seed,
+    design_name,
+    gather_evidence,
+    side_ratios,
+)
 from .judges import JUDGES
 from .outcome import PROBABILITY_COLUMNS, VERDICTS, Claim, Outcome, Verdict, verdict_for
 from .rules import Condition, all_or_some, band, close_or_near, passes, settle
@@ -43,6 +53,7 @@ from .table import judge, verdict_table
 
 __all__ = [
     "JUDGES",
+    "POLISHED",
     "PROBABILITY_COLUMNS",
     "VERDICTS",
     "Claim",
@@ -57,6 +68,7 @@ __all__ = [
     "best_seed",
     "claims_table",
     "close_or_near",
+    "design_name",
     "gather_evidence",
     "judge",
     "load_claims",

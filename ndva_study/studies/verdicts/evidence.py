@@ -4,8 +4,10 @@
 NDVA and every seed of our GA at the paper's equal absorber mass and with the mass free,
 the paper's whole-record measurement, the force scan of the Table 1 NDVA and the
 spectra of Figs. 5 and 6, into an :class:`Evidence`. A number that comes from a GA is
-judged on the best seed by Eq. (12) (:func:`best_seed`), with its :class:`Spread` over
-the seeds beside; a saved GA run is an :class:`Optimum`.
+judged on the best design by Eq. (12) (:func:`best_seed`): the best seed polished
+(:data:`POLISHED`, :mod:`ndva_study.studies.polish`) where the evidence has it, with its
+:class:`Spread` over the seeds beside; a saved GA run, or a polished design, is an
+:class:`Optimum`.
 """
 
 from __future__ import annotations
@@ -34,7 +36,11 @@ from ..replication import (
     table1_force_scan,
 )
 
-__all__ = ["Evidence", "Optimum", "Spread", "best_seed", "gather_evidence", "side_ratios"]
+__all__ = ["POLISHED", "Evidence", "Optimum", "Spread", "best_seed", "design_name",
+           "gather_evidence", "side_ratios"]
+
+#: The label of a GA variant's polished best seed: its design is ``"<variant> polished"``.
+POLISHED = "polished"
 
 
 @dataclass(frozen=True)
@@ -110,11 +116,15 @@ class Optimum:
         Its best design ``(m2, a1, a3, a5)`` (kg, N/m, N/m³, N/m⁵).
     active_bounds : tuple of str
         The bounds of the GA's box it sits on (``"log_x3 = upper (1)"``, ...).
+    label : str
+        ``""`` for a GA run (its design is ``"<variant> seed<n>"``), or :data:`POLISHED`
+        for the polished best seed (``seed`` then the seed it started from).
     """
 
     seed: int
     best_X: tuple[float, ...]  # GAResult's name for it
     active_bounds: tuple[str, ...] = ()
+    label: str = ""
 
     @classmethod
     def of(cls, record: Mapping[str, Any]) -> Optimum:
@@ -127,6 +137,20 @@ class Optimum:
         """
         return cls(int(record["seed"]), tuple(float(v) for v in record["X"]),
                    tuple(record.get("active_bounds", ())))
+
+
+def design_name(variant: str, run: GAResult | Optimum) -> str:
+    """The design name of a GA run or a polished design in :attr:`Evidence.designs`.
+
+    Parameters
+    ----------
+    variant : {"equal", "free"}
+        The GA variant.
+    run : GAResult or Optimum
+        A run (``"<variant> seed<n>"``) or a polished design (``"<variant> polished"``).
+    """
+    label = run.label if isinstance(run, Optimum) else ""
+    return f"{variant} {label or f'seed{run.seed}'}"
 
 
 @dataclass(frozen=True, eq=False, kw_only=True)
@@ -178,14 +202,26 @@ class Evidence:
         default_factory=lambda: MappingProxyType({}))
 
     def seeds(self, variant: str) -> list[str]:
-        """The design names of one GA variant's seeds.
+        """The design names of one GA variant's seeds (its polished design left out).
 
         Parameters
         ----------
         variant : {"equal", "free"}
             The equal-mass or the free-mass GA.
         """
-        return list(self.designs.index[self.designs["variant"] == variant])
+        return [k for k in self.designs.index[self.designs["variant"] == variant]
+                if k != f"{variant} {POLISHED}"]
+
+    def polished(self, variant: str) -> str | None:
+        """The design name of a GA variant's polished best seed; None without one.
+
+        Parameters
+        ----------
+        variant : {"equal", "free"}
+            The equal-mass or the free-mass GA.
+        """
+        name = f"{variant} {POLISHED}"
+        return name if name in self.designs.index else None
 
     def over_seeds(self, variant: str, metric: Callable[[str], float]) -> Spread:
         """``metric`` of every seed of a GA variant, as a :class:`Spread`.
@@ -201,10 +237,10 @@ class Evidence:
 
 
 def best_seed(evidence: Evidence, variant: str) -> str | None:
-    """The design name of a GA variant's best seed: the lowest finite Eq. (12).
+    """The design name of a GA variant's best design: the lowest finite Eq. (12).
 
-    A polished design added to the evidence as one more seed of the variant is picked
-    the same way.
+    Among the variant's seeds and its polished best seed (:meth:`Evidence.polished`),
+    which the polish makes at least as good as the seed it started from.
 
     Parameters
     ----------
@@ -219,7 +255,8 @@ def best_seed(evidence: Evidence, variant: str) -> str | None:
         None when the variant has no seed with a finite Eq. (12).
     """
     d = evidence.designs
-    names = [k for k in evidence.seeds(variant) if math.isfinite(float(d.loc[k, "fitness"]))]
+    candidates = evidence.seeds(variant) + [p for p in [evidence.polished(variant)] if p]
+    names = [k for k in candidates if math.isfinite(float(d.loc[k, "fitness"]))]
     return min(names, key=lambda k: float(d.loc[k, "fitness"])) if names else None
 
 
@@ -277,9 +314,10 @@ def gather_evidence(scenario: Scenario, ga_equal: Sequence[GAResult | Optimum],
     scenario : Scenario
         The reading's scenario.
     ga_equal : sequence of GAResult or Optimum
-        Our GA at the paper's absorber mass, one result per seed (a run, or a saved one).
+        Our GA at the paper's absorber mass, one result per seed (a run, or a saved one),
+        and its polished best seed (an :class:`Optimum` labelled :data:`POLISHED`).
     ga_free : sequence of GAResult or Optimum
-        Our GA with the mass free, one result per seed (shown beside the verdicts).
+        Our GA with the mass free, likewise (shown beside the verdicts).
 
     Returns
     -------
@@ -293,7 +331,7 @@ def gather_evidence(scenario: Scenario, ga_equal: Sequence[GAResult | Optimum],
     bounds: dict[str, tuple[str, ...]] = {}
     for name, runs in (("equal", ga_equal), ("free", ga_free)):
         for r in runs:
-            key = f"{name} seed{r.seed}"
+            key = design_name(name, r)
             designs[key] = r.best_X
             variant[key] = name
             bounds[key] = tuple(r.active_bounds)

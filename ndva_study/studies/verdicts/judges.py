@@ -54,18 +54,18 @@ def _low(ev: Evidence) -> list[int]:
 
 
 def _on_best(ev: Evidence, metric: Callable[[str], float]) -> tuple[float, Spread]:
-    """``metric`` of the equal-mass GA's best seed (NaN without seeds) and over its seeds."""
+    """``metric`` of the equal-mass GA's best design (NaN without seeds) and over its seeds."""
     best = best_seed(ev, "equal")
     return (metric(best) if best else math.nan), ev.over_seeds("equal", metric)
 
 
 def _ga_text(value: float, spread: Spread, fmt: str = ".1f", unit: str = "") -> str:
-    """The best seed's number, with the seeds' range when they differ."""
+    """The best design's number (the polished best seed), with the seeds' range."""
     if not math.isfinite(value):
         return "no seed"
     if f"{spread.min:{fmt}}" == f"{spread.max:{fmt}}":
-        return f"{value:{fmt}}{unit} (best seed)"
-    return f"{value:{fmt}}{unit} (best seed; seeds {spread.min:{fmt}}..{spread.max:{fmt}})"
+        return f"{value:{fmt}}{unit} (best design)"
+    return f"{value:{fmt}}{unit} (best design; seeds {spread.min:{fmt}}..{spread.max:{fmt}})"
 
 
 def _free_mass(ev: Evidence, metric: Callable[[str], float], fmt: str = ".1f",
@@ -351,7 +351,7 @@ def _c2(ev: Evidence, c: Claim) -> Verdict:
                          [max(t1_margin, ga_spread.median)], strict=True)
     return _verdict(
         c, f"harmonics above {limit:g} %: DVA {dva}, Table 1 NDVA {t1}, "
-           f"equal-mass GA (best seed) {ga}",
+           f"equal-mass GA (best design) {ga}",
         all_or_some, [only_bpf, wider],
         "An NDVA counts as effective over a wider range only if it keeps every harmonic the "
         "DVA is effective at, the BPF among them, and adds one. Where the primary's resonance "

@@ -110,7 +110,7 @@ class Verdict:
     id : str
         The claim's identifier.
     ours : str
-        What we measure, in words and numbers (GA numbers on the best seed, with the
+        What we measure, in words and numbers (GA numbers on the best design, with the
         seeds' range).
     verdict : Outcome or str
         One of :data:`VERDICTS` (a string is converted).
