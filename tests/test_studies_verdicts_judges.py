@@ -68,7 +68,7 @@ def test_t1_a1_judges_the_best_seed_with_the_median_as_its_uncertainty(ref, clai
     assert v.verdict == "reproduced"
     assert (v.margin, v.uncertainty) == (pytest.approx(2.0), pytest.approx(1.0))
     assert v.spread == f"{1.03 * A1:.3g} / {1.04 * A1:.3g} / {1.5 * A1:.3g} N/m"
-    assert "best seed" in v.ours
+    assert "best design" in v.ours
     # The best seed tuned like Table 1, the median 30 % off: the seed flips it.
     v = _judge(_a1_seeds(ref, 1.03, 1.3, 1.3), c)
     assert v.verdict == "undecided" and v.reason.startswith("Undecided")
@@ -339,7 +339,7 @@ def test_c2_asks_for_a_superset_of_the_dvas_harmonics_with_the_bpf(ref, claims):
     dva48 = {4: 60.0, 8: 50.0}
     v = _judge(ev(dva48, dva48, {6: 20.0, 7: 20.0, 8: 30.0}), c)
     assert v.verdict == "not reproduced"
-    assert "equal-mass GA (best seed) [6, 7, 8]" in v.ours
+    assert "equal-mass GA (best design) [6, 7, 8]" in v.ours
     # With the BPF kept, the same GA set is wider than the DVA's: partly (the DVA also at
     # 8/rev); by 10 points, the smallest of 4/rev's 20 % and 6/rev's 20 % over 10.
     v = _judge(ev(dva48, dva48, {4: 20.0, 6: 20.0, 7: 20.0, 8: 30.0}), c)
@@ -389,7 +389,7 @@ def test_c4_is_advice_and_reports_the_largest_amplification(ref, claims):
                          "equal seed1": col({2: -30.0})}, seeds)
     v = _judge(ev, claims["C4"])
     assert v.verdict == "not checkable" and "Table 1 NDVA -45.0 %" in v.ours
-    assert "-20.0 % (best seed; seeds -30.0..-20.0)" in v.ours
+    assert "-20.0 % (best design; seeds -30.0..-20.0)" in v.ours
     assert v.spread == "-30.0 / -25.0 / -20.0 %"
 
 
