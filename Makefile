@@ -30,13 +30,15 @@ $(STAMP): environment.txt pyproject.toml etc/ipython_kernel_config.py
 	touch $(STAMP)
 
 # Everything the study computes: the readings (from scratch), their GA seeds doubled until
-# the best converges (from scratch too: the saved runs are the readings' GA's), the best
-# linear absorber of each, then every notebook in order, then the README's findings table
-# from the results, then the claims' probabilities over the readings.
+# the best converges (from scratch too: the saved runs are the readings' GA's), every
+# reading judged again on its best design after the doubling, the best linear absorber of
+# each, then every notebook in order, then the README's findings table from the results,
+# then the claims' probabilities over the readings.
 figures: $(STAMP)
 	rm -rf build/sweeps/readings build/sweeps/readings_ga build/seed_convergence
 	$(MAKE) --no-print-directory readings
 	$(MAKE) --no-print-directory convergence
+	$(PY) -m ndva_study.studies.across_readings --rejudge
 	$(PY) -m ndva_study.studies.linear_baseline
 	$(PY) -m ndva_study.pipeline.notebooks $(NOTEBOOKS)
 	$(PY) -m ndva_study.studies.readings_report --update-readme

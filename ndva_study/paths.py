@@ -28,6 +28,7 @@ __all__ = [
     "RESULTS",
     "ROOT",
     "SCENARIOS",
+    "SEED_CONVERGENCE",
     "SWEEPS",
     "GAFile",
     "ga_result",
@@ -60,6 +61,9 @@ SWEEPS = DATA / "sweeps"
 RESULTS = DATA / "results"
 #: The whole chain per reading of the paper (``make readings``), one JSON per reading.
 READINGS_RESULTS = RESULTS / "readings"
+#: Per reading and GA variant, the seed-doubling rule and the best polished design
+#: (``make convergence``), which the GA claims are judged on.
+SEED_CONVERGENCE = RESULTS / "seed_convergence.csv"
 #: The README, whose findings table is generated from the results.
 README = ROOT / "README.md"
 #: Figures the notebooks save (PNG, SVG, PDF), committed.

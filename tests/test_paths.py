@@ -12,6 +12,7 @@ from ndva_study import paths
 
 COMMITTED = ["DATA", "SCENARIOS", "REFERENCE_SCENARIO", "READINGS", "BOUNDS", "PAPER",
              "CLAIMS", "REJECTED_DESIGNS", "SWEEPS", "RESULTS", "READINGS_RESULTS",
+             "SEED_CONVERGENCE",
              "README", "FIGURES", "NOTEBOOKS"]
 
 

@@ -19,7 +19,7 @@ from ndva_study.design import evaluate, read_ga_result
 from ndva_study.errors import DataError
 from ndva_study.io import to_jsonable
 from ndva_study.model import Absorber
-from ndva_study.paths import READINGS, READINGS_RESULTS, RESULTS, ga_result
+from ndva_study.paths import READINGS, READINGS_RESULTS, RESULTS, SEED_CONVERGENCE, ga_result
 from ndva_study.periodic import solve_periodic
 from ndva_study.status import Status
 from ndva_study.studies import across_readings as A
@@ -412,6 +412,38 @@ def test_the_saved_verdicts_are_those_of_the_saved_optima(name):
     # The verdicts are judged again from the saved designs by the rules of today's
     # data/claims.toml (`python -m ndva_study.studies.across_readings --rejudge`).
     r = _saved(name)
-    again = A.rejudge(r, readings.reading_scenario(name))
+    again = A.rejudge(r, readings.reading_scenario(name), A.converged_designs().get(name))
     saved = r.verdicts[list(again.verdicts.columns)].replace({None: np.nan})
     pd.testing.assert_frame_equal(saved, again.verdicts, check_dtype=False)
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_the_ga_claims_rest_on_the_best_design_after_the_seed_doubling(name):
+    # data/results/seed_convergence.csv, read independently of the package: each saved
+    # reading's polished designs are the table's, never worse than any of its own seeds.
+    table = pd.read_csv(SEED_CONVERGENCE).set_index(["reading", "variant"])
+    r = _saved(name)
+    for variant in A.VARIANTS:
+        row = table.loc[(name, variant)]
+        p = r.polished[variant]
+        assert p["X"] == [row.m2, row.a1, row.a3, row.a5] and p["seed"] == row.best_seed
+        assert p["n_seeds"] == row.n_seeds >= 5 and bool(row.converged)
+        own = min(g["fitness"] for g in r.ga[variant] if g["status"] == "ok")
+        assert 1e6 * own == pytest.approx(row.first_best_eq12_um, rel=1e-9)
+        assert p["fitness"] <= own * (1 + 1e-9)
+        assert r.designs.loc[f"{variant} polished", "m2"] == row.m2
+
+
+def test_a_seed_doubling_of_another_reading_is_refused(reference, tiny):
+    other = {v: {**p, "first_best_fitness": 2.0 * p["start_fitness"]}
+             for v, p in tiny.polished.items()}
+    with pytest.raises(DataError, match=r"'reference', equal-mass GA: the seed doubling's "
+                                        r"best of the first seeds .* is not the saved runs'"):
+        A.rejudge(tiny, reference, other)
+    # Its own (here: the polish of its own seeds, as a table would give it) is taken.
+    own = {v: {**p, "first_best_fitness": min(g["fitness"] for g in tiny.ga[v]
+                                              if g["status"] == "ok")}
+           for v, p in tiny.polished.items()}
+    again = A.rejudge(tiny, reference, own)
+    assert again.polished == own
+    pd.testing.assert_frame_equal(again.verdicts, tiny.verdicts)

@@ -13,7 +13,7 @@ from ndva_study.design.ga import optimiser_scenario, read_ga_result
 from ndva_study.design.genes import design_to_genes
 from ndva_study.design.objective import evaluate
 from ndva_study.errors import DataError
-from ndva_study.paths import READINGS_RESULTS, ga_result
+from ndva_study.paths import READINGS_RESULTS, SEED_CONVERGENCE, ga_result
 from ndva_study.readings import load_readings, reading_scenario
 from ndva_study.status import Status
 from ndva_study.studies import seed_convergence as SC
@@ -179,7 +179,7 @@ def test_saved_seeds_start_the_rule_and_a_stale_run_is_run_again(ref, tiny, tmp_
     assert "stale (its scenario's zeta1 was 0.005): run again" in capsys.readouterr().out
 
 
-CSV = SC.SEED_CONVERGENCE_CSV
+CSV = SEED_CONVERGENCE
 
 
 @pytest.fixture(scope="module")

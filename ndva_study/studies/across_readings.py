@@ -42,7 +42,7 @@ from ..design.genes import GABounds, load_bounds, with_fixed_mass_ratio
 from ..errors import DataError
 from ..io import read_json, to_jsonable, write_json_atomic
 from ..paper import TABLE1
-from ..paths import READINGS_RESULTS, ga_result
+from ..paths import READINGS_RESULTS, SEED_CONVERGENCE, ga_result
 from ..scenario import Scenario
 from ..spectrum import acceleration_g
 from ..tuning import tuned_scenario
@@ -69,6 +69,7 @@ __all__ = [
     "VERDICT_COLUMNS",
     "ReadingResult",
     "acceleration_table",
+    "converged_designs",
     "figure_signature",
     "ga_run",
     "ga_task",
@@ -536,6 +537,47 @@ def polish_best(scenario: Scenario, variant: str, records: Sequence[Mapping[str,
             "active_bounds": list(p.active_bounds), "converged": bool(p.converged)}
 
 
+def converged_designs(path: str | Path = SEED_CONVERGENCE
+                      ) -> dict[str, dict[str, dict[str, Any]]]:
+    """The best polished design per reading and variant after the seed doubling.
+
+    From ``data/results/seed_convergence.csv``
+    (:mod:`~ndva_study.studies.seed_convergence`): the seeds doubled until one doubling
+    improves the best Eq. (12) by less than 0.5 %, then the best of them polished. This,
+    not the polish of the reading's own five seeds, is what the GA claims rest on once
+    ``make convergence`` has run (:func:`rejudge`).
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The table; a missing file gives no designs.
+
+    Returns
+    -------
+    dict
+        ``{reading: {variant: record}}``, each record as :func:`polish_best` gives it
+        (``fitness`` and ``start_fitness`` in m), with ``n_seeds`` and
+        ``first_best_fitness`` (m, the best of the reading's own five seeds, which ties
+        the row to the reading's saved runs).
+    """
+    path = Path(path)
+    if not path.is_file():
+        return {}
+    out: dict[str, dict[str, dict[str, Any]]] = {}
+    for row in pd.read_csv(path, keep_default_na=False).to_dict("records"):
+        bounds = [b for b in str(row["active_bounds"]).split("; ") if b]
+        out.setdefault(str(row["reading"]), {})[str(row["variant"])] = {
+            "seed": int(row["best_seed"]),
+            "X": [float(row[k]) for k in ("m2", "a1", "a3", "a5")],
+            "fitness": 1e-6 * float(row["polished_eq12_um"]),
+            "start_fitness": 1e-6 * float(row["best_eq12_um"]),
+            "gain": float(row["polish_gain_pct"]) / 100.0,
+            "n_evals": int(row["polish_evals"]), "active_bounds": bounds,
+            "converged": bool(row["polish_converged"]), "n_seeds": int(row["n_seeds"]),
+            "first_best_fitness": 1e-6 * float(row["first_best_eq12_um"])}
+    return out
+
+
 def _optima(records: Sequence[Mapping[str, Any]], polished: Mapping[str, Any] | None
             ) -> list[Optimum]:
     """A variant's saved runs and its polished best seed, as the evidence takes them."""
@@ -546,8 +588,27 @@ def _optima(records: Sequence[Mapping[str, Any]], polished: Mapping[str, Any] | 
     return runs
 
 
+def _converged_or_polished(scenario: Scenario, variant: str,
+                           records: Sequence[Mapping[str, Any]],
+                           converged: Mapping[str, Mapping[str, Any]]) -> dict[str, Any] | None:
+    """The variant's converged design, checked against its runs; else its best polished."""
+    c = converged.get(variant)
+    if c is None:
+        return polish_best(scenario, variant, records)
+    ok = [float(r["fitness"]) for r in records
+          if r["status"] == "ok" and math.isfinite(float(r["fitness"]))]
+    # The table's first five seeds are this reading's own runs, or it is another's.
+    if not ok or not math.isclose(min(ok), c["first_best_fitness"], rel_tol=1e-9):
+        raise DataError(f"reading {scenario.name!r}, {variant}-mass GA: the seed doubling's "
+                        f"best of the first seeds ({1e6 * c['first_best_fitness']:.6g} um) is "
+                        f"not the saved runs' ({1e6 * min(ok, default=math.nan):.6g} um); "
+                        "expected the same (run `make convergence`)")
+    return dict(c)
+
+
 def polished_evidence(scenario: Scenario,
-                      ga: Mapping[str, Sequence[GAResult | Mapping[str, Any]]]
+                      ga: Mapping[str, Sequence[GAResult | Mapping[str, Any]]],
+                      converged: Mapping[str, Mapping[str, Any]] | None = None
                       ) -> tuple[Evidence, dict[str, dict[str, Any]]]:
     """The evidence of a reading with each GA variant's best seed polished beside its seeds.
 
@@ -561,6 +622,9 @@ def polished_evidence(scenario: Scenario,
     ga : mapping of str to sequence
         Per variant (``"equal"``, ``"free"``), its runs: :class:`GAResult` or saved
         records (:attr:`ReadingResult.ga`).
+    converged : mapping of str to mapping, optional
+        Per variant, the reading's design after the seed doubling
+        (:func:`converged_designs`), used instead of polishing the best of ``ga``.
 
     Returns
     -------
@@ -570,8 +634,10 @@ def polished_evidence(scenario: Scenario,
     """
     records = {v: [r if isinstance(r, Mapping) else _ga_record(r) for r in ga.get(v, [])]
                for v in VARIANTS}
+    converged = converged or {}
     polished = {v: p for v in VARIANTS
-                if (p := polish_best(scenario, v, records[v])) is not None}
+                if (p := _converged_or_polished(scenario, v, records[v], converged))
+                is not None}
     ev = gather_evidence(scenario, _optima(records["equal"], polished.get("equal")),
                          _optima(records["free"], polished.get("free")))
     return ev, polished
@@ -620,7 +686,8 @@ def run_reading(name: str, statement: str, scenario: Scenario, seeds: Sequence[i
         polished=polished)
 
 
-def rejudge(result: ReadingResult, scenario: Scenario) -> ReadingResult:
+def rejudge(result: ReadingResult, scenario: Scenario,
+            converged: Mapping[str, Mapping[str, Any]] | None = None) -> ReadingResult:
     """The verdicts of a saved reading judged again, from its saved GA optima.
 
     The evidence is measured again from the saved designs (no GA run), each variant's best
@@ -634,11 +701,16 @@ def rejudge(result: ReadingResult, scenario: Scenario) -> ReadingResult:
         A saved result (:func:`read_reading_result`).
     scenario : Scenario
         Its reading's scenario (:func:`ndva_study.readings.reading_scenario`).
+    converged : mapping of str to mapping, optional
+        Per variant, the reading's best design after the seed doubling
+        (:func:`converged_designs`): the GA claims are judged on it. Without it each
+        variant's best saved seed is polished again.
 
     Returns
     -------
     ReadingResult
-        ``result`` with new ``verdicts``.
+        ``result`` with new ``verdicts`` (and the new basis's ``designs`` and
+        ``polished``).
 
     Raises
     ------
@@ -646,9 +718,10 @@ def rejudge(result: ReadingResult, scenario: Scenario) -> ReadingResult:
         If the measured designs, accelerations or figure signature differ from the saved
         ones: the saved result is stale, and ``make readings`` must make it again.
     """
-    ev, made = polished_evidence(scenario, result.ga)
-    # The designs the saved result has (all of them, once it holds its polished ones).
-    kept = [k for k in ev.designs.index if k in result.designs.index]
+    ev, made = polished_evidence(scenario, result.ga, converged)
+    # The designs the saved result has, but the polished ones, which a new basis may move.
+    kept = [k for k in ev.designs.index if k in result.designs.index
+            and not k.endswith(f" {POLISHED}")]
     fresh = {"designs": ev.designs.loc[kept, list(result.designs.columns)].reset_index(),
              "accelerations": acceleration_table(ev), "signature": figure_signature(ev)}
     saved = {"designs": result.designs.loc[kept].reset_index(),
@@ -661,11 +734,11 @@ def rejudge(result: ReadingResult, scenario: Scenario) -> ReadingResult:
         if to_jsonable(now) != to_jsonable(then):
             raise DataError(f"reading {result.name!r}: its {key} measured again differ from "
                             "the saved ones; expected the same (run `make readings`)")
-    if result.polished:
-        if to_jsonable(result.polished) != to_jsonable(made):
-            raise DataError(f"reading {result.name!r}: its polished designs made again differ "
-                            "from the saved ones; expected the same (run `make readings`)")
+    if to_jsonable(result.polished) == to_jsonable(made):
         return dataclasses.replace(result, verdicts=verdict_table(ev))
+    if result.polished and not converged:
+        raise DataError(f"reading {result.name!r}: its polished designs made again differ "
+                        "from the saved ones; expected the same (run `make readings`)")
     return dataclasses.replace(result, designs=ev.designs, verdicts=verdict_table(ev),
                                polished=made)
 
@@ -826,7 +899,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     """``python -m ndva_study.studies.across_readings --rejudge [READING ...]``.
 
     Judges the saved readings again (:func:`rejudge`) and rewrites their verdicts in
-    ``data/results/readings/<reading>.json``; no GA runs.
+    ``data/results/readings/<reading>.json``; no GA runs. The GA claims rest on each
+    reading's best design after the seed doubling (``--converged``, default
+    ``data/results/seed_convergence.csv``) where the table has the reading, else on its
+    best saved seed polished.
 
     Parameters
     ----------
@@ -848,10 +924,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("readings", nargs="*", help="the readings (default: all)")
     p.add_argument("--results-dir", default=str(READINGS_RESULTS),
                    help="where <reading>.json are")
+    p.add_argument("--converged", default=str(SEED_CONVERGENCE),
+                   help="the seed doubling's table (make convergence); '' for none")
     a = p.parse_args(argv)
     names = a.readings or list(load_readings())
+    table = converged_designs(a.converged) if a.converged else {}
     for name, result in read_reading_results(a.results_dir, names).items():
-        new = rejudge(result, reading_scenario(name))
+        new = rejudge(result, reading_scenario(name), table.get(name))
         write_reading_result(new, Path(a.results_dir) / f"{name}.json")
         changed = (result.verdicts.set_index("id").verdict
                    != new.verdicts.set_index("id").verdict).sum()

@@ -38,12 +38,12 @@ from ..design.ga import GAResult, optimiser_scenario, read_ga_result, write_ga_r
 from ..design.genes import GABounds, design_to_genes
 from ..errors import DataError
 from ..io import to_jsonable, write_text_atomic
-from ..paths import BUILD, READINGS_RESULTS, RESULTS, ga_result
+from ..paths import BUILD, READINGS_RESULTS, SEED_CONVERGENCE, ga_result
 from ..scenario import Scenario
 from .across_readings import VARIANTS, ReadingResult, ga_run, read_reading_result, variant_setup
 from .polish import PolishResult, polish
 
-__all__ = ["CAP", "COLUMNS", "RUNS", "SEED_CONVERGENCE_CSV", "TOLERANCE", "Convergence",
+__all__ = ["CAP", "COLUMNS", "RUNS", "TOLERANCE", "Convergence",
            "Doubling", "SeedRecord", "converge", "convergence_table", "doubling_rule",
            "main", "saved_seeds"]
 
@@ -51,8 +51,6 @@ __all__ = ["CAP", "COLUMNS", "RUNS", "SEED_CONVERGENCE_CSV", "TOLERANCE", "Conve
 TOLERANCE = 0.005
 #: The most seeds per reading and variant.
 CAP = 40
-#: Where :func:`main` writes the table.
-SEED_CONVERGENCE_CSV = RESULTS / "seed_convergence.csv"
 #: Where the extra GA runs are saved, for a resumed run.
 RUNS = BUILD / "seed_convergence"
 #: The table's columns.
@@ -489,7 +487,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m ndva_study.studies.seed_convergence",
                                 description=__doc__.splitlines()[0])
     p.add_argument("readings", nargs="*", help="the readings (default: all)")
-    p.add_argument("--output", type=Path, default=SEED_CONVERGENCE_CSV)
+    p.add_argument("--output", type=Path, default=SEED_CONVERGENCE)
     p.add_argument("--runs-dir", type=Path, default=RUNS,
                    help="where the extra GA runs are saved and resumed from")
     a = p.parse_args(argv)
