@@ -45,6 +45,7 @@ from ..paper import TABLE1
 from ..paths import READINGS_RESULTS, SEED_CONVERGENCE, ga_result
 from ..scenario import Scenario
 from ..spectrum import acceleration_g
+from ..status import Status
 from ..tuning import tuned_scenario
 from .polish import polish
 from .verdicts import (
@@ -525,7 +526,8 @@ def polish_best(scenario: Scenario, variant: str, records: Sequence[Mapping[str,
         ``start_fitness`` (Eq. (12), m, as the GA measures it), ``gain`` (-),
         ``n_evals``, ``active_bounds``, ``converged``; None when no seed is ``ok``.
     """
-    ok = [r for r in records if r["status"] == "ok" and math.isfinite(float(r["fitness"]))]
+    ok = [r for r in records
+          if Status.from_label(r["status"]) is Status.OK and math.isfinite(float(r["fitness"]))]
     if not ok:
         return None
     start = min(ok, key=lambda r: (float(r["fitness"]), int(r["seed"])))
@@ -596,7 +598,7 @@ def _converged_or_polished(scenario: Scenario, variant: str,
     if c is None:
         return polish_best(scenario, variant, records)
     ok = [float(r["fitness"]) for r in records
-          if r["status"] == "ok" and math.isfinite(float(r["fitness"]))]
+          if Status.from_label(r["status"]) is Status.OK and math.isfinite(float(r["fitness"]))]
     # The table's first five seeds are this reading's own runs, or it is another's.
     if not ok or not math.isclose(min(ok), c["first_best_fitness"], rel_tol=1e-9):
         raise DataError(f"reading {scenario.name!r}, {variant}-mass GA: the seed doubling's "
