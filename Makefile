@@ -66,10 +66,18 @@ convergence: $(STAMP)
 # (data/readings.toml), from the saved results: data/results/claim_probability.csv; and
 # of the claims that need no GA over 2000 plausible readings sampled from data/prior.toml
 # (some 6 minutes on 2 cores, resumable from build/ensemble/ after an interruption):
-# data/results/verdict_probability.csv.
+# data/results/verdict_probability.csv. Then the GA claims over the first 100 of those
+# readings, their rows after those: the equal-mass GA runs as a sweep of reading x seed
+# (data/sweeps/ensemble_ga.toml; SWEEP_ARGS passes e.g. --scheduler tcp://host:8786 for a
+# Dask cluster; resumable from build/sweeps/ensemble_ga/), seeds doubled from 5 until the
+# best Eq. (12) gains < 0.5 % (at most 20), then the join (the rule, the polish, the
+# verdicts; resumable from build/ensemble/ga_verdicts.csv). Measured from scratch on a
+# machine loaded by other jobs: being measured (issue 19, item 6).
 ensemble: $(STAMP)
 	$(PY) -m ndva_study.studies.ensemble
 	$(PY) -m ndva_study.studies.ensemble --sampled
+	$(PY) -m ndva_study.pipeline.sweep data/sweeps/ensemble_ga.toml $(SWEEP_ARGS)
+	NUMBA_NUM_THREADS=1 OMP_WAIT_POLICY=PASSIVE $(PY) -m ndva_study.studies.ga_ensemble
 
 test: unit nbval lint browser
 

@@ -15,6 +15,7 @@ import pytest
 from ndva_study.errors import DataError
 from ndva_study.paths import RESULTS
 from ndva_study.studies import sampled_verdicts as S
+from ndva_study.studies.ga_ensemble import split_table
 from ndva_study.studies.verdicts import PROBABILITY_COLUMNS
 
 
@@ -153,6 +154,7 @@ def test_a_sampled_run_resumes_from_its_checkpoint(tmp_path, monkeypatch):
 def test_the_committed_sampled_table_covers_2000_readings():
     t = pd.read_csv(S.VERDICT_PROBABILITY, keep_default_na=False)
     assert list(t.columns) == list(S.SAMPLED_COLUMNS)
+    t, _ = split_table(t)   # the GA claims' rows after them are ga_ensemble's
     assert [(c, m) for c, m in zip(t.claim, t.measurement, strict=True)] == [
         (c, m.value) for c, ms in S.SAMPLED_CLAIMS.items() for m in ms]
     assert (t.n_accepted == 2000).all() and (t.n_drawn >= 2000).all()

@@ -21,6 +21,7 @@ import numpy as np
 import pandas as pd
 
 from ..design.comparison import DVA, TABLE1_NDVA
+from ..errors import DataError
 from ..io import read_json, update_marked_block
 from ..paper import REPORTED
 from ..paths import READINGS_RESULTS, README
@@ -35,7 +36,8 @@ from .across_readings import (
 )
 from .consistency import agreement
 from .ensemble import WEIGHT_FACTOR, verdict_probability
-from .verdicts import Outcome, load_claims
+from .ga_ensemble import split_table
+from .verdicts import PROBABILITY_COLUMNS, Outcome, load_claims
 
 __all__ = [
     "FINDINGS_END",
@@ -44,6 +46,7 @@ __all__ = [
     "conclusions_text",
     "consistent_reading_text",
     "findings_markdown",
+    "ga_bullet",
     "ga_spread_table",
     "key_numbers_markdown",
     "linear_against_ga",
@@ -542,8 +545,10 @@ def sampled_bullet(table: pd.DataFrame) -> str:
     -------
     str
         One Markdown bullet, each claim as the study judges it (by both measurements where
-        it has both, else by its one).
+        it has both, else by its one); the GA claims' rows the file also holds
+        (:func:`~ndva_study.studies.ga_ensemble.split_table`) are :func:`ga_bullet`'s.
     """
+    table, _ = split_table(table)
     both = set(table.claim[table.measurement.eq("both")])
     judged = table[table.measurement.eq("both") | ~table.claim.isin(both)]
     parts = [f"{row.claim} in {_percent(row.p_reproduced)}"
@@ -554,6 +559,49 @@ def sampled_bullet(table: pd.DataFrame) -> str:
             "the rest with a bare section above its vibration bound), the claims that need "
             f"no GA are reproduced, as the study judges them: {_and(parts)} "
             "(data/results/verdict_probability.csv, with the unknown that moves each).")
+
+
+def ga_bullet(table: pd.DataFrame) -> str:
+    """The README's line on the GA claims, over the first sampled readings.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        ``data/results/verdict_probability.csv``; its GA claims' rows
+        (:func:`~ndva_study.studies.ga_ensemble.split_table`), written by ``make
+        ensemble``, with ``n_accepted``, the verdicts' shares and the interval of
+        ``p_reproduced``.
+
+    Returns
+    -------
+    str
+        One Markdown bullet: per claim P(reproduced) with its interval, and its most
+        frequent other verdict with its share.
+
+    Raises
+    ------
+    DataError
+        If the table has no GA rows.
+    """
+    _, ga = split_table(table)
+    if ga.empty:
+        raise DataError("verdict_probability.csv has no GA claims' rows; expected them "
+                        "after the sampled rows (make ensemble)")
+    others = [c for c in PROBABILITY_COLUMNS.values() if c != "p_reproduced"]
+    parts = []
+    for _, row in ga.iterrows():
+        top = max(others, key=lambda c: float(row[c]))
+        rest = (f"; mostly {top.removeprefix('p_').replace('_', ' ')}, "
+                f"{_percent(float(row[top]))}" if float(row[top]) > 0 else "")
+        span = "" if row.p_reproduced_low == row.p_reproduced_high else _range(row)
+        inside = "; ".join(x for x in (span, rest.removeprefix("; ")) if x)
+        parts.append(f"{row.claim} in {_percent(row.p_reproduced)}"
+                     + (f" ({inside})" if inside else ""))
+    n = int(ga.n_accepted.iloc[0])
+    return (f"- **Over the first {n} of those readings, with the equal-mass GA** (seeds "
+            "doubled from 5 until one doubling improves the best Eq. (12) by less than "
+            "0.5 %, at most 20; the best polished), the GA claims are reproduced: "
+            f"{_and(parts)} (data/results/verdict_probability.csv).")
 
 
 def findings_markdown(results: Mapping[str, ReadingResult],
