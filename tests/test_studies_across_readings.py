@@ -91,7 +91,9 @@ def _result(name, verdict_of):
     v = pd.DataFrame([{"id": cid, "claim": f"claim {cid}", "paper": "yes", "ours": f"{name} {cid}",
                        "verdict": verdict, "margin": -0.5 if verdict == "undecided" else 3.0,
                        "uncertainty": 1.25, "unit": "points", "reason": "r", "free_mass": "",
-                       "spread": "1 / 2 / 3"}
+                       "spread": "1 / 2 / 3", "verdict_steady": "partly", "margin_steady": 0.75,
+                       "uncertainty_steady": math.nan, "verdict_record": "reproduced",
+                       "margin_record": 2.5, "uncertainty_record": 0.5}
                       for cid, verdict in verdict_of.items()])
     return A.ReadingResult(name=name, statement=f"statement of {name}", scenario={},
                            designs=pd.DataFrame(), verdicts=v, accelerations=pd.DataFrame(),
@@ -129,11 +131,20 @@ def test_verdict_matrix_and_robustness_on_a_hand_built_matrix(hand_results):
 def test_readings_table_is_one_row_per_claim_and_reading(hand_results):
     t = A.readings_table(hand_results)
     assert list(t.columns) == ["claim", "reading", "statement", "paper", "ours", "verdict",
-                               "margin", "uncertainty", "unit", "spread", "free_mass"]
+                               "margin", "uncertainty", "unit", "spread", "free_mass",
+                               "verdict_steady", "margin_steady", "uncertainty_steady",
+                               "verdict_record", "margin_record", "uncertainty_record"]
     assert len(t) == 9
     row = t[(t.claim == "C3") & (t.reading == "c")].iloc[0]
     assert (row.verdict, row.ours, row.statement) == ("undecided", "c C3", "claim C3")
     assert (row.margin, row.uncertainty, row.unit) == (-0.5, 1.25, "points")
+    # Each measurement's own verdict beside; a result saved before them: "" and NaN.
+    assert (row.verdict_steady, row.margin_steady) == ("partly", 0.75)
+    assert (row.verdict_record, row.margin_record) == ("reproduced", 2.5)
+    old = {k: dataclasses.replace(r, verdicts=r.verdicts.drop(
+        columns=list(verdicts.MEASUREMENT_COLUMNS))) for k, r in hand_results.items()}
+    t = A.readings_table(old)
+    assert (t.verdict_steady == "").all() and t.margin_record.isna().all()
     # A result saved before margins existed, or with a NaN margin (a JSON null): NaN.
     old = dict(hand_results)
     old["b"] = dataclasses.replace(old["b"], verdicts=old["b"].verdicts.drop(
@@ -405,6 +416,117 @@ def test_the_committed_readings_csv_is_the_table_of_the_saved_results():
     results = A.read_reading_results(READINGS_RESULTS, readings.load_readings())
     expected = pd.read_csv(io.StringIO(A.readings_table(results).to_csv(index=False)))
     pd.testing.assert_frame_equal(pd.read_csv(path), expected)
+
+
+def test_the_committed_replication_csv_is_the_reference_readings_verdicts():
+    # Notebook 05 writes it from the same evidence as the reference reading's chain.
+    path = RESULTS / "replication.csv"
+    assert path.is_file(), f"{path} is missing: notebook 05 writes it"
+    v = _saved("reference").verdicts
+    expected = pd.read_csv(io.StringIO(v[list(A.VERDICT_COLUMNS)].to_csv(index=False)))
+    pd.testing.assert_frame_equal(pd.read_csv(path), expected)
+
+
+def test_rejudge_from_the_command_line_writes_the_long_table(tmp_path):
+    # One reading judged again; the table holds every reading, the others as saved.
+    for p in READINGS_RESULTS.glob("*.json"):
+        (tmp_path / p.name).write_bytes(p.read_bytes())
+    out = tmp_path / "readings.csv"
+    assert A.main(["--rejudge", "reference", "--results-dir", str(tmp_path),
+                   "--table", str(out)]) == 0
+    assert out.read_text(encoding="utf-8") == (RESULTS / "readings.csv").read_text(
+        encoding="utf-8")
+
+
+def _verdict(name, cid):
+    return _saved(name).verdicts.set_index("id").loc[cid]
+
+
+def _band_margin(gap, close=2.0, near=10.0):
+    """R-dva-bpf's rule by hand: the verdict, and the margin of the threshold nearest it."""
+    verdict = ("reproduced" if gap <= close else "partly" if gap <= near
+               else "not reproduced")
+    return verdict, min(close - gap, near - gap, key=abs)
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_the_steady_measurement_of_the_dva_is_the_exact_frf(name):
+    # The DVA's steady attenuation at the BPF from the 2-DOF receptance written out here:
+    # [k1 + k2 - w^2 m1 + i w (c1 + c2), -(k2 + i w c2); -(k2 + i w c2), k2 - w^2 m2 + i w c2]
+    # against the bare primary's k1 - w^2 m1 + i w c1.
+    s = readings.reading_scenario(name)
+    y = s.system
+    m1, k1, m2, k2 = y.m1, y.k1, s.dva.m2, s.dva.a1
+    c1, c2 = 2 * y.zeta1 * math.sqrt(k1 * m1), 2 * s.dva.zeta2 * math.sqrt(k2 * m2)
+    w = 2 * math.pi * y.BPF
+    Z = np.array([[k1 + k2 - w**2 * m1 + 1j * w * (c1 + c2), -(k2 + 1j * w * c2)],
+                  [-(k2 + 1j * w * c2), k2 - w**2 * m2 + 1j * w * c2]])
+    att = 100 * (1 - abs(np.linalg.solve(Z, [1.0, 0.0])[0] * (k1 - w**2 * m1 + 1j * w * c1)))
+    verdict, margin = _band_margin(abs(att - 67.1))
+    v = _verdict(name, "R-dva-bpf")
+    assert v.verdict_steady == verdict and v.margin_steady == pytest.approx(margin, abs=1e-3)
+    assert math.isnan(v.uncertainty_steady)       # no other value to be moved by
+
+
+def _record_from_rest(s, m2=0.0, k2=0.0, zeta2=0.0, rtol=1e-8):
+    """x1 from rest every dt over t_end, by DOP853 on the equations written out here."""
+    from scipy.integrate import solve_ivp
+
+    y = s.system
+    m1, k1 = y.m1, y.k1
+    c1, c2 = 2 * y.zeta1 * math.sqrt(k1 * m1), 2 * zeta2 * math.sqrt(k2 * m2)
+    w, F0 = 2 * np.pi * np.asarray(y.f), np.asarray(y.F0)
+
+    def rhs(t, u):
+        x1, v1, x2, v2 = u
+        f = k2 * (x2 - x1) + c2 * (v2 - v1)
+        return [v1, (F0 @ np.cos(w * t) - c1 * v1 - k1 * x1 + f) / m1, v2,
+                -f / m2 if m2 else 0.0]
+
+    n = round(s.settings.t_end / s.dt)
+    t = np.arange(n) * s.dt
+    return solve_ivp(rhs, (0.0, t[-1]), [0.0] * 4, "DOP853", t_eval=t, rtol=rtol,
+                     atol=1e-12).y[0]
+
+
+def test_the_record_measurement_is_the_fft_of_the_record_from_rest():
+    # The reference's 10 s record is 43 rotor periods: every harmonic on its own bin,
+    # read as 2 |X_k| / n of numpy's rfft.
+    s = readings.reading_scenario("reference")
+    bare = _record_from_rest(s)
+    dva = _record_from_rest(s, s.dva.m2, s.dva.a1, s.dva.zeta2)
+    k = np.rint(np.asarray(s.system.f) * bare.size * s.dt).astype(int)
+
+    def amp(x):
+        return 2 * np.abs(np.fft.rfft(x))[k] / x.size
+
+    att = 100 * (1 - amp(dva) / amp(bare))
+    b = s.system.bpf_index
+    verdict, margin = _band_margin(abs(att[b] - 67.1))
+    v = _verdict("reference", "R-dva-bpf")
+    assert v.verdict_record == verdict == "not reproduced"
+    assert v.margin_record == pytest.approx(margin, abs=0.01)       # -13.4, by 43.7 %
+    # C3 by the record: the start-up transient leaks into 1 and 2/rev, beyond the 10 %.
+    # Every design fails it (not reproduced), the DVA the least: its margin decides.
+    c3 = _verdict("reference", "C3")
+    assert (c3.verdict, c3.verdict_steady, c3.verdict_record) == (
+        "reproduced", "reproduced", "not reproduced")
+    assert c3.margin_record == pytest.approx(10 - np.max(np.abs(att[:2])), abs=0.01)
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_the_measurements_are_the_sampled_readings_for_the_claims_without_a_ga(name):
+    # ndva_study.studies.sampled_verdicts builds its evidence per measurement its own way
+    # (its records, its bins): the same verdicts where no GA design enters the rule.
+    from ndva_study.studies.sampled_verdicts import judge_sampled
+
+    got = judge_sampled(readings.reading_scenario(name))
+    v = _saved(name).verdicts.set_index("id")
+    for cid in ("R-dva-bpf", "R-ndva-bpf", "F5", "F6"):
+        for m in ("steady", "record"):
+            if f"{cid}|{m}" in got:
+                assert v.loc[cid, f"verdict_{m}"] == got[f"{cid}|{m}"], (cid, m)
+        assert v.loc[cid, "verdict"] == got.get(f"{cid}|both", got.get(f"{cid}|record"))
 
 
 @pytest.mark.parametrize("name", NAMES)

@@ -4,6 +4,7 @@ README held to the saved results."""
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import tomllib
 
@@ -309,3 +310,48 @@ def test_the_ga_rows_go_to_the_ga_bullet_not_the_sampled_one():
                          "(data/results/verdict_probability.csv).")
     with pytest.raises(DataError, match="no GA claims' rows"):
         R.ga_bullet(table.iloc[:2])
+
+
+def _with_measurements(result, steady, record):
+    """``result`` with each measurement's verdicts: by claim id, "" where it judges none."""
+    v = result.verdicts.assign(
+        verdict_steady=[steady.get(c, "") for c in result.verdicts.id],
+        verdict_record=[record.get(c, "") for c in result.verdicts.id])
+    return dataclasses.replace(result, verdicts=v)
+
+
+def test_the_measurements_table_shows_the_reference_and_where_the_two_differ(three):
+    both = [c for c, k in CLAIMS.items() if len(k.measurements) == 2]
+    one = [c for c, k in CLAIMS.items() if len(k.measurements) == 1]
+    none = [c for c, k in CLAIMS.items() if not k.measurements]
+    assert both and one and none
+    ref = {"steady": dict.fromkeys(both, "reproduced"),
+           "record": {**dict.fromkeys(both, "partly"), **dict.fromkeys(one, "reproduced")}}
+    agreeing = {"steady": dict.fromkeys(both, "partly"), "record": dict.fromkeys(both, "partly")}
+    results = {"reference": _with_measurements(three["reference"], **ref),
+               "b": _with_measurements(three["b"], **agreeing),
+               "c": _with_measurements(three["c"], **ref)}
+    text = R.measurements_markdown(results)
+    nbsp = "\u00a0"
+    rows = {line.split(":")[0][2:]: [c.strip() for c in line.strip("|").split("|")][1:]
+            for line in text.splitlines() if line.startswith("| ") and ": " in line}
+    assert list(rows) == [c for c in IDS if c in both + one]        # in the file's order
+    for cid in both:       # reproduced / partly in the reference and c, partly twice in b
+        assert rows[cid] == ["reproduced", "partly", f"2{nbsp}of{nbsp}3"], cid
+    for cid in one:        # the record alone
+        assert rows[cid] == ["–", "reproduced", "–"], cid
+    assert R.measurements_markdown(three) == ""      # results saved before the columns
+    # In the findings after everything else, only with those columns.
+    assert R.findings_markdown(results).endswith("\n\n" + text)
+    assert "by the steady state" not in R.findings_markdown(three)
+
+
+def test_the_consistent_reading_text_counts_each_measurement_alone(tmp_path):
+    path = tmp_path / "paper_consistent.json"
+    path.write_text(json.dumps(_search()), encoding="utf-8")
+    r = _with_measurements(_result("paper_consistent", _verdicts_of(0)),
+                           {"C1": "reproduced", "C2": "partly"},
+                           {"C1": "not reproduced", "C2": "reproduced", "F5": "reproduced"})
+    text = R.consistent_reading_text(r, path)
+    assert text.endswith(" Reproduced by the steady state alone, 1 of the 2 claims it judges; "
+                         "by the paper's record alone, 2 of the 3 claims it judges.")

@@ -1,14 +1,18 @@
 """The evidence (ndva_study.studies.verdicts.evidence): a number over the seeds, the best
-seed by Eq. (12), and the ratios of Fig. 6 beside the BPF, on hand-built inputs."""
+seed by Eq. (12), the ratios of Fig. 6 beside the BPF, and the evidence as one measurement
+alone sees it, on hand-built inputs."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
+import pandas as pd
 import pytest
-from verdicts_evidence import evidence, seed
+from verdicts_evidence import DVA, T1, col, evidence, seed
 
+from ndva_study.errors import DataError
 from ndva_study.studies import verdicts
 from ndva_study.studies.verdicts import Spread
 
@@ -68,3 +72,40 @@ def test_side_ratios_measure_both_sides_of_the_bpf_away_from_the_lines(ref):
     assert got["side_ratio_above"] == pytest.approx(5.0)
     assert got["side_ratio"] == pytest.approx(5.0) and got["side_f"] == pytest.approx(19.0)
     assert got["side_share"] == pytest.approx(5e-6 / 1e-3)
+
+
+def test_measured_by_the_steady_state_leaves_no_record_to_the_judges(ref):
+    ev = evidence(ref, {DVA: col({4: 52.0}), T1: col({3: 9.0, 4: 40.0, 5: 12.0})},
+                  [seed("equal", 0)], record={DVA: col({4: 43.7}), T1: col({4: 15.8})})
+    got = verdicts.measured_by(ev, "steady")
+    pd.testing.assert_frame_equal(got.attenuation, ev.attenuation)
+    pd.testing.assert_frame_equal(got.record_attenuation, ev.attenuation)
+    assert got.measures["dva_exact"] == ev.measures["dva_exact"] == 52.0
+    for k in ("record_dva_bpf", "record_ndva_bpf", "record_ndva_neighbour"):
+        assert math.isnan(got.measures[k])
+    # What only the record has, and what no rule reads, is kept.
+    assert got.measures["peak_ratio"] == 1.06 and got.measures["side_ratio"] == 2.27
+    assert got.designs is ev.designs and got.amplitudes is ev.amplitudes
+    assert ev.measures["record_dva_bpf"] == 43.7           # the evidence itself unchanged
+
+
+def test_measured_by_the_record_reads_every_design_from_it(ref):
+    rec = {DVA: col({4: 43.7}), T1: col({4: 15.8, 5: -16.4}), "equal seed0": col({1: -28.0})}
+    ev = evidence(ref, {DVA: col({4: 52.0})}, [seed("equal", 0)], record=rec)
+    got = verdicts.measured_by(ev, verdicts.Measured.RECORD)
+    assert list(got.attenuation.columns) == list(ev.attenuation.columns)
+    for name, values in rec.items():
+        assert got.attenuation[name].tolist() == values
+    assert got.measures["dva_exact"] == 43.7               # the DVA's record at 4/rev
+    assert math.isnan(got.measures["record_ndva_bpf"])
+
+
+def test_measured_by_refuses_a_missing_record_and_another_measurement(ref):
+    ev = evidence(ref, {}, [seed("equal", 0)])
+    short = dataclasses.replace(ev, record_attenuation=ev.record_attenuation[[DVA, T1]])
+    with pytest.raises(DataError, match=r"record_attenuation: no column 'equal seed0'"):
+        verdicts.measured_by(short, "record")
+    verdicts.measured_by(short, "steady")                   # the steady state needs none
+    with pytest.raises(DataError, match=r"measured = 'fft'; expected one of \['steady', "
+                                        r"'record'\]"):
+        verdicts.measured_by(ev, "fft")

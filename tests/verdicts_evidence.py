@@ -41,7 +41,10 @@ def seed(variant, k, m2=None, a1=A1, a3=A3, a5=A5, stroke=1e-3, fitness=None, bo
 
 def evidence(scenario, att, seeds=(), measures=None, record=None, crossings=()):
     """An Evidence with the attenuation columns ``att`` (name -> list over H) and the GA
-    seed rows ``seeds`` ((name, row) pairs; a row's ``bounds`` are its active bounds)."""
+    seed rows ``seeds`` ((name, row) pairs; a row's ``bounds`` are its active bounds).
+
+    ``record`` (name -> list over H) is the whole-record measurement: by default zero for
+    the DVA and the Table 1 NDVA, and for any other design its steady column."""
     idx = pd.Index(H, name="harmonic")
     att = {DVA: col(), T1: col(), **att}
     rows = {DVA: {"m2": scenario.dva.m2, "a1": scenario.dva.a1, "a3": 0.0, "a5": 0.0,
@@ -56,7 +59,8 @@ def evidence(scenario, att, seeds=(), measures=None, record=None, crossings=()):
         bounds[name] = row["bounds"]
         att.setdefault(name, col())
     designs = pd.DataFrame.from_dict(rows, orient="index").rename_axis("design")
-    record = record or {DVA: col(), T1: col()}
+    record = {**{DVA: col(), T1: col()}, **(record or {})}
+    record = {**{k: v for k, v in att.items() if k not in record}, **record}
     amps = pd.DataFrame({"none": np.full(11, 1e-5), **{k: np.full(11, 1e-6) for k in att}},
                         index=idx)
     return Evidence(scenario=scenario, attenuation=pd.DataFrame(att, index=idx),

@@ -20,8 +20,11 @@ Across readings, :func:`verdict_matrix` puts the verdicts side by side,
 readings it hinges.
 
 The verdicts can be judged again from a saved result without rerunning the GA
-(:func:`rejudge`, ``python -m ndva_study.studies.across_readings --rejudge``): the saved
-optima are measured again, and only the verdicts change.
+(:func:`rejudge`, ``python -m ndva_study.studies.across_readings --rejudge``, which then
+writes ``data/results/readings.csv``): the saved optima are measured again, and only the
+verdicts change. Each verdict carries beside it the claim judged by each measurement
+alone, the steady state and the paper's whole-record FFT from rest (the columns
+:data:`~ndva_study.studies.verdicts.MEASUREMENT_COLUMNS`).
 """
 
 from __future__ import annotations
@@ -40,9 +43,9 @@ import pandas as pd
 from ..design.ga import GAResult, read_ga_result, run_ga, write_ga_result
 from ..design.genes import GABounds, load_bounds, with_fixed_mass_ratio
 from ..errors import DataError
-from ..io import read_json, to_jsonable, write_json_atomic
+from ..io import read_json, to_jsonable, write_json_atomic, write_text_atomic
 from ..paper import TABLE1
-from ..paths import READINGS_RESULTS, SEED_CONVERGENCE, ga_result
+from ..paths import READINGS_RESULTS, RESULTS, SEED_CONVERGENCE, ga_result
 from ..scenario import Scenario
 from ..spectrum import acceleration_g
 from ..status import Status
@@ -50,6 +53,7 @@ from ..tuning import tuned_scenario
 from .polish import polish
 from .verdicts import (
     DVA,
+    MEASUREMENT_COLUMNS,
     POLISHED,
     TABLE1_NDVA,
     VERDICTS,
@@ -66,6 +70,7 @@ __all__ = [
     "FREE_GA",
     "PLAUSIBLE_G",
     "PRIMARY_ALONE",
+    "READINGS_CSV",
     "VARIANTS",
     "VERDICT_COLUMNS",
     "ReadingResult",
@@ -95,6 +100,9 @@ __all__ = [
 #: successors) ask for about that or less (../STUDY_NOTES.md); ten times that at one
 #: harmonic of a section without any absorber marks a reading as implausible.
 PLAUSIBLE_G = 1.0
+#: The long table of the verdicts in every reading (:func:`readings_table`), which
+#: ``--rejudge`` and notebook 07 write.
+READINGS_CSV = RESULTS / "readings.csv"
 #: The GA variants of every reading: the paper's equal absorber mass, and the mass free.
 VARIANTS = ("equal", "free")
 #: The labels of the designs in the tables of this module.
@@ -462,7 +470,8 @@ class ReadingResult:
             raise DataError(f"reading result {d.get('name', '?')!r}: no {missing[0]!r}")
         return cls(name=d["name"], statement=d["statement"], scenario=dict(d["scenario"]),
                    designs=_table(d["designs"], DESIGN_COLUMNS).set_index("design"),
-                   verdicts=_table(d["verdicts"], VERDICT_COLUMNS),
+                   verdicts=_floats(_table(d["verdicts"], VERDICT_COLUMNS),
+                                    _VERDICT_NUMBERS),
                    accelerations=_table(d["accelerations"], ACCELERATION_COLUMNS),
                    signature=dict(d["signature"]), ga=dict(d["ga"]),
                    settings=dict(d["settings"]), polished=dict(d.get("polished", {})))
@@ -472,8 +481,10 @@ class ReadingResult:
 DESIGN_COLUMNS = ("design", "m2", "a1", "a3", "a5", "fitness", "status", "stroke",
                   "k_eff_min", "variant")
 VERDICT_COLUMNS = ("id", "claim", "paper", "ours", "verdict", "margin", "uncertainty", "unit",
-                   "reason", "free_mass", "spread")
+                   "reason", "free_mass", "spread", *MEASUREMENT_COLUMNS)
 ACCELERATION_COLUMNS = ("harmonic", "f", "design", "x_um", "a_g")
+#: The verdicts' numeric columns: a JSON null is NaN there, even in a column of nulls only.
+_VERDICT_NUMBERS = tuple(c for c in VERDICT_COLUMNS if c.startswith(("margin", "uncertainty")))
 
 
 def _table(records: Sequence[Mapping[str, Any]], order: Sequence[str]) -> pd.DataFrame:
@@ -481,6 +492,11 @@ def _table(records: Sequence[Mapping[str, Any]], order: Sequence[str]) -> pd.Dat
     df = pd.DataFrame(records)
     known = [c for c in order if c in df.columns]
     return df[known + [c for c in df.columns if c not in known]]
+
+
+def _floats(table: pd.DataFrame, columns: Sequence[str]) -> pd.DataFrame:
+    """``table`` with those of ``columns`` it has as floats (a None, a JSON null, as NaN)."""
+    return table.astype({c: float for c in columns if c in table.columns})
 
 
 def _ga_record(r: GAResult) -> dict[str, Any]:
@@ -844,10 +860,14 @@ def readings_table(results: Mapping[str, ReadingResult]) -> pd.DataFrame:
     -------
     pandas.DataFrame
         Columns ``claim, reading, statement, paper, ours, verdict, margin, uncertainty,
-        unit, spread, free_mass``: ``margin`` and ``uncertainty`` those of
-        :class:`~ndva_study.studies.verdicts.Verdict` in ``unit`` (NaN where they do not
-        apply), ``spread`` min / median / max over the equal-mass GA's seeds of the
-        number the verdict rests on.
+        unit, spread, free_mass``, then ``verdict_steady, margin_steady,
+        uncertainty_steady, verdict_record, margin_record, uncertainty_record``
+        (:data:`~ndva_study.studies.verdicts.MEASUREMENT_COLUMNS`): ``margin`` and
+        ``uncertainty`` those of :class:`~ndva_study.studies.verdicts.Verdict` in ``unit``
+        (NaN where they do not apply), ``spread`` min / median / max over the equal-mass
+        GA's seeds of the number the verdict rests on; per measurement, the claim judged
+        by it alone, ``""`` and NaN where the claim does not list it (data/claims.toml
+        says why) or a result saved before these columns lacks it.
     """
     rows = []
     for name, r in results.items():
@@ -857,13 +877,20 @@ def readings_table(results: Mapping[str, ReadingResult]) -> pd.DataFrame:
                          "verdict": rec["verdict"],
                          **{k: _number(rec.get(k)) for k in ("margin", "uncertainty")},
                          "unit": rec.get("unit") or "", "spread": rec["spread"],
-                         "free_mass": rec["free_mass"]})
+                         "free_mass": rec["free_mass"],
+                         **{k: (_text(rec.get(k)) if k.startswith("verdict_")
+                                else _number(rec.get(k))) for k in MEASUREMENT_COLUMNS}})
     return pd.DataFrame(rows)
 
 
 def _number(v: Any) -> float:
     """A saved number; a JSON null (a NaN when written) or a missing one as NaN."""
     return math.nan if v is None else float(v)
+
+
+def _text(v: Any) -> str:
+    """A saved text; a missing one (None, or the NaN of a table's missing cell) as ""."""
+    return v if isinstance(v, str) else ""
 
 
 def robustness(matrix: pd.DataFrame, reference: str = "reference") -> pd.DataFrame:
@@ -904,7 +931,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     ``data/results/readings/<reading>.json``; no GA runs. The GA claims rest on each
     reading's best design after the seed doubling (``--converged``, default
     ``data/results/seed_convergence.csv``) where the table has the reading, else on its
-    best saved seed polished.
+    best saved seed polished. Then the long table of every reading of
+    ``data/readings.toml`` (:func:`readings_table`, the rejudged and the others as saved)
+    is written to ``--table`` (default :data:`READINGS_CSV`), as notebook 07 writes it.
 
     Parameters
     ----------
@@ -928,8 +957,11 @@ def main(argv: Sequence[str] | None = None) -> int:
                    help="where <reading>.json are")
     p.add_argument("--converged", default=str(SEED_CONVERGENCE),
                    help="the seed doubling's table (make convergence); '' for none")
+    p.add_argument("--table", default=str(READINGS_CSV),
+                   help="where the long table of every reading goes; '' for none")
     a = p.parse_args(argv)
-    names = a.readings or list(load_readings())
+    defined = list(load_readings())
+    names = a.readings or defined
     table = converged_designs(a.converged) if a.converged else {}
     for name, result in read_reading_results(a.results_dir, names).items():
         new = rejudge(result, reading_scenario(name), table.get(name))
@@ -937,6 +969,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         changed = (result.verdicts.set_index("id").verdict
                    != new.verdicts.set_index("id").verdict).sum()
         print(f"{name}: {changed} verdicts changed", flush=True)
+    if a.table:
+        long = readings_table(read_reading_results(a.results_dir, defined))
+        write_text_atomic(a.table, long.to_csv(index=False))
+        print(f"{a.table}: {len(long)} rows", flush=True)
     return 0
 
 

@@ -37,7 +37,7 @@ from .across_readings import (
 from .consistency import agreement
 from .ensemble import WEIGHT_FACTOR, verdict_probability
 from .ga_ensemble import split_table
-from .verdicts import PROBABILITY_COLUMNS, Outcome, load_claims
+from .verdicts import MEASURED, PROBABILITY_COLUMNS, Measured, Outcome, load_claims
 
 __all__ = [
     "FINDINGS_END",
@@ -50,6 +50,7 @@ __all__ = [
     "ga_spread_table",
     "key_numbers_markdown",
     "linear_against_ga",
+    "measurements_markdown",
     "probability_bullet",
     "probability_text",
     "robustness_text",
@@ -149,7 +150,35 @@ def consistent_reading_text(result: ReadingResult, search_path: str | Path) -> s
         f"undecided (a choice without physics flips them) and "
         f"{counts.get(Outcome.NOT_REPRODUCED, 0)} not reproduced: a reading that fits the "
         f"paper's numbers as the paper measured them need not reproduce its conclusions "
-        f"about the absorbers.")
+        f"about the absorbers." + _alone_text(result))
+
+
+#: How a measurement is named in the report's words.
+_MEASUREMENT_WORDS = {Measured.STEADY: "the steady state",
+                      Measured.RECORD: "the paper's record"}
+
+
+def _judged_alone(result: ReadingResult, measured: Measured) -> pd.Series:
+    """The verdicts of the claims a measurement judges alone, by claim id (none where the
+    saved verdicts have no such column)."""
+    col = f"verdict_{measured.value}"
+    v = result.verdicts
+    if col not in v.columns:
+        return pd.Series([], dtype=str)
+    s = v.set_index("id")[col].fillna("")
+    return s[s != ""]
+
+
+def _alone_text(result: ReadingResult) -> str:
+    """The sentence on each measurement alone, "" for a result without those verdicts."""
+    parts = []
+    for m in MEASURED:
+        s = _judged_alone(result, m)
+        if len(s):
+            parts.append(f"by {_MEASUREMENT_WORDS[m]} alone, "
+                         f"{int((s == Outcome.REPRODUCED).sum())} of the {len(s)} claims it "
+                         "judges")
+    return " Reproduced " + "; ".join(parts) + "." if parts else ""
 
 
 def _at(result: ReadingResult, design: str, harmonic: int) -> float:
@@ -658,6 +687,55 @@ def findings_markdown(results: Mapping[str, ReadingResult],
             differ.append(f"- **{cid}**: {row.hinges_on.replace('; ', ', ')}")
     if differ:
         lines += ["", "Where the other readings differ from the reference:", "", *differ]
+    alone = measurements_markdown(results)
+    if alone:
+        lines += ["", alone]
+    return "\n".join(lines)
+
+
+def measurements_markdown(results: Mapping[str, ReadingResult],
+                          reference: str = "reference") -> str:
+    """The claims judged by each measurement alone: the reference's verdicts, and in how
+    many readings the two measurements disagree.
+
+    Parameters
+    ----------
+    results : mapping of str to ReadingResult
+        By reading name, with the verdicts' ``verdict_steady`` and ``verdict_record``
+        columns (:data:`~ndva_study.studies.verdicts.MEASUREMENT_COLUMNS`).
+    reference : str
+        The reading whose verdicts the table shows.
+
+    Returns
+    -------
+    str
+        Markdown: a sentence, then a table with one row per claim that a measurement
+        judges alone (``data/claims.toml``'s ``measurements``): its verdict in the
+        reference by the steady state and by the paper's record ("–" where that
+        measurement does not judge it), and in how many readings the two differ ("–"
+        for a claim of one measurement); "" when the reference's saved verdicts have no
+        such columns.
+    """
+    claims = load_claims()
+    alone = {m: _judged_alone(results[reference], m) for m in MEASURED}
+    if not any(len(s) for s in alone.values()):
+        return ""
+    lines = ["Each claim about a figure or a percentage is also judged by one measurement "
+             "alone: the periodic steady state, and the paper's own FFT of the whole record "
+             "from rest (every reading in data/results/readings.csv). In the reference "
+             "reading, and the readings in which the two disagree:", "",
+             "| claim | by the steady state | by the paper's record | readings where they "
+             "differ |", "|---|---|---|---|"]
+    for cid, c in claims.items():
+        if not c.measurements:
+            continue
+        cells = [_unbroken(str(alone[m].get(cid, ""))) or "–" for m in MEASURED]
+        differ = "–"
+        if len(c.measurements) == len(MEASURED):
+            pairs = [(_judged_alone(r, Measured.STEADY).get(cid),
+                      _judged_alone(r, Measured.RECORD).get(cid)) for r in results.values()]
+            differ = _unbroken(f"{sum(a != b for a, b in pairs)} of {len(results)}")
+        lines.append(f"| {cid}: {c.short} | {' | '.join(cells)} | {differ} |")
     return "\n".join(lines)
 
 

@@ -16,6 +16,12 @@ the median seed instead of the best, the paper's whole-record measurement instea
 steady state, the edge of the GA's box. A verdict whose margin is smaller than its
 uncertainty is :attr:`Outcome.UNDECIDED` (:func:`settle`).
 
+A claim about a figure or a percentage is also judged by each measurement alone
+(:class:`Measured`, the claim's ``measurements`` in ``data/claims.toml``): the same
+function on the evidence as the steady state alone or the paper's whole-record FFT from
+rest alone sees it (:func:`measured_by`, :func:`judge_measurements`), the columns
+``verdict_steady, margin_steady, ...`` of :func:`verdict_table`.
+
 One module per concept, in the order they build on each other:
 
 * :mod:`~ndva_study.studies.verdicts.outcome` — the five outcomes and :class:`Verdict`;
@@ -44,21 +50,34 @@ from .evidence import (
     best_seed,
     design_name,
     gather_evidence,
+    measured_by,
     side_ratios,
 )
 from .judges import JUDGES
-from .outcome import PROBABILITY_COLUMNS, VERDICTS, Claim, Outcome, Verdict, verdict_for
+from .outcome import (
+    MEASURED,
+    PROBABILITY_COLUMNS,
+    VERDICTS,
+    Claim,
+    Measured,
+    Outcome,
+    Verdict,
+    verdict_for,
+)
 from .rules import Condition, all_or_some, band, close_or_near, passes, settle
-from .table import judge, verdict_table
+from .table import MEASUREMENT_COLUMNS, judge, judge_measurements, verdict_table
 
 __all__ = [
     "JUDGES",
+    "MEASURED",
+    "MEASUREMENT_COLUMNS",
     "POLISHED",
     "PROBABILITY_COLUMNS",
     "VERDICTS",
     "Claim",
     "Condition",
     "Evidence",
+    "Measured",
     "Optimum",
     "Outcome",
     "Spread",
@@ -71,7 +90,9 @@ __all__ = [
     "design_name",
     "gather_evidence",
     "judge",
+    "judge_measurements",
     "load_claims",
+    "measured_by",
     "passes",
     "settle",
     "side_ratios",

@@ -12,6 +12,7 @@ judged on the best design by Eq. (12) (:func:`best_seed`): the best seed polishe
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -24,6 +25,7 @@ from numpy.typing import ArrayLike
 
 from ...design.comparison import DVA, TABLE1_NDVA, compare_designs
 from ...design.ga import GAResult
+from ...errors import DataError
 from ...paper import REPORTED, table1_absorber
 from ...scenario import Scenario
 from ...spectrum import amplitude_spectrum
@@ -35,9 +37,10 @@ from ..replication import (
     paper_records,
     table1_force_scan,
 )
+from .outcome import Measured
 
 __all__ = ["POLISHED", "Evidence", "Optimum", "Spread", "best_seed", "design_name",
-           "gather_evidence", "side_ratios"]
+           "gather_evidence", "measured_by", "side_ratios"]
 
 #: The label of a GA variant's polished best seed: its design is ``"<variant> polished"``.
 POLISHED = "polished"
@@ -165,7 +168,10 @@ class Evidence:
         Steady-state attenuation (%) per harmonic (rows, by order) for ``"DVA"``,
         ``"Table 1 NDVA"`` and every GA seed (``"equal seed0"``, ``"free seed3"``, ...).
     record_attenuation : pandas.DataFrame
-        The paper's whole-record measurement (%) for the DVA and the Table 1 NDVA.
+        The paper's whole-record measurement (%), same layout: the FFT of each design's
+        record of x1 from rest over ``t_end``, on the bins nearest the harmonics. The
+        combined verdicts read only its DVA and Table 1 NDVA columns;
+        :func:`measured_by` with ``RECORD`` needs every design of ``attenuation``.
     amplitudes : pandas.DataFrame
         Steady-state x1 amplitude (m) per harmonic (rows, by order) for the primary alone
         (``"none"``) and every design of ``attenuation``.
@@ -339,9 +345,11 @@ def gather_evidence(scenario: Scenario, ga_equal: Sequence[GAResult | Optimum],
     att = comp.attenuation.drop(columns=["F0"]).set_index("harmonic")
     amps = comp.amplitudes.drop(columns=["F0"]).set_index("harmonic")
     summary = comp.summary.assign(variant=[variant[k] for k in comp.summary.index])
-    rec = compare_designs(s, {DVA: designs[DVA], TABLE1_NDVA: designs[TABLE1_NDVA]},
-                          measurement="record").attenuation.drop(columns=["F0"]).set_index(
-                              "harmonic")
+    # Every design recorded too, so that each claim can be judged by the record alone
+    # (measured_by); each design's record is its own run, the DVA's and the Table 1 NDVA's
+    # the same whatever else is recorded beside them.
+    rec = compare_designs(s, designs, measurement="record").attenuation.drop(
+        columns=["F0"]).set_index("harmonic")
     paper_way = paper_measures(s, t1)
     r = paper_records(s, t1, s.settings.t_end)
     peak_ratio = float(np.max(np.abs(r.x_ndva)) / np.max(np.abs(r.x_dva)))
@@ -370,3 +378,62 @@ def gather_evidence(scenario: Scenario, ga_equal: Sequence[GAResult | Optimum],
                     designs=summary, measures=MappingProxyType(measures),
                     crossings=tuple(crossings(scan.F_bpf, scan.bpf, REPORTED["ndva_bpf"])),
                     active_bounds=MappingProxyType(bounds))
+
+
+def measured_by(evidence: Evidence, measured: Measured | str) -> Evidence:
+    """The evidence as one measurement alone sees it, for its claims' judges.
+
+    The judges (:data:`~ndva_study.studies.verdicts.judges.JUDGES`) read the steady state
+    from ``attenuation`` and ``dva_exact``, and the paper's whole-record measurement, as
+    an alternative value of their uncertainty, from the ``record_*`` measures. Seen by one
+    measurement, ``attenuation`` and ``dva_exact`` hold that measurement's values and the
+    ``record_*`` measures are NaN, so a judge applies its one rule to that measurement
+    alone and no other measurement counts in its uncertainty (the median seed and the box
+    edge still do; NaN where nothing else does):
+
+    * ``STEADY``: the evidence's own ``attenuation`` and ``dva_exact`` (the exact FRF);
+    * ``RECORD``: ``attenuation`` is ``record_attenuation`` (every design, the GA's seeds
+      and best design too) and ``dva_exact`` its DVA's value at the BPF.
+
+    ``record_attenuation`` is set to the same table (only the judges' words read it). The
+    measures of Figs. 5 and 6 (``peak_ratio``, ``side_*``), which only the record has, and
+    ``amplitudes``, ``designs`` (the best design stays the best by Eq. (12)),
+    ``crossings`` and the force scan, which no rule reads, are kept.
+
+    Parameters
+    ----------
+    evidence : Evidence
+        One reading's evidence (:func:`gather_evidence`).
+    measured : Measured or str
+        ``"steady"`` or ``"record"``.
+
+    Returns
+    -------
+    Evidence
+
+    Raises
+    ------
+    DataError
+        For another measurement, or, with ``RECORD``, a design of ``attenuation`` that
+        ``record_attenuation`` lacks.
+    """
+    try:
+        m = Measured(measured)
+    except ValueError:
+        raise DataError(f"measured = {measured!r}; expected one of "
+                        f"{[v.value for v in Measured]}") from None
+    ev = evidence
+    if m is Measured.STEADY:
+        table, dva = ev.attenuation, float(ev.measures["dva_exact"])
+    else:
+        missing = [k for k in ev.attenuation.columns if k not in ev.record_attenuation.columns]
+        if missing:
+            raise DataError(f"record_attenuation: no column {missing[0]!r}; expected every "
+                            "design of the steady attenuation (gather_evidence records "
+                            "them all)")
+        table = ev.record_attenuation[list(ev.attenuation.columns)]
+        dva = float(table[DVA].iloc[ev.scenario.system.bpf_index])
+    other = {k: math.nan for k in ("record_dva_bpf", "record_ndva_bpf", "record_ndva_neighbour")}
+    return dataclasses.replace(ev, attenuation=table, record_attenuation=table,
+                               measures=MappingProxyType({**ev.measures, "dva_exact": dva,
+                                                          **other}))

@@ -18,7 +18,29 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["PROBABILITY_COLUMNS", "VERDICTS", "Claim", "Outcome", "Verdict", "verdict_for"]
+__all__ = ["MEASURED", "PROBABILITY_COLUMNS", "VERDICTS", "Claim", "Measured", "Outcome",
+           "Verdict", "verdict_for"]
+
+
+class Measured(enum.StrEnum):
+    """The measurement a claim is judged by, alone (``data/claims.toml``'s ``measurements``).
+
+    ``STEADY``: the periodic steady state of each design (the exact FRF for the linear
+    DVA); ``RECORD``: the paper's own method, the FFT of the whole record of ``x1`` from
+    rest over the reading's ``t_end``, on the bins nearest the harmonics. The study's
+    combined verdict (:attr:`Verdict.verdict`) is the steady state's, with the record as
+    one of the choices its uncertainty is made of; each measurement alone gives the
+    columns ``verdict_<measurement>`` and ``margin_<measurement>`` beside it. Its string is
+    what files hold, and a valid ``measurement`` of
+    :func:`~ndva_study.design.comparison.compare_designs`.
+    """
+
+    STEADY = "steady"
+    RECORD = "record"
+
+
+#: The measurements, in the order of the tables' columns.
+MEASURED: tuple[Measured, ...] = tuple(Measured)
 
 
 @dataclass(frozen=True)
@@ -49,6 +71,12 @@ class Claim:
         What the uncertainty is made of, in words.
     rationale : str
         Why the thresholds are where they are, where the criterion does not say.
+    measurements : tuple of Measured
+        The measurements the claim is also judged by alone (its ``verdict_<measurement>``
+        columns); empty for a claim that no measurement decides (an input, a GA
+        coefficient, advice).
+    measurements_reason : str
+        Why a measurement of :data:`MEASURED` is not among ``measurements``.
     """
 
     id: str
@@ -61,6 +89,8 @@ class Claim:
     unit: str = ""
     uncertainty: str = ""
     rationale: str = ""
+    measurements: tuple[Measured, ...] = ()
+    measurements_reason: str = ""
 
 
 class Outcome(enum.StrEnum):
