@@ -7,7 +7,9 @@
 * :mod:`~ndva_study.studies.consistency` — the reading most consistent with the paper,
   found by differential evolution;
 * :mod:`~ndva_study.studies.across_readings` — the whole chain in every reading, and
-  which verdicts survive them all; :mod:`~ndva_study.studies.readings_report` its tables
+  which verdicts survive them all: a reading's GA runs (:mod:`~ndva_study.studies.reading_ga`),
+  its best design (:mod:`~ndva_study.studies.best_design`) and its saved, tabulated result
+  (:mod:`~ndva_study.studies.reading_result`); :mod:`~ndva_study.studies.readings_report` its tables
   and prose; :mod:`~ndva_study.studies.ensemble` the probability of each verdict over
   the readings, weighted by their plausibility; :mod:`~ndva_study.studies.sampled_verdicts`
   the verdicts over readings sampled from the prior of :mod:`~ndva_study.studies.prior`;

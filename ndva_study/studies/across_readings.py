@@ -32,34 +32,48 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import math
-from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import dataclass
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pandas as pd
 
-from ..design.ga import GAResult, read_ga_result, run_ga, write_ga_result
-from ..design.genes import GABounds, load_bounds, with_fixed_mass_ratio
 from ..errors import DataError
-from ..io import read_json, to_jsonable, write_json_atomic, write_text_atomic
-from ..paper import TABLE1
-from ..paths import READINGS_RESULTS, RESULTS, SEED_CONVERGENCE, ga_result
+from ..io import to_jsonable, write_text_atomic
+from ..paths import READINGS_RESULTS, SEED_CONVERGENCE
 from ..scenario import Scenario
 from ..spectrum import acceleration_g
-from ..status import Status
-from ..tuning import tuned_scenario
-from .polish import polish
+from .best_design import converged_designs, polish_best, polished_evidence
+from .reading_ga import (
+    VARIANTS,
+    ga_record,
+    ga_run,
+    ga_task,
+    ga_variants,
+    read_ga_runs,
+    variant_setup,
+)
+from .reading_result import (
+    ACCELERATION_COLUMNS,
+    DESIGN_COLUMNS,
+    READINGS_CSV,
+    VERDICT_COLUMNS,
+    ReadingResult,
+    median_seed,
+    read_reading_result,
+    read_reading_results,
+    reading_scalars,
+    readings_table,
+    robustness,
+    verdict_matrix,
+    write_reading_result,
+)
 from .verdicts import (
     DVA,
-    MEASUREMENT_COLUMNS,
     POLISHED,
     TABLE1_NDVA,
-    VERDICTS,
     Evidence,
-    Optimum,
-    gather_evidence,
     verdict_table,
 )
 
@@ -100,212 +114,9 @@ __all__ = [
 #: successors) ask for about that or less (../STUDY_NOTES.md); ten times that at one
 #: harmonic of a section without any absorber marks a reading as implausible.
 PLAUSIBLE_G = 1.0
-#: The long table of the verdicts in every reading (:func:`readings_table`), which
-#: ``--rejudge`` and notebook 07 write.
-READINGS_CSV = RESULTS / "readings.csv"
-#: The GA variants of every reading: the paper's equal absorber mass, and the mass free.
-VARIANTS = ("equal", "free")
 #: The labels of the designs in the tables of this module.
 PRIMARY_ALONE = "primary alone"
 EQUAL_GA, FREE_GA = "GA, equal mass", "GA, free mass"
-
-
-def variant_setup(scenario: Scenario, variant: str, bounds: GABounds | None = None
-                  ) -> tuple[Scenario, GABounds]:
-    """The scenario and gene box a GA variant runs in.
-
-    ``"equal"``: the reading's scenario with ``m2/m1`` set to Table 1's 0.055 (when it
-    differs) and the mass-ratio gene pinned to it; ``"free"``: the reading's scenario and
-    the whole box.
-
-    Parameters
-    ----------
-    scenario : Scenario
-        The reading's scenario.
-    variant : {"equal", "free"}
-        The GA variant.
-    bounds : GABounds, optional
-        Default :func:`ndva_study.design.genes.load_bounds`.
-
-    Returns
-    -------
-    (Scenario, GABounds)
-
-    Raises
-    ------
-    ValueError
-        For a variant not in :data:`VARIANTS`.
-    """
-    bounds = load_bounds() if bounds is None else bounds
-    if variant not in VARIANTS:
-        raise ValueError(f"variant = {variant!r}: expected one of {VARIANTS}")
-    if variant == "free":
-        return scenario, bounds
-    mu = TABLE1["mu"]
-    equal_s = scenario if math.isclose(scenario.mu, mu, rel_tol=1e-9) else \
-        tuned_scenario(scenario, "bpf", mu=mu)
-    return equal_s, with_fixed_mass_ratio(bounds, mu)
-
-
-def ga_run(scenario: Scenario, variant: str, seed: int, pop_size: int = 50, n_gen: int = 50,
-           bounds: GABounds | None = None) -> GAResult:
-    """One GA run of a reading: one variant, one seed (what :func:`ga_variants` runs).
-
-    Parameters
-    ----------
-    scenario : Scenario
-        The reading's scenario (its ``m2/m1`` is set to 0.055 for the equal-mass GA).
-    variant : {"equal", "free"}
-        The paper's equal absorber mass (the mass-ratio gene fixed at Table 1's 0.055), or
-        the bounds' mass range (``data/ga_bounds.toml``).
-    seed : int
-        The GA's seed.
-    pop_size, n_gen : int
-        Population and generations.
-    bounds : GABounds, optional
-        Default :func:`ndva_study.design.genes.load_bounds`.
-
-    Returns
-    -------
-    GAResult
-
-    Raises
-    ------
-    ValueError
-        For a variant not in :data:`VARIANTS`.
-    """
-    bounds = load_bounds() if bounds is None else bounds
-    s, b = variant_setup(scenario, variant, bounds)
-    return run_ga(s, int(seed), pop_size=pop_size, n_gen=n_gen, bounds=b, verbose=False)
-
-
-def ga_variants(scenario: Scenario, seeds: Sequence[int], pop_size: int = 50,
-                n_gen: int = 50, bounds: GABounds | None = None,
-                progress: bool = False) -> dict[str, list[GAResult]]:
-    """The GA at the paper's equal absorber mass and with the mass free, per seed.
-
-    ``"equal"`` fixes the mass-ratio gene at Table 1's 0.055 (the paper: "for a fair
-    comparison, both models use the same absorber mass"); ``"free"`` keeps the bounds'
-    mass range (``data/ga_bounds.toml``).
-
-    Parameters
-    ----------
-    scenario : Scenario
-        The reading's scenario (its ``m2/m1`` is set to 0.055 for the equal-mass GA).
-    seeds : sequence of int
-        One GA run per seed and variant.
-    pop_size, n_gen : int
-        Population and generations of each run.
-    bounds : GABounds, optional
-        Default :func:`ndva_study.design.genes.load_bounds`.
-    progress : bool
-        Print one line per run.
-
-    Returns
-    -------
-    dict
-        ``{"equal": [GAResult, ...], "free": [...]}``, in seed order.
-    """
-    bounds = load_bounds() if bounds is None else bounds
-    out: dict[str, list[GAResult]] = {}
-    for variant in VARIANTS:
-        out[variant] = []
-        for seed in seeds:
-            r = ga_run(scenario, variant, seed, pop_size, n_gen, bounds)
-            out[variant].append(r)
-            if progress:
-                print(f"{scenario.name}: {variant}-mass GA seed {seed}: I = "
-                      f"{1e6 * r.best_fitness:.2f} um ({r.best_status.label}, {r.wall_time:.1f} s)",
-                      flush=True)
-    return out
-
-
-def ga_task(reading: str = "reference", variant: str = "equal", seed: int = 0,
-            pop_size: int = 50, n_gen: int = 50, ga_dir: str = "", results_path: str = ""
-            ) -> GAResult:
-    """One GA run of one reading, as a sweep's task: reading × variant × seed.
-
-    Runs :func:`ga_run` on the reading's scenario file and writes the :class:`GAResult`
-    to ``ga_result(reading, variant, seed, ga_dir)``
-    (:func:`ndva_study.paths.ga_result`, :func:`ndva_study.design.ga.write_ga_result`),
-    where :func:`run_reading` given ``ga_dir`` finds it.
-
-    Parameters
-    ----------
-    reading : str
-        A reading of ``data/readings.toml``.
-    variant : {"equal", "free"}
-        The GA variant.
-    seed : int
-        The GA's seed.
-    pop_size, n_gen : int
-        Population and generations.
-    ga_dir : str
-        The folder of the GA results (created if missing); empty: write none.
-    results_path : str
-        Where the scalars go, as JSON: ``fitness`` (Eq. (12), m), ``status`` (the best
-        design's), ``wall_time_s`` (s, the GA's); empty: write none.
-
-    Returns
-    -------
-    GAResult
-    """
-    from ..readings import reading_scenario
-
-    r = ga_run(reading_scenario(reading), variant, seed, pop_size, n_gen)
-    if ga_dir:
-        Path(ga_dir).mkdir(parents=True, exist_ok=True)
-        write_ga_result(r, ga_result(reading, variant, int(seed), ga_dir))
-    if results_path:
-        write_json_atomic(results_path, {"fitness": r.best_fitness,
-                                         "status": r.best_status.label,
-                                         "wall_time_s": round(r.wall_time, 3)})
-    return r
-
-
-def _read_ga_runs(name: str, scenario: Scenario, seeds: Sequence[int], pop_size: int,
-                  n_gen: int, ga_dir: str | Path) -> dict[str, list[GAResult]]:
-    """The runs :func:`ga_task` wrote, checked to be this reading's at these settings."""
-    out: dict[str, list[GAResult]] = {}
-    for variant in VARIANTS:
-        out[variant] = []
-        for seed in seeds:
-            path = ga_result(name, variant, int(seed), ga_dir)
-            if not path.is_file():
-                raise DataError(f"{path}: no GA result of reading {name!r}, {variant} mass, "
-                                f"seed {seed}; expected one from ga_task (make readings)")
-            r = read_ga_result(path)
-            ran = (r.scenario_name, r.seed, r.settings.get("pop_size"),
-                   r.settings.get("n_gen"))
-            due = (scenario.name, int(seed), int(pop_size), int(n_gen))
-            if ran != due:
-                raise DataError(f"{path}: (scenario, seed, pop_size, n_gen) = {ran}; "
-                                f"expected {due} (run the GA sweep again)")
-            out[variant].append(r)
-    return out
-
-
-def median_seed(result: Evidence | ReadingResult, variant: str) -> str | None:
-    """The design name of a GA variant's median seed by Eq. (12) (the lower middle one).
-
-    Among the seeds: the polished best seed is not one.
-
-    Parameters
-    ----------
-    result : Evidence or ReadingResult
-        Holds ``designs`` with ``variant`` and ``fitness`` columns.
-    variant : {"equal", "free"}
-        The GA variant.
-
-    Returns
-    -------
-    str or None
-        None when the variant has no seeds.
-    """
-    d = result.designs
-    seeds = [k for k in d.index[d["variant"] == variant] if k != f"{variant} {POLISHED}"]
-    names = sorted(seeds, key=lambda k: float(d.loc[k, "fitness"]))
-    return names[(len(names) - 1) // 2] if names else None
 
 
 def acceleration_table(evidence: Evidence) -> pd.DataFrame:
@@ -397,112 +208,6 @@ def figure_signature(evidence: Evidence) -> dict[str, Any]:
     return sig
 
 
-@dataclass(frozen=True, eq=False, kw_only=True)
-class ReadingResult:
-    """The whole chain in one reading.
-
-    Attributes
-    ----------
-    name : str
-        The reading's name (``data/readings.toml``).
-    statement : str
-        What it assumes.
-    scenario : dict
-        Its key numbers: ``f_rot``, ``BPF``, ``f_n`` (Hz), ``n_blades``, ``m1``, ``m2``
-        (kg), ``k1``, ``k2`` (N/m), ``zeta1``, ``zeta2`` (-), ``F0`` (N), ``t_end`` (s).
-    designs : pandas.DataFrame
-        One row per design (:attr:`Evidence.designs`), indexed by design name.
-    verdicts : pandas.DataFrame
-        :func:`~ndva_study.studies.verdicts.verdict_table`.
-    accelerations : pandas.DataFrame
-        :func:`acceleration_table`.
-    signature : dict
-        :func:`figure_signature`.
-    ga : dict
-        Per variant, one record per seed: ``seed``, ``X``, ``fitness`` (m), ``status``,
-        ``active_bounds``, ``status_counts``, ``n_evals`` (no wall time: a rerun
-        must give the same file).
-    settings : dict
-        ``seeds``, ``pop_size``, ``n_gen``.
-    polished : dict
-        Per variant, its best seed polished (:func:`polish_best`): the design the GA
-        claims are judged on, ``"<variant> polished"`` in ``designs``.
-    """
-
-    name: str
-    statement: str
-    scenario: dict[str, Any]
-    designs: pd.DataFrame
-    verdicts: pd.DataFrame
-    accelerations: pd.DataFrame
-    signature: dict[str, Any]
-    ga: dict[str, list[dict[str, Any]]]
-    settings: dict[str, Any]
-    polished: dict[str, dict[str, Any]] = dataclasses.field(default_factory=dict)
-
-    def to_dict(self) -> dict[str, Any]:
-        """A JSON-ready document (tables as lists of records)."""
-        return {"name": self.name, "statement": self.statement, "scenario": self.scenario,
-                "designs": self.designs.reset_index().to_dict("records"),
-                "verdicts": self.verdicts.to_dict("records"),
-                "accelerations": self.accelerations.to_dict("records"),
-                "signature": self.signature, "ga": self.ga, "settings": self.settings,
-                "polished": self.polished}
-
-    @classmethod
-    def from_dict(cls, d: Mapping[str, Any]) -> ReadingResult:
-        """The result of :meth:`to_dict`.
-
-        Parameters
-        ----------
-        d : mapping
-            A document written by :func:`write_reading_result`.
-
-        Raises
-        ------
-        DataError
-            Naming the first missing field.
-        """
-        # A result saved before the polish holds none: rejudge adds them.
-        need = [f.name for f in dataclasses.fields(cls) if f.name != "polished"]
-        missing = [k for k in need if k not in d]
-        if missing:
-            raise DataError(f"reading result {d.get('name', '?')!r}: no {missing[0]!r}")
-        return cls(name=d["name"], statement=d["statement"], scenario=dict(d["scenario"]),
-                   designs=_table(d["designs"], DESIGN_COLUMNS).set_index("design"),
-                   verdicts=_floats(_table(d["verdicts"], VERDICT_COLUMNS),
-                                    _VERDICT_NUMBERS),
-                   accelerations=_table(d["accelerations"], ACCELERATION_COLUMNS),
-                   signature=dict(d["signature"]), ga=dict(d["ga"]),
-                   settings=dict(d["settings"]), polished=dict(d.get("polished", {})))
-
-
-#: The tables' columns in their documented order (a JSON file keeps records' keys sorted).
-DESIGN_COLUMNS = ("design", "m2", "a1", "a3", "a5", "fitness", "status", "stroke",
-                  "k_eff_min", "variant")
-VERDICT_COLUMNS = ("id", "claim", "paper", "ours", "verdict", "margin", "uncertainty", "unit",
-                   "reason", "free_mass", "spread", *MEASUREMENT_COLUMNS)
-ACCELERATION_COLUMNS = ("harmonic", "f", "design", "x_um", "a_g")
-#: The verdicts' numeric columns: a JSON null is NaN there, even in a column of nulls only.
-_VERDICT_NUMBERS = tuple(c for c in VERDICT_COLUMNS if c.startswith(("margin", "uncertainty")))
-
-
-def _table(records: Sequence[Mapping[str, Any]], order: Sequence[str]) -> pd.DataFrame:
-    """Records as a table, the known columns first in ``order``, any others after."""
-    df = pd.DataFrame(records)
-    known = [c for c in order if c in df.columns]
-    return df[known + [c for c in df.columns if c not in known]]
-
-
-def _floats(table: pd.DataFrame, columns: Sequence[str]) -> pd.DataFrame:
-    """``table`` with those of ``columns`` it has as floats (a None, a JSON null, as NaN)."""
-    return table.astype({c: float for c in columns if c in table.columns})
-
-
-def _ga_record(r: GAResult) -> dict[str, Any]:
-    return {"seed": r.seed, "X": [float(v) for v in r.best_X], "fitness": r.best_fitness,
-            "status": r.best_status.label, "active_bounds": list(r.active_bounds),
-            "status_counts": dict(r.status_counts), "n_evals": r.n_evals}
 
 
 def _scenario_numbers(s: Scenario) -> dict[str, Any]:
@@ -511,154 +216,6 @@ def _scenario_numbers(s: Scenario) -> dict[str, Any]:
             "zeta1": s.system.zeta1,
             "zeta2": s.ndva.zeta2, "k1": s.system.k1, "k2": s.dva.a1,
             "F0": [float(v) for v in s.system.F0], "t_end": s.settings.t_end}
-
-
-def polish_best(scenario: Scenario, variant: str, records: Sequence[Mapping[str, Any]],
-                bounds: GABounds | None = None) -> dict[str, Any] | None:
-    """The best seed of a GA variant, polished in the variant's box (issue 19's basis).
-
-    The seed with the lowest Eq. (12) among those the GA measured ``ok``, polished by
-    :func:`ndva_study.studies.polish.polish` on the variant's scenario and gene box
-    (:func:`variant_setup`): a bounded Nelder-Mead that keeps the design feasible and
-    T-periodic and never worsens it. Deterministic, so a saved reading polishes again to
-    the same design.
-
-    Parameters
-    ----------
-    scenario : Scenario
-        The reading's scenario.
-    variant : {"equal", "free"}
-        The GA variant.
-    records : sequence of mapping
-        The variant's GA records (:attr:`ReadingResult.ga`): ``seed``, ``X``, ``fitness``,
-        ``status``.
-    bounds : GABounds, optional
-        Default :func:`ndva_study.design.genes.load_bounds`.
-
-    Returns
-    -------
-    dict or None
-        ``seed`` (the seed it started from), ``X`` (kg, N/m, N/m³, N/m⁵), ``fitness`` and
-        ``start_fitness`` (Eq. (12), m, as the GA measures it), ``gain`` (-),
-        ``n_evals``, ``active_bounds``, ``converged``; None when no seed is ``ok``.
-    """
-    ok = [r for r in records
-          if Status.from_label(r["status"]) is Status.OK and math.isfinite(float(r["fitness"]))]
-    if not ok:
-        return None
-    start = min(ok, key=lambda r: (float(r["fitness"]), int(r["seed"])))
-    s, b = variant_setup(scenario, variant, bounds)
-    p = polish(start["X"], s, b)
-    return {"seed": int(start["seed"]), "X": [float(v) for v in p.X],
-            "fitness": float(p.fitness), "start_fitness": float(p.start_fitness),
-            "gain": float(p.gain), "n_evals": int(p.n_evals),
-            "active_bounds": list(p.active_bounds), "converged": bool(p.converged)}
-
-
-def converged_designs(path: str | Path = SEED_CONVERGENCE
-                      ) -> dict[str, dict[str, dict[str, Any]]]:
-    """The best polished design per reading and variant after the seed doubling.
-
-    From ``data/results/seed_convergence.csv``
-    (:mod:`~ndva_study.studies.seed_convergence`): the seeds doubled until one doubling
-    improves the best Eq. (12) by less than 0.5 %, then the best of them polished. This,
-    not the polish of the reading's own five seeds, is what the GA claims rest on once
-    ``make convergence`` has run (:func:`rejudge`).
-
-    Parameters
-    ----------
-    path : str or pathlib.Path
-        The table; a missing file gives no designs.
-
-    Returns
-    -------
-    dict
-        ``{reading: {variant: record}}``, each record as :func:`polish_best` gives it
-        (``fitness`` and ``start_fitness`` in m), with ``n_seeds`` and
-        ``first_best_fitness`` (m, the best of the reading's own five seeds, which ties
-        the row to the reading's saved runs).
-    """
-    path = Path(path)
-    if not path.is_file():
-        return {}
-    out: dict[str, dict[str, dict[str, Any]]] = {}
-    for row in pd.read_csv(path, keep_default_na=False).to_dict("records"):
-        bounds = [b for b in str(row["active_bounds"]).split("; ") if b]
-        out.setdefault(str(row["reading"]), {})[str(row["variant"])] = {
-            "seed": int(row["best_seed"]),
-            "X": [float(row[k]) for k in ("m2", "a1", "a3", "a5")],
-            "fitness": 1e-6 * float(row["polished_eq12_um"]),
-            "start_fitness": 1e-6 * float(row["best_eq12_um"]),
-            "gain": float(row["polish_gain_pct"]) / 100.0,
-            "n_evals": int(row["polish_evals"]), "active_bounds": bounds,
-            "converged": bool(row["polish_converged"]), "n_seeds": int(row["n_seeds"]),
-            "first_best_fitness": 1e-6 * float(row["first_best_eq12_um"])}
-    return out
-
-
-def _optima(records: Sequence[Mapping[str, Any]], polished: Mapping[str, Any] | None
-            ) -> list[Optimum]:
-    """A variant's saved runs and its polished best seed, as the evidence takes them."""
-    runs = [Optimum.of(g) for g in records]
-    if polished:
-        runs.append(Optimum(int(polished["seed"]), tuple(float(v) for v in polished["X"]),
-                            tuple(polished["active_bounds"]), label=POLISHED))
-    return runs
-
-
-def _converged_or_polished(scenario: Scenario, variant: str,
-                           records: Sequence[Mapping[str, Any]],
-                           converged: Mapping[str, Mapping[str, Any]]) -> dict[str, Any] | None:
-    """The variant's converged design, checked against its runs; else its best polished."""
-    c = converged.get(variant)
-    if c is None:
-        return polish_best(scenario, variant, records)
-    ok = [float(r["fitness"]) for r in records
-          if Status.from_label(r["status"]) is Status.OK and math.isfinite(float(r["fitness"]))]
-    # The table's first five seeds are this reading's own runs, or it is another's.
-    if not ok or not math.isclose(min(ok), c["first_best_fitness"], rel_tol=1e-9):
-        raise DataError(f"reading {scenario.name!r}, {variant}-mass GA: the seed doubling's "
-                        f"best of the first seeds ({1e6 * c['first_best_fitness']:.6g} um) is "
-                        f"not the saved runs' ({1e6 * min(ok, default=math.nan):.6g} um); "
-                        "expected the same (run `make convergence`)")
-    return dict(c)
-
-
-def polished_evidence(scenario: Scenario,
-                      ga: Mapping[str, Sequence[GAResult | Mapping[str, Any]]],
-                      converged: Mapping[str, Mapping[str, Any]] | None = None
-                      ) -> tuple[Evidence, dict[str, dict[str, Any]]]:
-    """The evidence of a reading with each GA variant's best seed polished beside its seeds.
-
-    What the GA claims are judged on (:func:`polish_best`): :func:`run_reading`,
-    :func:`rejudge` and notebook 05 all go through here.
-
-    Parameters
-    ----------
-    scenario : Scenario
-        The reading's scenario.
-    ga : mapping of str to sequence
-        Per variant (``"equal"``, ``"free"``), its runs: :class:`GAResult` or saved
-        records (:attr:`ReadingResult.ga`).
-    converged : mapping of str to mapping, optional
-        Per variant, the reading's design after the seed doubling
-        (:func:`converged_designs`), used instead of polishing the best of ``ga``.
-
-    Returns
-    -------
-    (Evidence, dict)
-        The evidence (:func:`~ndva_study.studies.verdicts.gather_evidence`), and per
-        variant with an ``ok`` seed its polished design (:func:`polish_best`).
-    """
-    records = {v: [r if isinstance(r, Mapping) else _ga_record(r) for r in ga.get(v, [])]
-               for v in VARIANTS}
-    converged = converged or {}
-    polished = {v: p for v in VARIANTS
-                if (p := _converged_or_polished(scenario, v, records[v], converged))
-                is not None}
-    ev = gather_evidence(scenario, _optima(records["equal"], polished.get("equal")),
-                         _optima(records["free"], polished.get("free")))
-    return ev, polished
 
 
 def run_reading(name: str, statement: str, scenario: Scenario, seeds: Sequence[int],
@@ -691,9 +248,9 @@ def run_reading(name: str, statement: str, scenario: Scenario, seeds: Sequence[i
     DataError
         With ``ga_dir``: a run missing, or one of another scenario, seed or budget.
     """
-    ga = (_read_ga_runs(name, scenario, seeds, pop_size, n_gen, ga_dir) if str(ga_dir) else
+    ga = (read_ga_runs(name, scenario, seeds, pop_size, n_gen, ga_dir) if str(ga_dir) else
           ga_variants(scenario, seeds, pop_size, n_gen, progress=progress))
-    records = {v: [_ga_record(r) for r in runs] for v, runs in ga.items()}
+    records = {v: [ga_record(r) for r in runs] for v, runs in ga.items()}
     ev, polished = polished_evidence(scenario, records)
     return ReadingResult(
         name=name, statement=statement, scenario=_scenario_numbers(scenario),
@@ -759,169 +316,6 @@ def rejudge(result: ReadingResult, scenario: Scenario,
                         "from the saved ones; expected the same (run `make readings`)")
     return dataclasses.replace(result, designs=ev.designs, verdicts=verdict_table(ev),
                                polished=made)
-
-
-def write_reading_result(result: ReadingResult, path: str | Path) -> Path:
-    """Write a reading's result as JSON, atomically.
-
-    Parameters
-    ----------
-    result : ReadingResult
-        From :func:`run_reading`.
-    path : str or pathlib.Path
-        The file (``data/results/readings/<name>.json``).
-    """
-    return write_json_atomic(path, result.to_dict())
-
-
-def read_reading_result(path: str | Path) -> ReadingResult:
-    """A reading's result written by :func:`write_reading_result`.
-
-    Parameters
-    ----------
-    path : str or pathlib.Path
-        The file.
-    """
-    return ReadingResult.from_dict(read_json(path))
-
-
-def read_reading_results(folder: str | Path, names: Iterable[str]) -> dict[str, ReadingResult]:
-    """The saved results of the readings ``names``, in that order, from ``folder``.
-
-    Parameters
-    ----------
-    folder : str or pathlib.Path
-        Where ``<name>.json`` are.
-    names : iterable of str
-        The readings, in the order wanted.
-
-    Raises
-    ------
-    DataError
-        Naming a reading without a result file, and the command that makes it.
-    """
-    out = {}
-    for name in names:
-        path = Path(folder) / f"{name}.json"
-        if not path.is_file():
-            raise DataError(f"{path}: no result for reading {name!r}; expected one from "
-                            "`make readings`")
-        out[name] = read_reading_result(path)
-    return out
-
-
-def reading_scalars(result: ReadingResult) -> dict[str, Any]:
-    """Flat numbers of one reading, for a sweep's summary table.
-
-    ``n_<verdict>`` (claims with each verdict), ``fitness_<design>`` (Eq. (12), m, for
-    the DVA, the Table 1 NDVA and the median seed of each GA variant), ``bare_peak_g``
-    (g) and ``plausible``.
-
-    Parameters
-    ----------
-    result : ReadingResult
-        From :func:`run_reading`.
-    """
-    out: dict[str, Any] = {"reading": result.name}
-    counts = result.verdicts["verdict"].value_counts()
-    out.update({f"n_{v.replace(' ', '_')}": int(counts.get(v, 0)) for v in VERDICTS})
-    d = result.designs
-    for key, name in (("dva", DVA), ("table1", TABLE1_NDVA),
-                      ("ga_equal", median_seed(result, "equal")),
-                      ("ga_free", median_seed(result, "free"))):
-        if name is not None:
-            out[f"fitness_{key}"] = float(d.loc[name, "fitness"])
-    out["bare_peak_g"] = result.signature["bare_peak_g"]
-    out["plausible"] = result.signature["plausible"]
-    return out
-
-
-def verdict_matrix(results: Mapping[str, ReadingResult]) -> pd.DataFrame:
-    """The verdict on every claim (rows, by id) in every reading (columns).
-
-    Parameters
-    ----------
-    results : mapping of str to ReadingResult
-        By reading name, in column order.
-    """
-    return pd.DataFrame({name: r.verdicts.set_index("id")["verdict"]
-                         for name, r in results.items()})
-
-
-def readings_table(results: Mapping[str, ReadingResult]) -> pd.DataFrame:
-    """Claims × readings in long format: the table of ``data/results/readings.csv``.
-
-    Parameters
-    ----------
-    results : mapping of str to ReadingResult
-        By reading name.
-
-    Returns
-    -------
-    pandas.DataFrame
-        Columns ``claim, reading, statement, paper, ours, verdict, margin, uncertainty,
-        unit, spread, free_mass``, then ``verdict_steady, margin_steady,
-        uncertainty_steady, verdict_record, margin_record, uncertainty_record``
-        (:data:`~ndva_study.studies.verdicts.MEASUREMENT_COLUMNS`): ``margin`` and
-        ``uncertainty`` those of :class:`~ndva_study.studies.verdicts.Verdict` in ``unit``
-        (NaN where they do not apply), ``spread`` min / median / max over the equal-mass
-        GA's seeds of the number the verdict rests on; per measurement, the claim judged
-        by it alone, ``""`` and NaN where the claim does not list it (data/claims.toml
-        says why) or a result saved before these columns lacks it.
-    """
-    rows = []
-    for name, r in results.items():
-        for rec in r.verdicts.to_dict("records"):
-            rows.append({"claim": rec["id"], "reading": name, "statement": rec["claim"],
-                         "paper": rec["paper"], "ours": rec["ours"],
-                         "verdict": rec["verdict"],
-                         **{k: _number(rec.get(k)) for k in ("margin", "uncertainty")},
-                         "unit": rec.get("unit") or "", "spread": rec["spread"],
-                         "free_mass": rec["free_mass"],
-                         **{k: (_text(rec.get(k)) if k.startswith("verdict_")
-                                else _number(rec.get(k))) for k in MEASUREMENT_COLUMNS}})
-    return pd.DataFrame(rows)
-
-
-def _number(v: Any) -> float:
-    """A saved number; a JSON null (a NaN when written) or a missing one as NaN."""
-    return math.nan if v is None else float(v)
-
-
-def _text(v: Any) -> str:
-    """A saved text; a missing one (None, or the NaN of a table's missing cell) as ""."""
-    return v if isinstance(v, str) else ""
-
-
-def robustness(matrix: pd.DataFrame, reference: str = "reference") -> pd.DataFrame:
-    """Per claim: does its verdict hold in every reading, or on which readings does it hinge?
-
-    Parameters
-    ----------
-    matrix : pandas.DataFrame
-        :func:`verdict_matrix`.
-    reference : str
-        The column whose verdict the others are compared with.
-
-    Returns
-    -------
-    pandas.DataFrame
-        Index the claim ids; ``verdict`` (the reference's), ``robust`` (the same verdict
-        in every reading), ``hinges_on`` (the readings with another verdict, and theirs,
-        ``"name: verdict"`` joined by ``"; "``), ``counts`` (how many readings give each
-        verdict).
-    """
-    if reference not in matrix.columns:
-        raise DataError(f"robustness: no reading {reference!r}; expected one of "
-                        f"{list(matrix.columns)}")
-    rows = {}
-    for cid, row in matrix.iterrows():
-        ref = row[reference]
-        other = [f"{name}: {v}" for name, v in row.items() if v != ref]
-        counts = row.value_counts()
-        rows[cid] = {"verdict": ref, "robust": not other, "hinges_on": "; ".join(other),
-                     "counts": ", ".join(f"{v} {n}" for v, n in counts.items())}
-    return pd.DataFrame.from_dict(rows, orient="index").rename_axis("claim")
 
 
 def main(argv: Sequence[str] | None = None) -> int:
