@@ -111,14 +111,18 @@ def test_robustness_text_lists_every_claim_exactly_once(three):
     assert "all 3 readings" in head
 
 
-def _search():
+def _search(exists=False):
     x = [2.0, 1.2, -1.9, 26.0, 0.4987, 2.0, 2.0]
     return {"best": {"residual": 1.05, "gap": 0.018, "x": x,
                      "measures": {"dva_bpf": 67.9, "ndva_bpf": 54.0, "ndva_neighbour": 66.0}},
-            "unique": False,
+            "unique": False, "exists": exists, "tolerance": 2.0,
             "runs": [{"residual": 1.05, "x": x}, {"residual": 3.7, "x": [*x[:6], 0.0]}],
+            "near_optimal": {"count": 0, "ranges": {}, "members": []},
+            "free": {"residual": 0.5, "broken": ["C3 record", "plausible"],
+                     "bare_peak_g": 3.04},
             "on_bounds": [], "settings": {"ranges": {k: list(v) for k, v in
-                                                     C.UNKNOWNS.items()}},
+                                                     C.UNKNOWNS.items()},
+                                          "half_window_s": 0.5, "limit_g": 0.2, "near": 1.0},
             "changes": {"damping_convention": {"value": "loss_factor", "reason": "r"}}}
 
 
@@ -130,6 +134,16 @@ def test_the_consistent_reading_text_counts_every_verdict_undecided_among_them(t
     text = R.consistent_reading_text(_result("paper_consistent", verdict_of), path)
     assert ("gives 2 claims reproduced, 3 partly, 4 undecided (a choice without physics "
             "flips them) and 5 not reproduced") in text
+    # The search's own verdict on whether a paper-consistent reading exists leads it.
+    assert text.startswith("**No paper-consistent reading exists.**")
+    assert "misses the paper's three percentages by **1.05 points**" in text
+    assert "its 2 seeds 1.05 to 3.70 points" in text
+    assert ("it breaks Conclusion 3 (in the record) and the plausibility bound (its bare "
+            "section 3.0 g)") in text
+    path.write_text(json.dumps(_search(exists=True)), encoding="utf-8")
+    text = R.consistent_reading_text(_result("paper_consistent", verdict_of), path)
+    assert text.startswith("**A paper-consistent reading exists.**")
+    assert "is within the paper's three percentages **1.05 points**" in text
 
 
 def test_update_readme_without_markers_is_a_data_error(tmp_path):
@@ -148,12 +162,7 @@ def test_update_readme_rewrites_only_its_block(tmp_path):
     folder = tmp_path / "results" / "readings"
     for n, r in results.items():
         A.write_reading_result(r, folder / f"{n}.json")
-    x = [2.0, 1.2, -1.9, 26.0, 0.4987, 2.0, 2.0]
-    search = {"best": {"residual": 1.05, "gap": 0.018, "x": x}, "unique": False,
-              "runs": [{"residual": 1.05, "x": x}, {"residual": 3.7, "x": [*x[:6], 0.0]}],
-              "on_bounds": [], "settings": {"ranges": {k: list(v) for k, v in
-                                                       C.UNKNOWNS.items()}},
-              "changes": {"damping_convention": {"value": "loss_factor", "reason": "r"}}}
+    search = _search()
     (tmp_path / "results" / "paper_consistent.json").write_text(json.dumps(search),
                                                                   encoding="utf-8")
     linear = pd.DataFrame({"reading": NAMES, "r": 2.0, "k2": 1e6, "eq12_um": 1.0})

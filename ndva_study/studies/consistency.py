@@ -96,6 +96,7 @@ __all__ = [
     "record_periods",
     "record_window",
     "search",
+    "summary_text",
 ]
 
 #: The continuous unknowns and their ranges: log10 of the BPF force (N), the force at twice
@@ -815,6 +816,84 @@ def verdict_line(result: ConsistencyResult) -> str:
     return (f"No paper-consistent reading exists in the searched space: {why}; "
             f"paper_consistent is the best constrained reading found, and it does not "
             f"match the paper.")
+
+
+def summary_text(doc: Mapping[str, Any]) -> str:
+    """What the search found, in Markdown: whether a paper-consistent reading exists, how far
+    the best reading is from the paper's numbers, the near-optimal set and the fit without
+    the constraints.
+
+    Parameters
+    ----------
+    doc : mapping
+        A document of :func:`result_document` (``data/results/paper_consistent.json``).
+
+    Returns
+    -------
+    str
+        A bold headline, then sentences.
+    """
+    b, st = doc["best"], doc["settings"]
+    m = b["measures"]
+    res = [r["residual"] for r in doc["runs"]]
+    head = ("**A paper-consistent reading exists.**" if doc["exists"] else
+            "**No paper-consistent reading exists.**")
+    out = [head,
+           f"Searched with the record in whole rotor periods and the fit held over every "
+           f"record within {st['half_window_s']:g} s, with Conclusion 3, the DVA's half of "
+           f"Conclusion 2, Fig. 6 and the bare section's {st['limit_g']:g} g bound as "
+           f"constraints, the best reading "
+           + ("is within" if doc["exists"] else "misses")
+           + " the paper's three percentages " + ("" if doc["exists"] else "by ")
+           + f"**{b['residual']:.2f} points** at its worst record ({m['dva_bpf']:.1f}, "
+           f"{m['ndva_bpf']:.1f} and {m['ndva_neighbour']:.1f} % against "
+           f"{REPORTED['dva_bpf']:g}, {REPORTED['ndva_bpf']:g} and "
+           f"{REPORTED['ndva_neighbour']:g}; its {len(res)} seeds {min(res):.2f} to "
+           f"{max(res):.2f} points; a match needs {doc['tolerance']:g})"
+           + (f", and a spring one gene step from the Table 1 NDVA's beats it on Eq. (12) "
+              f"by {100 * b['gap']:.1f} %." if b["gap"] is not None else ".")]
+    near = doc["near_optimal"]
+    if near["count"]:
+        g = near["ranges"]
+        out.append(f"The {near['count']} evaluated readings within {st['near']:g} point of "
+                   f"the best have {' or '.join(map(str, g['n_blades']))} blades, the "
+                   f"absorber's damping read as "
+                   f"{' or '.join(c.replace('_', ' ') for c in g['damping_convention'])}, "
+                   f"{g['F_bpf_N'][0]:.0f}–{g['F_bpf_N'][1]:.0f} N at the BPF, Table 1's "
+                   f"0.5 read as {g['frequency_ratio'][0]:.3f}–{g['frequency_ratio'][1]:.3f} "
+                   f"and records of {g['record_periods'][0]}–{g['record_periods'][1]} "
+                   f"periods.")
+    free = doc.get("free")
+    if free:
+        out.append(f"Without the constraints a whole-period fit comes within "
+                   f"{free['residual']:.2f} points, but it breaks "
+                   f"{_constraint_words(free['broken'])} (its bare section "
+                   f"{free['bare_peak_g']:.1f} g).")
+    return " ".join(out)
+
+
+#: Each constraint of :data:`CONSTRAINTS` in words: the claim, and the measurement.
+_WORDS = MappingProxyType({
+    "C3 steady": ("Conclusion 3", "the steady state"),
+    "C3 record": ("Conclusion 3", "the record"),
+    "C2 DVA steady": ("the DVA's half of Conclusion 2", "the steady state"),
+    "C2 DVA record": ("the DVA's half of Conclusion 2", "the record"),
+    "F6 record": ("Fig. 6", ""),
+    "plausible": ("the plausibility bound", ""),
+})
+
+
+def _constraint_words(names: Sequence[str]) -> str:
+    """Broken constraints in words, each claim once with its measurements."""
+    by: dict[str, list[str]] = {}
+    for k in names:
+        claim, where = _WORDS[k]
+        by.setdefault(claim, []).append(where)
+    parts = [claim + (f" (in {' and '.join(w for w in ws if w)})" if any(ws) else "")
+             for claim, ws in by.items()]
+    if not parts:
+        return "none of them"
+    return parts[0] if len(parts) == 1 else ", ".join(parts[:-1]) + " and " + parts[-1]
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -34,7 +34,7 @@ from .across_readings import (
     robustness,
     verdict_matrix,
 )
-from .consistency import agreement
+from .consistency import agreement, summary_text
 from .ensemble import WEIGHT_FACTOR, verdict_probability
 from .ga_ensemble import split_table
 from .verdicts import MEASURED, PROBABILITY_COLUMNS, Measured, Outcome, load_claims
@@ -111,7 +111,6 @@ def consistent_reading_text(result: ReadingResult, search_path: str | Path) -> s
         Markdown.
     """
     pc = read_json(search_path)
-    b = pc["best"]
     sc, sig = result.scenario, result.signature
     counts = result.verdicts["verdict"].value_counts()
     n = sc["n_blades"]
@@ -119,26 +118,19 @@ def consistent_reading_text(result: ReadingResult, search_path: str | Path) -> s
     agree = agreement(pc)
     same = [k for k, v in agree.items() if v]
     differ = [k for k, v in agree.items() if not v]
-    unique = ("The seeds agree on it, so it is unique at the search's resolution."
-              if pc["unique"] else
-              f"The {len(pc['runs'])} seeds (residuals "
-              + ", ".join(f"{r['residual']:.1f}" for r in pc["runs"])
-              + f" points) agree on {', '.join(same) or 'nothing'} but not on "
-              + ", ".join(differ) + ": the best reading is **not unique** in those.")
+    unique = ("" if pc["unique"] else
+              f" Its seeds agree on {', '.join(same) or 'nothing'} but not on "
+              + ", ".join(differ) + ".")
     edges = (f" The search ends at a range end in {', '.join(pc['on_bounds'])}."
-             if pc["on_bounds"] else " No unknown ends at the end of its range.")
+             if pc["on_bounds"] else "")
     return (
-        f"It matches the paper's three percentages within an RMS of **{b['residual']:.2f} "
-        f"points** (measured the paper's way: {b['measures']['dva_bpf']:.1f}, "
-        f"{b['measures']['ndva_bpf']:.1f} and {b['measures']['ndva_neighbour']:.1f} % "
-        f"against {REPORTED['dva_bpf']:g}, {REPORTED['ndva_bpf']:g} and "
-        f"{REPORTED['ndva_neighbour']:g}), and no spring one gene step from the Table 1 "
-        f"NDVA's, at the paper's mass, beats it on Eq. (12) by more than "
-        f"{100 * b['gap']:.1f} %. {unique}{edges}\n\n"
+        f"{summary_text(pc)}{unique}{edges}\n\n"
         f"Its values: {n} blades at {sc['f_rot']:.3g} Hz (BPF {sc['BPF']:.3g} Hz), the "
         f"primary at f_n = {sc['f_n']:.3g} Hz ({sc['f_n'] / sc['f_rot']:.2f}/rev), "
         f"zeta2 = {sc['zeta2']:.4g}, {F0[n - 1]:.4g} N at the BPF and "
-        f"{F0[2 * n - 1]:.4g} N at twice it, {min(F0):.3g} N at the smallest harmonic, a "
+        + (f"{F0[2 * n - 1]:.4g} N at twice it, " if 2 * n <= len(F0) else
+           f"no harmonic at twice it ({2 * n}/rev), ")
+        + f"{min(F0):.3g} N at the smallest harmonic, a "
         f"{sc['t_end']:.3g} s record. The bare section would shake at "
         f"{sig['bare_peak_g']:.2g} g at {sig['bare_peak_per_rev']}/rev"
         + ("" if sig["plausible"] else
@@ -366,7 +358,7 @@ def key_numbers_markdown(results: Mapping[str, ReadingResult],
     Parameters
     ----------
     results : mapping of str to ReadingResult
-        By reading name; needs ``"reference"`` and ``"paper_consistent"``.
+        By reading name; needs ``"reference"``.
     search : mapping
         The consistency search's document (``data/results/paper_consistent.json``).
     linear : pandas.DataFrame, optional
@@ -381,21 +373,13 @@ def key_numbers_markdown(results: Mapping[str, ReadingResult],
     from ..readings import reading_scenario
     from .replication import dva_bpf_attenuation_exact, dva_damping_for_attenuation
 
-    ref, pc = results["reference"], results["paper_consistent"]
+    ref = results["reference"]
     s = reading_scenario("reference")
     bpf = int(ref.scenario["n_blades"])
     top = ref.signature["bare_peak_per_rev"]
     d = ref.designs
     I = {k: 1e6 * float(d.loc[k, "fitness"]) for k in (DVA, TABLE1_NDVA)}
-    b = search["best"]
     plausible = [n for n, r in results.items() if r.signature["plausible"]]
-    pc_changes = search["changes"]
-    F0 = np.asarray(pc.scenario["F0"], dtype=float)
-    nb = int(pc.scenario["n_blades"])
-    others = np.delete(F0, [nb - 1, 2 * nb - 1])
-    rest = (f"{others[0]:.2g} N at each of the {others.size} other harmonics"
-            if np.all(others == others[0]) else
-            f"{others.min():.2g}–{others.max():.2g} N at the {others.size} other harmonics")
     bullets = [
         f"- **The reference reading is not a plausible fuselage.** Its bare section shakes "
         f"at {ref.signature['bare_peak_g']:.1f} g at {top}/rev, on its own resonance, and "
@@ -415,18 +399,7 @@ def key_numbers_markdown(results: Mapping[str, ReadingResult],
         f"{_spread_um(ref.ga['equal'])}, on {_bounds_hit(ref.ga['equal'], 'mu')}; with "
         f"the mass free it reaches {_spread_um(ref.ga['free'])}, on "
         f"{_bounds_hit(ref.ga['free'])}.",
-        f"- **A reading that reproduces the paper's numbers exists, but not uniquely.** The "
-        f"consistency search finds one within {b['residual']:.2f} points RMS of the three "
-        f"percentages, where no spring one gene step from the Table 1 NDVA's does better "
-        f"on Eq. (12) by more than {100 * b['gap']:.1f} %: the absorber's damping read as "
-        f"{pc_changes['damping_convention']['value'].replace('_', ' ')}, "
-        f"{F0[nb - 1]:.3g} N at the BPF, {F0[2 * nb - 1]:.3g} N at twice it and "
-        f"{rest}. Its {len(search['runs'])} seeds "
-        + ("agree." if search["unique"] else
-           "agree on " + (", ".join(k for k, v in agreement(search).items() if v) or "nothing")
-           + " but not on " + ", ".join(k for k, v in agreement(search).items() if not v)
-           + " (residuals " + ", ".join(f"{r['residual']:.1f}" for r in search["runs"])
-           + " points)."),
+        f"- {summary_text(search)}",
     ]
     if linear is not None:
         cmp = linear_against_ga(results, linear)
