@@ -17,6 +17,8 @@ from ndva_study.readings import load_readings, plausibility_weights
 from ndva_study.studies import across_readings as A
 from ndva_study.studies import consistency as C
 from ndva_study.studies import readings_report as R
+from ndva_study.studies.headline import headline_reading
+from ndva_study.studies.prior import load_prior
 from ndva_study.studies.verdicts import VERDICTS, load_claims
 
 NAMES = list(tomllib.loads(READINGS.read_text(encoding="utf-8")))
@@ -159,6 +161,12 @@ def test_update_readme_without_markers_is_a_data_error(tmp_path):
 
 def test_update_readme_rewrites_only_its_block(tmp_path):
     results = {n: _result(n, _verdicts_of(k % 3)) for k, n in enumerate(NAMES)}
+    # One quiet reading with a rotor's spectrum: the headline.
+    quiet = results[NAMES[-1]]
+    results[NAMES[-1]] = dataclasses.replace(
+        quiet, signature={**quiet.signature, "bare_peak_g": 0.1},
+        scenario={**quiet.scenario, "F0": [100.0] * 3 + [1000.0] + [100.0] * 3 + [250.0]
+                  + [100.0] * 3})
     folder = tmp_path / "results" / "readings"
     for n, r in results.items():
         A.write_reading_result(r, folder / f"{n}.json")
@@ -179,8 +187,9 @@ def test_update_readme_rewrites_only_its_block(tmp_path):
     assert R.update_readme(readme, folder) is False
     loaded = A.read_reading_results(folder, NAMES)
     table = R.findings_markdown(loaded, search, linear, plausibility_weights(load_readings()),
-                                sampled)
+                                sampled, load_prior().limit_g)
     assert "A linear absorber beats" in table and "Weighted by plausibility" in table
+    assert table.startswith(f"- **The headline reading is {NAMES[-1]}.**")
     assert "Over 2 plausible readings" in table
     assert readme.read_text(encoding="utf-8") == (
         f"# Study\n\nIntro.\n\n{R.FINDINGS_START}\n{table}\n{R.FINDINGS_END}\n\nTail.\n")
@@ -201,7 +210,7 @@ def test_the_readme_findings_are_generated_from_the_saved_results():
     weights = plausibility_weights(load_readings())
     sampled = pd.read_csv(RESULTS / "verdict_probability.csv")
     assert block == "\n" + R.findings_markdown(results, search, linear, weights,
-                                                sampled) + "\n"
+                                                sampled, load_prior().limit_g) + "\n"
     assert R.update_readme(check=True) is True
     # Its lines on the probabilities are the committed tables'.
     table = pd.read_csv(RESULTS / "claim_probability.csv").set_index("claim")
@@ -364,3 +373,26 @@ def test_the_consistent_reading_text_counts_each_measurement_alone(tmp_path):
     text = R.consistent_reading_text(r, path)
     assert text.endswith(" Reproduced by the steady state alone, 1 of the 2 claims it judges; "
                          "by the paper's record alone, 2 of the 3 claims it judges.")
+
+
+def test_the_findings_table_leads_with_the_headline_and_keeps_the_literal_beside():
+    defined = load_readings()
+    results = A.read_reading_results(READINGS_RESULTS, defined)
+    weights = plausibility_weights(defined)
+    limit = load_prior().limit_g
+    head = headline_reading(results, weights, limit)
+    table = R.findings_markdown(results, weights=weights, limit_g=limit)
+    header = next(line for line in table.splitlines() if line.startswith("| claim"))
+    assert header.split(" | ")[2:4] == [f"headline reading ({head.name})",
+                                        "literal reading (reference)"]
+    m = A.verdict_matrix(results)
+    first = table.split("\n\n")[1]  # the bullets, then the claims' table
+    assert first.startswith("| claim | paper | headline")
+    for line in first.splitlines():
+        cid = line[2:].split(":")[0]
+        if line.startswith("| ") and cid in m.index:
+            cells = [c.strip().replace("\u00a0", " ") for c in line.strip("|").split(" | ")]
+            assert cells[2:4] == [m.loc[cid, head.name], m.loc[cid, "reference"]], cid
+    assert "differ from the headline reading" in table
+    # Without a bound there is no headline: the literal reading's table, as before.
+    assert "| reference reading |" in R.findings_markdown(results)

@@ -37,6 +37,8 @@ from .across_readings import (
 from .consistency import agreement, summary_text
 from .ensemble import WEIGHT_FACTOR, verdict_probability
 from .ga_ensemble import split_table
+from .headline import LITERAL, Headline, headline_reading
+from .prior import load_prior
 from .verdicts import MEASURED, PROBABILITY_COLUMNS, Measured, Outcome, load_claims
 
 __all__ = [
@@ -48,6 +50,7 @@ __all__ = [
     "findings_markdown",
     "ga_bullet",
     "ga_spread_table",
+    "headline_bullet",
     "key_numbers_markdown",
     "linear_against_ga",
     "measurements_markdown",
@@ -606,11 +609,41 @@ def ga_bullet(table: pd.DataFrame) -> str:
             f"{_and(parts)} (data/results/verdict_probability.csv).")
 
 
+def headline_bullet(head: Headline, n_readings: int) -> str:
+    """The README's bullet naming the headline reading and the criteria that chose it.
+
+    Parameters
+    ----------
+    head : Headline
+        From :func:`~ndva_study.studies.headline.headline_reading`.
+    n_readings : int
+        How many readings were considered.
+
+    Returns
+    -------
+    str
+        One Markdown bullet.
+    """
+    shaped = ("all of them have" if head.rotor_shaped == head.within_bound else
+              f"{_and(list(head.rotor_shaped))} have")
+    tie = (f"; a tie of weights goes to the lower bare level, its {head.bare_peak_g:.3f} g"
+           if head.tied else "")
+    return (f"- **The headline reading is {head.name}.** Of the {n_readings} readings, "
+            f"{len(head.within_bound)} keep every harmonic of the bare section within the "
+            f"{head.limit_g:g} g of the rotorcraft vibration specifications (data/prior.toml): "
+            f"{_and(list(head.within_bound))}; {shaped} a rotor's force spectrum (the BPF "
+            f"strongest, then twice it where it is among the 11 harmonics), and "
+            f"{head.name} has the largest plausibility weight among them ({head.weight:g}, "
+            f"data/readings.toml{tie}). The literal reading ({LITERAL}: Table 1's 0.5 as "
+            f"exact, 250 N at 8/rev) stands beside it.")
+
+
 def findings_markdown(results: Mapping[str, ReadingResult],
                       search: Mapping[str, Any] | None = None,
                       linear: pd.DataFrame | None = None,
                       weights: Mapping[str, float] | None = None,
-                      sampled: pd.DataFrame | None = None) -> str:
+                      sampled: pd.DataFrame | None = None,
+                      limit_g: float | None = None) -> str:
     """The README's findings: key numbers (with ``search``), then each claim across readings.
 
     Parameters
@@ -627,40 +660,58 @@ def findings_markdown(results: Mapping[str, ReadingResult],
         after the key numbers.
     sampled : pandas.DataFrame, optional
         The verdicts over sampled readings; with it, :func:`sampled_bullet` after those.
+    limit_g : float, optional
+        The plausibility bound (g, ``data/prior.toml``); with it and ``weights``, the
+        table leads with the headline reading
+        (:func:`~ndva_study.studies.headline.headline_reading`), the literal reading beside
+        it, and the other readings are compared with the headline, which
+        :func:`headline_bullet` names and justifies.
 
     Returns
     -------
     str
         Markdown: bullets, then a table with one row per claim (its entries but the
         claim's words joined by non-breaking spaces), then a bullet per claim on which
-        the readings disagree, naming the readings that differ from the reference.
+        the readings disagree, naming the readings that differ from the headline (or,
+        without one, the literal reading).
     """
     claims = load_claims()
     matrix = verdict_matrix(results)
-    rob = robustness(matrix)
+    head = (headline_reading(results, weights, limit_g)
+            if weights is not None and limit_g is not None else None)
+    basis = LITERAL if head is None else head.name
+    rob = robustness(matrix, reference=basis)
     n = len(results)
     lines = []
     bullets = [] if search is None else [key_numbers_markdown(results, search, linear)]
+    if head is not None:
+        bullets.insert(0, headline_bullet(head, len(results)))
     if weights is not None:
         bullets.append(probability_bullet(verdict_probability(results, weights)))
     if sampled is not None:
         bullets.append(sampled_bullet(sampled))
     if bullets:
         lines += ["\n".join(bullets), ""]
-    lines += ["| claim | paper | reference reading | readings agreeing |",
-              "|---|---|---|---|"]
+    if head is None:
+        lines += ["| claim | paper | reference reading | readings agreeing |",
+                  "|---|---|---|---|"]
+    else:
+        lines += [f"| claim | paper | headline reading ({basis}) | literal reading "
+                  f"({LITERAL}) | readings agreeing with the headline |", "|---|---|---|---|---|"]
     differ = []
     for cid, row in rob.iterrows():
         c = claims[cid]
         agreeing = (f"all {n}" if row.robust else
                     f"{int((matrix.loc[cid] == row.verdict).sum())} of {n}")
+        literal = "" if head is None else f"{_unbroken(matrix.loc[cid, LITERAL])} | "
         lines.append(f"| {cid}: {c.statement} | {_unbroken(c.paper)} | "
-                     f"{_unbroken(row.verdict)} | {_unbroken(agreeing)} |")
+                     f"{_unbroken(row.verdict)} | {literal}{_unbroken(agreeing)} |")
         if not row.robust:
             differ.append(f"- **{cid}**: {row.hinges_on.replace('; ', ', ')}")
     if differ:
-        lines += ["", "Where the other readings differ from the reference:", "", *differ]
-    alone = measurements_markdown(results)
+        lines += ["", f"Where the other readings differ from the "
+                  f"{'reference' if head is None else 'headline reading'}:", "", *differ]
+    alone = measurements_markdown(results, reference=basis)
     if alone:
         lines += ["", alone]
     return "\n".join(lines)
@@ -749,7 +800,8 @@ def update_readme(readme: str | Path = README, results_dir: str | Path = READING
         defined = load_readings()
         sampled = pd.read_csv(Path(results_dir).parent / "verdict_probability.csv")
         return findings_markdown(read_reading_results(results_dir, defined), search,
-                                 linear, plausibility_weights(defined), sampled)
+                                 linear, plausibility_weights(defined), sampled,
+                                 load_prior().limit_g)
 
     return update_marked_block(readme, FINDINGS_START, FINDINGS_END, table, check)
 
