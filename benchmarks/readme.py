@@ -79,6 +79,22 @@ def _baseline_rows(r: dict[str, Any]) -> list[tuple[str, str]]:
     return rows
 
 
+def _floor_rows(r: dict[str, Any]) -> list[tuple[str, str]]:
+    """Rows of the fast path against the bare RK4 loop (``benchmarks/bench_floor.py``)."""
+    return [
+        (f"The floor: a bare numba loop of the same RK4 step of Eq. (10)–(11) on the "
+         f"{r['floor_rows']} OK rows of a GA {r['ga_pop_size']} × {r['ga_n_gen']} run, 1 "
+         "thread", f"{r['floor_ns_per_lane_step']:.1f} ns per lane-step"),
+        (f"Fast path on that GA's {r['n_calls']} batches, replayed on 1 thread, per useful "
+         "lane-step (a row's own run; twins, padding and replays are its overhead)",
+         f"{r['fast_ns_per_useful_lane_step']:.1f} ns ({r['fast_ns_per_lane_step']:.1f} per "
+         f"lane stepped; {100 * r['useful_share']:.0f} % of lanes useful, "
+         f"{100 * r['twin_share']:.0f} % twins): **{r['ratio_to_floor']:.2f}×** the floor "
+         f"(the target, within {r['target_factor']:g}×, is "
+         f"{_meets(r['meets_floor_target'])})"),
+    ]
+
+
 def bench_markdown(doc: dict[str, Any]) -> str:
     """The README's benchmark table for one ``make bench`` record.
 
@@ -137,6 +153,8 @@ def bench_markdown(doc: dict[str, Any]) -> str:
          f"{1e3 * p['periodic_warm_start_s']:.1f}–{1e3 * p['periodic_from_rest_s']:.1f} ms "
          f"against {1e3 * p['steady_state_s']:.1f} ms; agreement {p['ndva_rel_diff']:.0e}"),
     ]
+    if "floor" in b:       # before the GA and the shooting rows
+        rows[-2:-2] = _floor_rows(b["floor"])
     if "baselines" in b:
         rows[2:2] = _baseline_rows(b["baselines"])
     mach, ver = doc["machine"], doc["versions"]

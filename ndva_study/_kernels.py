@@ -172,66 +172,144 @@ def window_status(w, change, change_prev, residual, residual_first, periodic_tol
 # index, one excitation sample, for all of them. A pool therefore keeps up to ``lanes`` runs
 # (rows, and the twins of the nonlinear ones) in structure-of-arrays state and steps them
 # all in one inner loop that LLVM vectorises across lanes (on x86-64 with AVX2, 4 doubles
-# per instruction).
-# A run that finishes frees its lane at the next period boundary, where the next row takes
-# it. Each lane's arithmetic is the scalar step's, operation for operation and without
-# contraction into fused multiply-adds, so a row's results are the same bit for bit
+# per instruction). Each lane's arithmetic is the scalar step's, operation for operation and
+# without contraction into fused multiply-adds, so a row's results are the same bit for bit
 # whatever lane, pool or thread it ran on.
+#
+# What the inner loop does besides the step is kept to running maxima and one sticky flag
+# per lane; everything else waits for the period's end:
+# * a run that finishes frees its lane at the period boundary, where the busy lanes are
+#   moved together (compacted) and the next rows take the free lanes at the end, so the
+#   only idle lanes stepped are those that pad the last vector (:data:`_VECTOR`);
+# * a lane's state lives in two places: what the step reads and writes (the state, the
+#   absorber, the running stroke and k_eff maximum: hot, per lane, moved by the
+#   compaction) and the row's bookkeeping (windows, DFT sums, verdict measures: per slot,
+#   never moved);
+# * the failure tests (under-resolved, k_eff <= 0, diverged) only raise a lane's flag; a
+#   main lane whose flag is up at the period's end is stepped again through that period
+#   alone from its saved start (:func:`_replay`), with the tests in their scalar order, to
+#   find the step where the row stopped and what it measured there. The flag's test is
+#   exact, so the replay runs only for a row that stops.
 
-_IDLE, _MAIN, _TWIN = 0, 1, 2
+_FREE = -1
 
-# Lanes per pool. A period of the inner loop costs about the same from 12 to 24 lanes per
-# lane-step; fewer lose the vector width, more lose time to the lanes left idle at a pool's
-# tail (measured on the benchmark's 256 rows and a 50-row GA population).
-LANES = 16
+# Lanes of one vector instruction (AVX2: 4 doubles). The lane loop runs over a multiple of
+# it, the busy lanes padded with idle ones: a lane of the loop's scalar remainder costs about
+# four vector lanes (45 against 13 ns per lane-step on the benchmark's machine). Speed only:
+# a lane's arithmetic is the same in the vector body and in the remainder.
+_VECTOR = 4
+
+# Lanes per pool. With the busy lanes compacted, no lane idles at a pool's tail, so a pool
+# may hold many rows at once (32 nonlinear ones, two lanes a row: most of a GA population
+# per thread); on the GA's workload 64 was no slower than 32 or 128, within the noise of
+# the shared machine.
+LANES = 64
 
 
 @njit(cache=True)
-def _start_period(l, q, S, n_settle, M, window, in_window, dft, re, im, ymax, stroke, ya):
-    """Lane l's bookkeeping before its period q: a new window, its last (DFT) period."""
-    if q < n_settle[l]:
-        return
-    in_window[l] = 1
-    r = (q - n_settle[l]) % M
-    if r == 0:
-        window[l] += 1
-        re[l, :] = 0.0
-        im[l, :] = 0.0
-        ymax[l, :] = 0.0
-        stroke[l] = 0.0
-    dft[l] = r == M - 1
-    if dft[l]:
-        ya[l, 0], ya[l, 1], ya[l, 2], ya[l, 3] = S[0, l], S[1, l], S[2, l], S[3, l]
+def _start_period(s, lane, q, S, n_settle, M, window, in_window, dft, re, im, ymax, ya):
+    """Slot s's bookkeeping before its period q: a new window, its last (DFT) period.
+
+    ``lane`` is the lane of the slot's main run, whose state starts the DFT period. A new
+    window's stroke is reset by the caller (the stroke is the lane's).
+    Returns whether a new window starts.
+    """
+    if q < n_settle[s]:
+        return False
+    in_window[s] = 1
+    r = (q - n_settle[s]) % M
+    new = r == 0
+    if new:
+        window[s] += 1
+        re[s, :] = 0.0
+        im[s, :] = 0.0
+        ymax[s, :] = 0.0
+    dft[s] = r == M - 1
+    if dft[s]:
+        ya[s, 0], ya[s, 1], ya[s, 2], ya[s, 3] = S[0, lane], S[1, lane], S[2, lane], S[3, lane]
+    return new
 
 
 @njit(cache=True)
-def _finish(l, code, wd, row, window, stroke, residual, change, growth, status, windows,
+def _finish(s, code, wd, stroke, row, window, residual, change, growth, status, windows,
             stroke_out, wdt_out, residual_out, change_out, growth_out):
-    """Write lane l's verdict ``code`` and its measures into its row's outputs."""
-    i = row[l]
-    status[i], windows[i], stroke_out[i], wdt_out[i] = code, window[l] + 1, stroke[l], wd
-    residual_out[i], change_out[i], growth_out[i] = residual[l], change[l], growth[l]
+    """Write slot s's verdict ``code`` and its measures into its row's outputs."""
+    i = row[s]
+    status[i], windows[i], stroke_out[i], wdt_out[i] = code, window[s] + 1, stroke, wd
+    residual_out[i], change_out[i], growth_out[i] = residual[s], change[s], growth[s]
+
+
+@njit(cache=True, inline="always")
+def _step_flags(ke, y1, y2, ke_max, ke_lim, xmax):
+    """The scalar order of the failure tests after one step: under-resolved (a new largest
+    k_eff past the limit), k_eff <= 0, diverged; 0 for none."""
+    if ke > ke_max and ke > ke_lim:
+        return UNDER_RESOLVED
+    if ke <= 0.0:
+        return NEGATIVE_STIFFNESS
+    if abs(y1) < xmax and abs(y2) < xmax:
+        return 0
+    return DIVERGED
 
 
 @njit(cache=True)
-def _retire(l, t, role, is_main, dft, S, Q):
-    """Free lane l, and its twin t when ``t >= 0``, with a state and a spring that stay bounded."""
-    for lane in (l, t):
-        if lane < 0:
-            continue
-        role[lane] = _IDLE
-        is_main[lane] = 0
-        dft[lane] = 0
-        S[0, lane] = S[1, lane] = S[2, lane] = S[3, lane] = 0.0
-        Q[0, lane] = 1.0
-        Q[1, lane] = Q[2, lane] = Q[3, lane] = Q[4, lane] = 0.0
+def _replay(l, S0, stroke0, ke_max0, counted, Fh, N, dt, m1, c1, k1, Q, has_abs, ke_lim,
+            xmax):
+    """Step lane l alone through the period from its saved start, as the scalar loop does.
+
+    Returns the failure code of the first step that fails (0 if none does), k_eff at the
+    start of that step and the stroke up to it (the stroke counts only when ``counted``,
+    inside a window).
+    """
+    x1, v1, x2, v2 = S0[0, l], S0[1, l], S0[2, l], S0[3, l]
+    stroke = stroke0[l] if counted else 0.0
+    km = ke_max0[l]
+    two_n = 2 * N
+    for k in range(N):
+        j = 2 * k
+        xr = abs(x2 - x1)
+        if counted and xr > stroke:
+            stroke = xr
+        x1, v1, x2, v2, ke = rk4_step(x1, v1, x2, v2, Fh[j], Fh[j + 1], Fh[(j + 2) % two_n],
+                                      dt, m1, c1, k1, Q[0, l], Q[1, l], Q[2, l], Q[3, l],
+                                      Q[4, l], has_abs)
+        code = _step_flags(ke, x1, x2, km, ke_lim, xmax)
+        if code != 0:
+            return code, ke, stroke
+        if ke > km:
+            km = ke
+    return 0, 0.0, stroke
+
+
+@njit(cache=True, inline="always")
+def _step_lanes(nv, S, Q, stroke, ke_max, thr, flag, Fa, Fm, Fb, dt, m1, c1, k1, xmax,
+                has_abs):
+    """One RK4 step of lanes ``0:nv``, with the running stroke and k_eff maximum and the
+    sticky failure flag (see the section's comment)."""
+    for l in range(nv):
+        x1, v1, x2, v2 = S[0, l], S[1, l], S[2, l], S[3, l]
+        # Counted whether or not the lane is in a window: the stroke is reset when a
+        # window starts, and _finish reports 0 before the first.
+        # Stored every step, not under an ``if``: a conditional store is a masked store
+        # in the vector loop, slow on x86.
+        xr = abs(x2 - x1)
+        s = stroke[l]
+        stroke[l] = xr if xr > s else s
+        y1, u1, y2, u2, ke = rk4_step(x1, v1, x2, v2, Fa, Fm, Fb, dt, m1, c1, k1, Q[0, l],
+                                      Q[1, l], Q[2, l], Q[3, l], Q[4, l], has_abs)
+        S[0, l], S[1, l], S[2, l], S[3, l] = y1, u1, y2, u2
+        km = ke_max[l]
+        ke_max[l] = ke if ke > km else km
+        # Without branches (an ``or`` chain keeps the loop from vectorising well).
+        flag[l] |= ((ke > thr[l]) | (ke <= 0.0) | (not abs(y1) < xmax)
+                    | (not abs(y2) < xmax))
 
 
 @njit(cache=True, error_model="numpy")
 def _steady_pool(m1, c1, k1, P, has_abs, Fh, N, dt, n_settle_rows, M, max_windows, rtol, atol,
                  periodic_tol, delta, growth_limit, stop_sensitive, harm, cos_t, sin_t, xmax,
                  lo, hi, lanes, amps, status, windows, stroke_out, wdt_out, residual_out,
-                 change_out, growth_out):
+                 change_out, growth_out, work):
     """Rows ``lo:hi`` of P through one pool of ``lanes`` lanes (at least 2).
 
     Per row: settle for ``n_settle_rows[i]`` periods, then windows of M periods until
@@ -250,29 +328,37 @@ def _steady_pool(m1, c1, k1, P, has_abs, Fh, N, dt, n_settle_rows, M, max_window
     growth of the twin's separation. ``error_model="numpy"`` drops the zero-divisor checks
     that would keep the lane loop scalar (m1, m2 and delta are validated positive). Every
     row ends at the latest with its window ``max_windows - 1``, where :func:`window_status`
-    always decides.
+    always decides. Adds to ``work`` (int64, 5 entries) the lane-steps of main runs, of
+    twins, of idle padding lanes and of replays, and the periods stepped.
     """
     if lanes < 2:
         # A nonlinear row needs a lane for its twin: with one lane it would never start.
         raise ValueError("lanes: expected at least 2")
     nh = harm.shape[0]
-    S = np.zeros((4, lanes))                 # x1, x1', x2, x2' of every lane
-    Q = np.zeros((5, lanes))                 # m2, 2 zeta2 sqrt(m2), a1, a3, a5
-    Q[0, :] = 1.0
-    ke_step = np.zeros(lanes)
-    ke_max = np.zeros(lanes)
-    ke_lim = np.full(lanes, math.inf)
-    flag = np.zeros(lanes, dtype=np.int64)
-    stroke = np.zeros(lanes)
-    in_window = np.zeros(lanes, dtype=np.int64)
-    is_main = np.zeros(lanes, dtype=np.int64)
-    role = np.full(lanes, _IDLE, dtype=np.int64)
+    # Hot, per lane (moved by the compaction): state, absorber, running stroke and k_eff
+    # maximum, the flag's k_eff threshold, the flag, the slot the lane serves; room for
+    # the padding to a whole vector.
+    cap = (lanes + _VECTOR - 1) // _VECTOR * _VECTOR
+    S = np.zeros((4, cap))                   # x1, x1', x2, x2' of every lane
+    S0 = np.zeros((4, cap))                  # ... at the period's start, for _replay
+    Q = np.zeros((5, cap))                   # m2, 2 zeta2 sqrt(m2), a1, a3, a5
+    stroke = np.zeros(cap)
+    stroke0 = np.zeros(cap)
+    ke_max = np.zeros(cap)
+    ke_max0 = np.zeros(cap)
+    thr = np.full(cap, math.inf)
+    flag = np.zeros(cap, dtype=np.int64)
+    slot_of = np.full(cap, _FREE, dtype=np.int64)
+    # Per slot (a row in flight; never moved).
+    main = np.full(lanes, _FREE, dtype=np.int64)     # the slot's main lane, _FREE if unused
+    twin = np.full(lanes, _FREE, dtype=np.int64)     # its twin's lane, _FREE if none
     row = np.full(lanes, -1, dtype=np.int64)
-    partner = np.full(lanes, -1, dtype=np.int64)
     period = np.zeros(lanes, dtype=np.int64)
     n_settle = np.zeros(lanes, dtype=np.int64)
     window = np.full(lanes, -1, dtype=np.int64)
+    in_window = np.zeros(lanes, dtype=np.int64)
     dft = np.zeros(lanes, dtype=np.int64)
+    ke_lim = np.full(lanes, math.inf)
     residual = np.full(lanes, math.inf)
     change = np.full(lanes, math.inf)
     change_prev = np.full(lanes, math.inf)
@@ -287,180 +373,225 @@ def _steady_pool(m1, c1, k1, P, has_abs, Fh, N, dt, n_settle_rows, M, max_window
     ymax = np.zeros((lanes, 4))
     cs = np.zeros(nh)
     sn = np.zeros(nh)
+    # The DFT's table index (harm[h] k) % N, stepped with k by additions.
+    hm = np.empty(nh, dtype=np.int64)
+    for h in range(nh):
+        hm[h] = harm[h] % N
+    idx = np.zeros(nh, dtype=np.int64)
+    dl = np.zeros(lanes, dtype=np.int64)     # (lane, slot) of this period's DFT runs
+    ds = np.zeros(lanes, dtype=np.int64)
     two_n = 2 * N
     w_linear = math.sqrt(k1 / m1) * dt
     nxt = lo
-    n_active = 0
     while True:
-        # -- a period boundary: the next rows take the free lanes -----------------------
+        # -- a period boundary: the busy lanes move together, the next rows take the rest
+        nl = 0
         for l in range(lanes):
-            if nxt >= hi:
-                break
-            if role[l] != _IDLE:
+            s = slot_of[l]
+            if s == _FREE:
                 continue
+            if l != nl:
+                for c in range(4):
+                    S[c, nl] = S[c, l]
+                for c in range(5):
+                    Q[c, nl] = Q[c, l]
+                stroke[nl], ke_max[nl], thr[nl] = stroke[l], ke_max[l], thr[l]
+                slot_of[nl] = s
+                slot_of[l] = _FREE
+                if main[s] == l:
+                    main[s] = nl
+                else:
+                    twin[s] = nl
+            nl += 1
+        s = 0
+        while nxt < hi:
             i = nxt
             m2, zeta2, a1, a3, a5 = P[i, 0], P[i, 1], P[i, 2], P[i, 3], P[i, 4]
             # A linear system's separation obeys the unforced linear equations and can only
             # decay, so only a nonlinear absorber needs a twin.
-            t = -1
-            if has_abs and (a3 != 0.0 or a5 != 0.0):
-                for u in range(l + 1, lanes):
-                    if role[u] == _IDLE:
-                        t = u
-                        break
-                if t < 0:
-                    break
+            paired = has_abs and (a3 != 0.0 or a5 != 0.0)
+            if nl + (2 if paired else 1) > lanes:
+                break
+            while main[s] != _FREE:
+                s += 1
             nxt += 1
             cz = 2.0 * zeta2 * math.sqrt(m2) if has_abs else 0.0
+            l = nl
+            t = nl + 1 if paired else _FREE
+            nl += 2 if paired else 1
             for lane in (l, t):
                 if lane >= 0:
                     Q[0, lane], Q[1, lane], Q[2, lane], Q[3, lane], Q[4, lane] = m2, cz, a1, a3, a5
                     S[0, lane] = S[1, lane] = S[2, lane] = S[3, lane] = 0.0
-                    row[lane] = i
-                    in_window[lane] = 0
                     stroke[lane] = 0.0
-            role[l] = _MAIN
-            is_main[l] = 1
-            partner[l] = t
-            ke_max[l] = a1
+                    ke_max[lane] = a1
+                    thr[lane] = math.inf
+                    slot_of[lane] = s
+            main[s], twin[s], row[s] = l, t, i
             # Past this tangent stiffness the fastest linearised mode is under-resolved by
             # dt: stop at once, the caller reruns the row with a finer step.
-            ke_lim[l] = (((OMEGA_DT_LIMIT / dt) ** 2 - k1 / m1) / (1.0 / m1 + 1.0 / m2)
-                         if has_abs else math.inf)
-            period[l] = 0
-            n_settle[l] = n_settle_rows[i]
-            window[l] = -1
-            residual[l] = change[l] = change_prev[l] = residual_first[l] = math.inf
-            growth[l] = 1.0
-            prev_re[l, :] = np.nan
-            prev_im[l, :] = np.nan
-            _start_period(l, 0, S, n_settle, M, window, in_window, dft, re, im, ymax, stroke, ya)
-            n_active += 1
+            lim = (((OMEGA_DT_LIMIT / dt) ** 2 - k1 / m1) / (1.0 / m1 + 1.0 / m2)
+                   if has_abs else math.inf)
+            ke_lim[s] = lim
+            # The first k_eff past both a1 and the limit is a new largest one (every earlier
+            # one was at most their maximum), so the flag's single comparison is the test's
+            # exact first hit; a NaN limit never fires, in both.
+            thr[l] = a1 if lim <= a1 else lim
+            period[s] = 0
+            n_settle[s] = n_settle_rows[i]
+            window[s] = -1
+            in_window[s] = 0
+            dft[s] = 0
+            residual[s] = change[s] = change_prev[s] = residual_first[s] = math.inf
+            growth[s] = 1.0
+            prev_re[s, :] = np.nan
+            prev_im[s, :] = np.nan
+            if _start_period(s, l, 0, S, n_settle, M, window, in_window, dft, re, im, ymax, ya):
+                stroke[l] = 0.0
             if t >= 0:
-                role[t] = _TWIN
-                partner[t] = l
                 S[2, t] = delta
-        if n_active == 0:
+        if nl == 0:
             return
-        nl = 0
+        # Idle lanes up to a whole vector, in a state that stays bounded (the primary
+        # alone, driven), whose flags nobody reads.
+        nv = (nl + _VECTOR - 1) // _VECTOR * _VECTOR
+        for l in range(nl, nv):
+            S[0, l] = S[1, l] = S[2, l] = S[3, l] = 0.0
+            Q[0, l] = 1.0
+            Q[1, l] = Q[2, l] = Q[3, l] = Q[4, l] = 0.0
+            stroke[l] = ke_max[l] = 0.0
+            thr[l] = math.inf
         n_dft = 0
-        for l in range(lanes):
-            if role[l] != _IDLE:
-                nl = l + 1
-            n_dft += dft[l]
+        n_main = 0
+        for l in range(nl):
+            S0[0, l], S0[1, l], S0[2, l], S0[3, l] = S[0, l], S[1, l], S[2, l], S[3, l]
+            stroke0[l] = stroke[l]
+            ke_max0[l] = ke_max[l]
+            flag[l] = 0
+            s = slot_of[l]
+            if main[s] == l:
+                n_main += 1
+                if dft[s]:
+                    dl[n_dft] = l
+                    ds[n_dft] = s
+                    n_dft += 1
+        work[0] += n_main * N
+        work[1] += (nl - n_main) * N
+        work[2] += (nv - nl) * N
+        work[4] += 1
         # -- one rotor period, every lane in step ---------------------------------------
+        idx[:] = 0
         for k in range(N):
             if n_dft > 0:
                 # The DFT of x1 at the harmonics over a window's last period.
                 for h in range(nh):
-                    idx = (harm[h] * k) % N
-                    cs[h] = cos_t[idx]
-                    sn[h] = sin_t[idx]
-                for l in range(nl):
-                    if dft[l]:
-                        x1 = S[0, l]
-                        for h in range(nh):
-                            re[l, h] += x1 * cs[h]
-                            im[l, h] -= x1 * sn[h]
-                        for c in range(4):
-                            ymax[l, c] = max(ymax[l, c], abs(S[c, l]))
+                    cs[h] = cos_t[idx[h]]
+                    sn[h] = sin_t[idx[h]]
+                    idx[h] += hm[h]
+                    if idx[h] >= N:
+                        idx[h] -= N
+                for d in range(n_dft):
+                    l = dl[d]
+                    s = ds[d]
+                    x1 = S[0, l]
+                    for h in range(nh):
+                        re[s, h] += x1 * cs[h]
+                        im[s, h] -= x1 * sn[h]
+                    for c in range(4):
+                        ymax[s, c] = max(ymax[s, c], abs(S[c, l]))
             j = 2 * k
             Fa, Fm, Fb = Fh[j], Fh[j + 1], Fh[(j + 2) % two_n]
-            bad = 0
-            for l in range(nl):
-                x1, v1, x2, v2 = S[0, l], S[1, l], S[2, l], S[3, l]
-                xr = abs(x2 - x1)
-                if in_window[l] != 0 and xr > stroke[l]:
-                    stroke[l] = xr
-                y1, u1, y2, u2, ke = rk4_step(x1, v1, x2, v2, Fa, Fm, Fb, dt, m1, c1, k1,
-                                              Q[0, l], Q[1, l], Q[2, l], Q[3, l], Q[4, l],
-                                              has_abs)
-                S[0, l], S[1, l], S[2, l], S[3, l] = y1, u1, y2, u2
-                # In the scalar order: under-resolved (a new largest k_eff past the limit),
-                # k_eff <= 0, diverged; a twin's or idle lane's flag is masked out.
-                up = ke > ke_max[l]
-                f = (UNDER_RESOLVED if up and ke > ke_lim[l] else
-                     NEGATIVE_STIFFNESS if ke <= 0.0 else
-                     0 if abs(y1) < xmax and abs(y2) < xmax else DIVERGED)
-                if up:
-                    ke_max[l] = ke
-                ke_step[l] = ke
-                f *= is_main[l]
-                flag[l] = f
-                bad += f
-            if bad == 0:
-                continue
-            for l in range(nl):
-                code = flag[l]
-                if code == 0:
-                    continue
-                wd = 0.0
-                if code == UNDER_RESOLVED:
-                    wd = math.sqrt(ke_step[l] * (1.0 / m1 + 1.0 / Q[0, l]) + k1 / m1) * dt
-                _finish(l, code, wd, row, window, stroke, residual, change, growth, status,
-                        windows, stroke_out, wdt_out, residual_out, change_out, growth_out)
-                _retire(l, partner[l], role, is_main, dft, S, Q)
-                n_active -= 1
+            # With or without an absorber as a constant of each copy of the loop: a flag
+            # read in the loop costs a third more per lane-step.
+            if has_abs:
+                _step_lanes(nv, S, Q, stroke, ke_max, thr, flag, Fa, Fm, Fb, dt, m1, c1, k1,
+                            xmax, True)
+            else:
+                _step_lanes(nv, S, Q, stroke, ke_max, thr, flag, Fa, Fm, Fb, dt, m1, c1, k1,
+                            xmax, False)
         # -- the end of the period, for every row still running -------------------------
-        for l in range(nl):
-            if role[l] != _MAIN:
+        for s in range(lanes):
+            l = main[s]
+            if l == _FREE:
                 continue
             code = -1
             wd = w_linear
-            t = partner[l]
+            t = twin[s]
+            if flag[l]:
+                # A twin's or a finished row's flag is never read.
+                code, ke, st = _replay(l, S0, stroke0, ke_max0, in_window[s] != 0, Fh, N, dt,
+                                       m1, c1, k1, Q, has_abs, ke_lim[s], xmax)
+                work[3] += N
+                if code != 0:
+                    wd = 0.0
+                    if code == UNDER_RESOLVED:
+                        wd = math.sqrt(ke * (1.0 / m1 + 1.0 / Q[0, l]) + k1 / m1) * dt
+                    _finish(s, code, wd, st, row, window, residual, change, growth, status,
+                            windows, stroke_out, wdt_out, residual_out, change_out, growth_out)
+                    slot_of[l] = _FREE
+                    if t >= 0:
+                        slot_of[t] = _FREE
+                    main[s] = twin[s] = _FREE
+                    continue
+                code = -1
             if t >= 0:
                 sep = max(abs(S[0, l] - S[0, t]), abs(S[2, l] - S[2, t])) / delta
-                if sep > growth[l]:
-                    growth[l] = sep
+                if sep > growth[s]:
+                    growth[s] = sep
                 if sep > growth_limit and stop_sensitive:
                     code = SENSITIVE
                 elif sep > growth_limit or sep < MERGED:
                     # Either verdict on the transient is final: chaotic, or merged for good.
-                    _retire(t, -1, role, is_main, dft, S, Q)
-                    partner[l] = -1
-            i = row[l]
-            q = period[l]
-            if code < 0 and dft[l]:
+                    slot_of[t] = _FREE
+                    twin[s] = _FREE
+            i = row[s]
+            q = period[s]
+            if code < 0 and dft[s]:
                 # The end of an analysis window.
-                yb[l, 0], yb[l, 1], yb[l, 2], yb[l, 3] = S[0, l], S[1, l], S[2, l], S[3, l]
+                yb[s, 0], yb[s, 1], yb[s, 2], yb[s, 3] = S[0, l], S[1, l], S[2, l], S[3, l]
                 scale = 2.0 / N
                 for h in range(nh):
-                    re[l, h] *= scale
-                    im[l, h] *= scale
-                    amps[i, h] = math.hypot(re[l, h], im[l, h])
-                residual[l] = return_residual(ya[l], yb[l], ymax[l])
-                change_prev[l] = change[l]
-                change[l] = window_change(re[l], im[l], prev_re[l], prev_im[l], rtol, atol)
-                if window[l] == 0:
-                    residual_first[l] = residual[l]
-                prev_re[l, :] = re[l]
-                prev_im[l, :] = im[l]
-                verdict = window_status(window[l], change[l], change_prev[l], residual[l],
-                                        residual_first[l], periodic_tol, max_windows)
+                    re[s, h] *= scale
+                    im[s, h] *= scale
+                    amps[i, h] = math.hypot(re[s, h], im[s, h])
+                residual[s] = return_residual(ya[s], yb[s], ymax[s])
+                change_prev[s] = change[s]
+                change[s] = window_change(re[s], im[s], prev_re[s], prev_im[s], rtol, atol)
+                if window[s] == 0:
+                    residual_first[s] = residual[s]
+                prev_re[s, :] = re[s]
+                prev_im[s, :] = im[s]
+                verdict = window_status(window[s], change[s], change_prev[s], residual[s],
+                                        residual_first[s], periodic_tol, max_windows)
                 if verdict >= 0:
                     if has_abs:
                         wd = math.sqrt(ke_max[l] * (1.0 / m1 + 1.0 / Q[0, l]) + k1 / m1) * dt
                     if wd > OMEGA_DT_LIMIT:
                         code = UNDER_RESOLVED
-                    elif verdict == OK and growth[l] > growth_limit:
+                    elif verdict == OK and growth[s] > growth_limit:
                         code = SENSITIVE
                     else:
                         code = verdict
             if code >= 0:
-                _finish(l, code, wd, row, window, stroke, residual, change, growth, status,
-                        windows, stroke_out, wdt_out, residual_out, change_out, growth_out)
-                _retire(l, partner[l], role, is_main, dft, S, Q)
-                n_active -= 1
+                _finish(s, code, wd, stroke[l] if in_window[s] else 0.0, row, window,
+                        residual, change, growth, status, windows, stroke_out, wdt_out,
+                        residual_out, change_out, growth_out)
+                slot_of[l] = _FREE
+                t = twin[s]
+                if t >= 0:
+                    slot_of[t] = _FREE
+                main[s] = twin[s] = _FREE
                 continue
-            period[l] = q + 1
-            _start_period(l, q + 1, S, n_settle, M, window, in_window, dft, re, im, ymax,
-                          stroke, ya)
+            period[s] = q + 1
+            if _start_period(s, l, q + 1, S, n_settle, M, window, in_window, dft, re, im,
+                             ymax, ya):
+                stroke[l] = 0.0
 
 
 @njit(cache=True, parallel=True)
 def steady_batch(m1, c1, k1, P, has_abs, Fh, cos_t, sin_t, N, dt, n_settle, M, max_windows,
                  rtol, atol,
-                 periodic_tol, delta, growth_limit, stop_sensitive, harm, xmax, n_pools):
+                 periodic_tol, delta, growth_limit, stop_sensitive, harm, xmax, n_pools, work):
     """Steady-state x1 amplitudes for a batch of absorbers.
 
     ``P`` has rows ``(m2, zeta2, a1, a3, a5)``; ``n_settle`` the settling periods per row;
@@ -470,10 +601,16 @@ def steady_batch(m1, c1, k1, P, has_abs, Fh, cos_t, sin_t, N, dt, n_settle, M, m
     by a pool of up to :data:`LANES` lanes (:func:`_steady_pool`); the results do not
     depend on the split. Returns amplitudes (n, n_harm), status (n,), windows (n,),
     stroke (n,), omega*dt (n,), return residual (n,), last window change (n,), twin
-    growth (n,).
+    growth (n,). Adds to ``work`` (int64, shape (n_pools, 5), at least as many rows as
+    pools) each pool's lane-steps of main runs (the useful ones), of twins, of idle lanes
+    padding the vector, of replays of a stopping row's last period, and its periods
+    stepped: what the benchmark's floor comparison counts (benchmarks/bench_floor.py).
     """
     n = P.shape[0]
     nh = harm.shape[0]
+    n_pools = max(1, min(n_pools, n))
+    if work.shape[0] < n_pools or work.shape[1] < 5:
+        raise ValueError("work: expected at least n_pools rows of 5 counts")
     # NaN, not empty: a row that stops before its first window (a chaotic start-up with
     # stop_sensitive, a divergence) never writes its amplitudes, and garbage there once
     # reached the Pareto archive as random overflowing attenuations.
@@ -485,7 +622,6 @@ def steady_batch(m1, c1, k1, P, has_abs, Fh, cos_t, sin_t, N, dt, n_settle, M, m
     residual = np.empty(n)
     change = np.empty(n)
     growth = np.empty(n)
-    n_pools = max(1, min(n_pools, n))
     for g in prange(n_pools):
         lo = g * n // n_pools
         hi = (g + 1) * n // n_pools
@@ -494,7 +630,7 @@ def steady_batch(m1, c1, k1, P, has_abs, Fh, cos_t, sin_t, N, dt, n_settle, M, m
         _steady_pool(m1, c1, k1, P, has_abs, Fh, N, dt, n_settle, M, max_windows, rtol, atol,
                      periodic_tol, delta, growth_limit, stop_sensitive, harm, cos_t, sin_t,
                      xmax, lo, hi, lanes, amps, status, windows, stroke, wdt, residual, change,
-                     growth)
+                     growth, work[g])
     return amps, status, windows, stroke, wdt, residual, change, growth
 
 

@@ -421,11 +421,13 @@ def steady_state_batch(scenario: Scenario, P: ArrayLike, *, has_absorber: bool =
 
 
 def _steady_kernel(scenario: Scenario, P: NDArray, settle: NDArray, has_absorber: bool,
-                   N: int, stop_sensitive: bool, n_pools: int) -> tuple[NDArray, ...]:
+                   N: int, stop_sensitive: bool, n_pools: int,
+                   work: NDArray | None = None) -> tuple[NDArray, ...]:
     """One call of the compiled kernel :func:`ndva_study._kernels.steady_batch`.
 
     Rows P (checked) with their settling periods, at N steps per rotor period, split into
-    ``n_pools`` pools; returns the kernel's arrays as they are, before any rerun.
+    ``n_pools`` pools; returns the kernel's arrays as they are, before any rerun. ``work``
+    (int64, shape (n_pools, 5)) receives the kernel's counts of lane-steps and periods.
     """
     sy, st = scenario.system, scenario.settings
     return steady_batch(
@@ -434,7 +436,8 @@ def _steady_kernel(scenario: Scenario, P: NDArray, settle: NDArray, has_absorber
         np.ascontiguousarray(settle), st.window_periods, st.max_windows,
         st.steady_rtol, st.steady_atol, st.periodic_tol,
         st.start_perturbation, st.sensitivity_limit, bool(stop_sensitive),
-        np.ascontiguousarray(sy.harmonics), divergence_limit(scenario), n_pools)
+        np.ascontiguousarray(sy.harmonics), divergence_limit(scenario), n_pools,
+        np.zeros((n_pools, 5), dtype=np.int64) if work is None else work)
 
 
 def steady_state(scenario: Scenario, absorber: str | Absorber | None, *,

@@ -66,6 +66,21 @@ def test_the_strongest_alternatives_are_rows_when_the_record_has_them(record):
     assert "**25.5×**" not in B.bench_markdown(record)
 
 
+def test_the_floor_is_rows_when_the_record_has_it(record):
+    doc = copy.deepcopy(record)
+    doc["benchmarks"]["floor"] = {
+        "floor_rows": 1800, "ga_pop_size": 50, "ga_n_gen": 50, "n_calls": 99,
+        "floor_ns_per_lane_step": 12.34, "fast_ns_per_useful_lane_step": 23.46,
+        "fast_ns_per_lane_step": 15.0, "useful_share": 0.62, "twin_share": 0.34,
+        "ratio_to_floor": 2.5, "target_factor": 2.0, "meets_floor_target": False}
+    text = B.bench_markdown(doc)
+    assert "| 12.3 ns per lane-step |" in text
+    assert "23.5 ns (15.0 per lane stepped; 62 % of lanes useful, 34 % twins): **2.50×** the " \
+        "floor (the target, within 2×, is **missed**)" in text
+    assert text.index("The floor") < text.index("Paper-scale GA")
+    assert "The floor" not in B.bench_markdown(record)
+
+
 @pytest.mark.parametrize(("change", "words"), [
     (lambda d: d.update(quick=True), "expected a full run"),
     (lambda d: d["benchmarks"].pop("ga"), "no 'ga' benchmark"),

@@ -299,6 +299,29 @@ def test_a_row_gives_the_same_result_alone_and_among_many(reference, stop_sensit
             np.testing.assert_array_equal(a[0], b[i], err_msg=f"row {i} alone: {name}")
 
 
+def test_the_kernel_counts_the_lane_steps_it_takes(reference):
+    # A row's own run lasts its settling and its windows, every period N steps; a linear
+    # absorber has no twin, and its one lane is padded to a whole vector of 4. A row that
+    # stops mid-period (a softening spring reaching k_eff <= 0), with its twin beside it, is
+    # stepped again through that period alone.
+    N, M = reference.settings.steps_per_period, reference.settings.window_periods
+    t1 = absorber_for(reference, "nonlinear")
+    linear = np.array([[t1.m2, t1.zeta2, t1.a1, 0.0, 0.0]])
+    settle = settle_periods(reference, linear)
+    work = np.zeros((1, 5), dtype=np.int64)
+    out = _steady_kernel(reference, linear, settle, True, N, False, 1, work)
+    assert out[1][0] == Status.OK
+    periods = int(settle[0]) + int(out[2][0]) * M
+    assert work.tolist() == [[periods * N, 0, 3 * periods * N, 0, periods]]
+    softening = np.array([[t1.m2, t1.zeta2, t1.a1, 50.0 * t1.a3, 0.0]])
+    work[:] = 0
+    out = _steady_kernel(reference, softening, settle_periods(reference, softening), True, N,
+                         False, 1, work)
+    assert out[1][0] == Status.NEGATIVE_STIFFNESS
+    useful, twin, pad, replay, periods = work[0]
+    assert (useful, twin, pad, replay) == (periods * N, periods * N, 2 * periods * N, N)
+
+
 # -- warnings of steady_state ------------------------------------------------------------
 
 
