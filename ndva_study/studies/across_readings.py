@@ -45,6 +45,7 @@ from ..paths import READINGS_RESULTS, SEED_CONVERGENCE
 from ..scenario import Scenario
 from ..spectrum import acceleration_g
 from .best_design import converged_designs, polish_best, polished_evidence
+from .prior import load_prior
 from .reading_ga import (
     VARIANTS,
     ga_record,
@@ -109,11 +110,11 @@ __all__ = [
     "write_reading_result",
 ]
 
-#: Largest plausible acceleration (g) of the bare fuselage section at one harmonic. Cockpit
-#: N/rev vibration is of the order of 0.1 g and specifications (MIL-H-8501A and its
-#: successors) ask for about that or less (../STUDY_NOTES.md); ten times that at one
-#: harmonic of a section without any absorber marks a reading as implausible.
-PLAUSIBLE_G = 1.0
+#: Largest plausible acceleration (g) of the bare fuselage section at one harmonic: the
+#: bound of ``data/prior.toml``'s ``[plausibility]`` (its one home, with its reason and
+#: sources: cockpit N/rev vibration is of the order of 0.1 g, and specifications such as
+#: MIL-H-8501A and ADS-27A-SP ask for about that or less; 0.2 g is the lax end).
+PLAUSIBLE_G = load_prior().limit_g
 #: The labels of the designs in the tables of this module.
 PRIMARY_ALONE = "primary alone"
 EQUAL_GA, FREE_GA = "GA, equal mass", "GA, free mass"
