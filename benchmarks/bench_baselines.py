@@ -47,6 +47,8 @@ from ndva_study.status import Status
 SEED = 20261
 TRUTH_RTOL = 1e-11
 RTOL_LADDER = (1e-3, 3e-4, 1e-4, 3e-5, 1e-5, 3e-6, 1e-6)
+#: The lead the fast path must keep over the strongest alternative, per core (issue 18).
+SPEEDUP_TARGET = 25.0
 
 
 def _last_period_amplitudes(scenario, x_last: np.ndarray) -> np.ndarray:
@@ -222,7 +224,8 @@ def run(quick: bool = False) -> dict:
             "n_truth": n_truth, "truth": f"solve_ivp DOP853 rtol {TRUTH_RTOL:g}, per candidate",
             "steps_per_period": s.settings.steps_per_period, "longest_periods": n_max,
             "methods": methods, "strongest": strongest,
-            "speedup": methods[strongest]["ratio_to_fast"],
+            "speedup": methods[strongest]["ratio_to_fast"], "target": SPEEDUP_TARGET,
+            "meets_target": bool(methods[strongest]["ratio_to_fast"] >= SPEEDUP_TARGET),
             "two_thread_scaling": (methods["fast"]["s_per_candidate_period"]
                                    / methods["fast_2_threads"]["s_per_candidate_period"])}
 

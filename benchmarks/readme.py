@@ -64,7 +64,16 @@ def _baseline_rows(r: dict[str, Any]) -> list[tuple[str, str]]:
     """Rows of the strongest alternatives (``benchmarks/bench_baselines.py``)."""
     m = r["methods"]
     fast = m["fast"]
-    rows = [(f"Fast path on 1 thread, {r['n_candidates']} T-periodic candidates; error "
+    strongest = m[r["strongest"]]
+    tol = f" at rtol {strongest['rtol']:g}" if "rtol" in strongest else ""
+    target = ("" if "target" not in r else
+              f"; the target, {r['target']:g}×, is {_meets(r['meets_target'])}")
+    rows = [(f"**Headline.** The fast path against the strongest alternative a scipy user "
+             f"would write ({_BASELINE_NAMES[r['strongest']]}{tol}), on the same "
+             f"{r['n_candidates']} candidates, 1 core each, at no worse accuracy",
+             f"**{r['speedup']:.1f}× faster** per candidate-period (errors "
+             f"{fast['error']:.1e} against {strongest['error']:.1e}{target})")]
+    rows += [(f"Fast path on 1 thread, {r['n_candidates']} T-periodic candidates; error "
              f"against DOP853 at rtol 1e-11", f"{1e6 * fast['s_per_candidate_period']:.1f} µs "
              f"per candidate-period, error {fast['error']:.1e}")]
     for key, what in _BASELINE_NAMES.items():
@@ -121,7 +130,8 @@ def bench_markdown(doc: dict[str, Any]) -> str:
     mb = 2.0**20
     target = s["targets"]["speedup_min"]
     rows = [
-        ("Steady state of one candidate NDVA. Straightforward: a loop of `solve_ivp` RK45 "
+        ("For scale, the naive way: the steady state of one candidate NDVA by a loop of "
+         "`solve_ivp` RK45 "
          f"(rtol {s['straightforward_rtol']:g}, atol {s['straightforward_atol']:g}) over the "
          "duration the fast path simulated for it "
          f"(settling and windows, about {s['straightforward_periods_mean']:.0f} rotor "
@@ -155,8 +165,8 @@ def bench_markdown(doc: dict[str, Any]) -> str:
     ]
     if "floor" in b:       # before the GA and the shooting rows
         rows[-2:-2] = _floor_rows(b["floor"])
-    if "baselines" in b:
-        rows[2:2] = _baseline_rows(b["baselines"])
+    if "baselines" in b:   # the headline first, the naive loop after it
+        rows[0:0] = _baseline_rows(b["baselines"])
     mach, ver = doc["machine"], doc["versions"]
     load = mach.get("load_average_1_5_15")
     lines = ["| what | measured |", "|---|---|", *(f"| {a} | {v} |" for a, v in rows), "",

@@ -64,6 +64,12 @@ def test_the_strongest_alternatives_are_rows_when_the_record_has_them(record):
     assert "**25.5×** faster" in text and "**300.0×** faster" in text
     assert "1.70× (the strongest alternative, stacked_dop853, is 25.5× slower" in text
     assert "**25.5×**" not in B.bench_markdown(record)
+    # The strongest alternative is the headline, the first row, above the naive loop.
+    first = text.splitlines()[2]
+    assert first.startswith("| **Headline.**") and "**25.5× faster**" in first
+    assert text.index("**Headline.**") < text.index("the naive way")
+    doc["benchmarks"]["baselines"].update(target=25.0, meets_target=True)
+    assert "the target, 25×, is met" in B.bench_markdown(doc)
 
 
 def test_the_floor_is_rows_when_the_record_has_it(record):
