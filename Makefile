@@ -71,8 +71,12 @@ convergence: $(STAMP)
 # (data/sweeps/ensemble_ga.toml; SWEEP_ARGS passes e.g. --scheduler tcp://host:8786 for a
 # Dask cluster; resumable from build/sweeps/ensemble_ga/), seeds doubled from 5 until the
 # best Eq. (12) gains < 0.5 % (at most 20), then the join (the rule, the polish, the
-# verdicts; resumable from build/ensemble/ga_verdicts.csv). Measured from scratch on a
-# machine loaded by other jobs: being measured (issue 19, item 6).
+# verdicts; resumable from build/ensemble/ga_verdicts.csv). Measured from scratch on 2
+# cores that other jobs kept at a load of 2 to 6 (25 December 2026): the sweep on a
+# loopback Dask cluster (one scheduler, 2 workers of one thread) 83 min for the 1030 GA
+# runs (97 readings converged at 10 seeds, 3 at 20); locally (2 processes) 169 s for the
+# first 10 readings' 100 runs, so some 29 min for all at that lighter load (extrapolated);
+# the join 1 min (2 min with numba's first compile).
 ensemble: $(STAMP)
 	$(PY) -m ndva_study.studies.ensemble
 	$(PY) -m ndva_study.studies.ensemble --sampled

@@ -22,10 +22,12 @@ from ndva_study.studies import ga_ensemble as G
 from ndva_study.studies.prior import load_prior, sample_readings
 from ndva_study.studies.sampled_verdicts import (
     SAMPLED_CLAIMS,
+    SAMPLED_COLUMNS,
     VERDICT_PROBABILITY,
     sampled_table,
 )
 from ndva_study.studies.seed_convergence import TOLERANCE
+from ndva_study.studies.verdicts import PROBABILITY_COLUMNS
 
 # Seeds 0-4 best 4.0; seeds 5-9 best 3.99: 1 - 3.99/4 = 0.25 % < 0.5 %, stop at 10.
 CONVERGES_AT_10 = [5.0, 4.0, 6.0, 7.0, 8.0, 4.1, 3.99, 5.0, 5.0, 5.0] + [1.0] * 30
@@ -90,7 +92,7 @@ def fake(monkeypatch):
     def judge_reading(scenario, runs, claims=None):
         judged[scenario.name] = [r.seed for r in runs]
         # T1-a1 reproduced where 10 seeds sufficed, C1 partly where the cap was reached.
-        out = {f"{cid}|both": "not reproduced" for cid in G.GA_CLAIMS}
+        out = dict.fromkeys(G.ga_columns(), "not reproduced")
         if len(runs) == 10:
             out["T1-a1|both"] = "reproduced"
         if min(r.best_fitness for r in runs) == pytest.approx(3.24e-6):
@@ -114,13 +116,13 @@ def test_the_join_applies_the_rule_and_judges_the_final_seeds(fake, tmp_path):
     assert [fake.judged[n] for n in names] == [list(range(10)), list(range(20)),
                                               list(range(20))]
     assert list(r.readings["best_eq12_um"]) == pytest.approx([3.99, 3.89, 3.24])
-    t = r.table.set_index("claim")
-    assert list(t.index) == list(G.GA_CLAIMS)
-    assert (t.measurement == "both").all()
+    t = r.table.set_index(["claim", "measurement"])
+    assert [f"{c}|{m}" for c, m in t.index] == G.ga_columns()
     assert (t.n_accepted == 3).all() and (t.n_drawn == len(fake.sample.draws)).all()
-    assert t.loc["T1-a1", "p_reproduced"] == pytest.approx(1 / 3)
-    assert t.loc["C1", "p_partly"] == pytest.approx(1 / 3)
-    assert t.loc["C2", "p_not_reproduced"] == 1.0
+    assert t.loc[("T1-a1", "both"), "p_reproduced"] == pytest.approx(1 / 3)
+    assert t.loc[("C1", "both"), "p_partly"] == pytest.approx(1 / 3)
+    assert t.loc[("C1", "steady"), "p_not_reproduced"] == 1.0
+    assert t.loc[("C2", "both"), "p_not_reproduced"] == 1.0
     assert "3 plausible readings" in r.summary() and "1 reached the cap" in r.summary()
 
 
@@ -157,8 +159,8 @@ def test_a_task_not_asked_for_returns_without_running(fake, tmp_path):
 
 def _ga_table(p_reproduced: float, n: int = 4) -> pd.DataFrame:
     k = round(p_reproduced * n)
-    outcomes = pd.DataFrame({f"{c}|both": ["reproduced"] * k + ["not reproduced"] * (n - k)
-                             for c in G.GA_CLAIMS}, index=[f"s{i}" for i in range(n)])
+    outcomes = pd.DataFrame({c: ["reproduced"] * k + ["not reproduced"] * (n - k)
+                             for c in G.ga_columns()}, index=[f"s{i}" for i in range(n)])
     values = pd.DataFrame({"zeta1": [0.01 * (i + 1) for i in range(n)]}, index=outcomes.index)
     return sampled_table(values, outcomes, 7, n_boot=20, min_count=1)
 
@@ -176,8 +178,9 @@ def test_merged_csv_keeps_the_sampled_rows_byte_for_byte_and_replaces_the_ga_row
     back = pd.read_csv(io.StringIO(once), keep_default_na=False)
     sampled, ga = G.split_table(back)
     assert len(sampled) == len(text.splitlines()) - 1
-    assert list(ga.claim) == list(G.GA_CLAIMS) and (ga.n_accepted == 4).all()
-    assert list(ga.p_reproduced) == [0.5] * len(G.GA_CLAIMS)
+    assert [f"{c}|{m}" for c, m in zip(ga.claim, ga.measurement, strict=True)] == (
+        G.ga_columns())
+    assert (ga.n_accepted == 4).all() and (ga.p_reproduced == 0.5).all()
     # Merging again replaces the GA rows, the sampled ones still as they were.
     twice = G.merged_csv(once, _ga_table(0.25))
     assert twice == G.merged_csv(text, _ga_table(0.25)) and twice.startswith(text)
@@ -207,3 +210,28 @@ def test_the_sweep_runs_the_modules_rule_block_by_block():
     assert [p["seed"] for p in spec.points[:size]] == [0] * size
     assert spec.points[size] == {"block": 0, "seed": 1, "offset": 0}
     assert readings == sorted(readings, key=lambda r: r // size)
+
+
+def test_ga_columns_are_each_claim_combined_then_by_its_measurements():
+    cols = G.ga_columns()
+    assert cols[:4] == ["T1-a1|both", "T1-a3|both", "T1-a5|both", "C1|both"]
+    assert {"C1|steady", "C1|record", "C2|record", "C3|steady"} <= set(cols)
+    assert not any(c.startswith("T1-") and not c.endswith("|both") for c in cols)
+
+
+def test_the_committed_table_has_the_ga_claims_over_100_readings():
+    t = pd.read_csv(VERDICT_PROBABILITY, keep_default_na=False)
+    assert list(t.columns) == list(SAMPLED_COLUMNS)
+    sampled, ga = G.split_table(t)
+    assert [f"{c}|{m}" for c, m in zip(ga.claim, ga.measurement, strict=True)] == (
+        G.ga_columns())
+    # Issue 19 asks for 100; they are the first of the sampled rows' 2000: as many draws
+    # as the first 100 accepted take.
+    n = int(ga.n_accepted.iloc[0])
+    assert (ga.n_accepted == n).all() and n == G.GA_READINGS == 100
+    assert n < int(sampled.n_accepted.iloc[0])
+    assert (ga.n_drawn == len(sample_readings(load_prior(), n, 19).draws)).all()
+    p = ga[list(PROBABILITY_COLUMNS.values())].astype(float)
+    assert p.sum(axis=1).to_numpy() == pytest.approx(1.0, abs=5e-6)
+    assert (ga.p_reproduced_low.astype(float) <= ga.p_reproduced + 1e-9).all()
+    assert (ga.p_reproduced <= ga.p_reproduced_high.astype(float) + 1e-9).all()

@@ -310,21 +310,23 @@ def test_the_sampled_bullet_judges_each_claim_by_both_measurements_where_it_has_
 def test_the_ga_rows_go_to_the_ga_bullet_not_the_sampled_one():
     shares = {"p_partly": 0.0, "p_undecided": 0.0, "p_not_checkable": 0.0}
     table = pd.DataFrame({
-        "claim": ["F6", "C3", "T1-a1", "C3"],
-        "measurement": ["record", "both", "both", "both"],
-        "n_drawn": [30, 30, 12, 12], "n_accepted": [20, 20, 10, 10],
-        "p_reproduced": [0.0, 1.0, 0.1, 0.6], "p_not_reproduced": [1.0, 0.0, 0.9, 0.0],
-        "p_reproduced_low": [0.0, 1.0, 0.0, 0.3], "p_reproduced_high": [0.0, 1.0, 0.3, 0.9],
-        **{k: [0.0] * 4 for k in shares}})
+        "claim": ["F6", "C3", "T1-a1", "C3", "C3"],
+        "measurement": ["record", "both", "both", "both", "record"],
+        "n_drawn": [30, 30, 12, 12, 12], "n_accepted": [20, 20, 10, 10, 10],
+        "p_reproduced": [0.0, 1.0, 0.1, 0.6, 0.2],
+        "p_not_reproduced": [1.0, 0.0, 0.9, 0.0, 0.8],
+        "p_reproduced_low": [0.0, 1.0, 0.0, 0.3, 0.0],
+        "p_reproduced_high": [0.0, 1.0, 0.3, 0.9, 0.5], **{k: [0.0] * 5 for k in shares}})
     table.loc[3, "p_partly"] = 0.4
     assert R.sampled_bullet(table).endswith(
         "F6 in 0 % and C3 in 100 % (data/results/verdict_probability.csv, with the unknown "
         "that moves each).")
     text = R.ga_bullet(table)
     assert text.startswith("- **Over the first 10 of those readings, with the equal-mass GA**")
-    # P(reproduced), its interval, and the most frequent other verdict with its share.
-    assert text.endswith("reproduced: T1-a1 in 10 % (0–30 %; mostly not reproduced, 90 %) "
-                         "and C3 in 60 % (30–90 %; mostly partly, 40 %) "
+    # By both measurements (C3's record row left out): P(reproduced), its interval, and
+    # the most frequent other verdict with its share.
+    assert text.endswith("reproduced: T1-a1 in 10 % (0–30 %; else mostly not reproduced, "
+                         "90 %) and C3 in 60 % (30–90 %; else mostly partly, 40 %) "
                          "(data/results/verdict_probability.csv).")
     with pytest.raises(DataError, match="no GA claims' rows"):
         R.ga_bullet(table.iloc[:2])

@@ -6,14 +6,17 @@ Conclusions 1 and 2, and Conclusion 3 with the GA's part) are judged in the firs
 GA (:func:`~ndva_study.studies.prior.sample_readings` with
 :data:`~ndva_study.studies.sampled_verdicts.SAMPLED_SEED`: a smaller sample is the start of
 a larger, so these readings are a subset of its 2000). In each, the equal-mass GA
-(:func:`~ndva_study.studies.across_readings.ga_run`, 50 × 50; the free-mass GA is only
+(:func:`~ndva_study.studies.reading_ga.ga_run`, 50 × 50; the free-mass GA is only
 shown beside the verdicts, and is not run here) runs with the seed rule of
 :mod:`~ndva_study.studies.seed_convergence`: seeds 0-4, then doubled (5-9, 10-19) until one
 doubling improves the best Eq. (12) by less than 0.5 %, at most :data:`CAP` seeds. The
 best seed is polished and the claims judged on it, the seeds' spread beside it
-(:func:`~ndva_study.studies.across_readings.polished_evidence`,
+(:func:`~ndva_study.studies.best_design.polished_evidence`,
 :func:`~ndva_study.studies.verdicts.judge`), as the study judges every reading
-(measurement ``both``). Over the ``n`` readings, each verdict's share (E5), the bootstrap
+(measurement ``both``), and each of C1, C2 and C3 also by the steady state alone and by
+the paper's whole-record FFT from rest alone (``steady``, ``record``;
+:func:`~ndva_study.studies.verdicts.judge_measurements`, on the best design's own record).
+Over the ``n`` readings, each verdict's share (E5), the bootstrap
 interval of P(reproduced) (E6) and the driver (E7) are those of
 :func:`~ndva_study.studies.sampled_verdicts.sampled_table`.
 
@@ -32,7 +35,13 @@ Cap: :data:`CAP` = 20 seeds, not 40. The study's readings never needed more than
 (``data/results/seed_convergence.csv``: 26 of 30 stopped at 10 seeds, 4 at 20, all
 converged), and a cap of 40 would let a hundred readings cost up to 4000 GA runs where 20
 bounds them at 2000; a reading that reaches the cap unconverged is counted and reported
-(:attr:`GAVerdicts.n_capped`).
+(:attr:`GAVerdicts.n_capped`). In the committed run none did: 97 of the 100 readings
+stopped at 10 seeds, 3 at 20.
+
+Measured from scratch (25 December 2026, 2 cores that other jobs kept at a load of 2 to
+6): the 1030 GA runs in 83 min on a loopback Dask cluster of 2 one-thread workers; the
+first 10 readings' 100 runs in 169 s as local processes (2), some 29 min for all by
+extrapolation at that lighter load; the join in 1 min.
 """
 
 from __future__ import annotations
@@ -57,8 +66,9 @@ from ..errors import DataError
 from ..io import to_jsonable, write_json_atomic, write_text_atomic
 from ..paths import BUILD, SWEEPS, ga_result
 from ..scenario import Scenario
-from .across_readings import ga_run, polished_evidence, variant_setup
+from .best_design import polished_evidence
 from .prior import PRIOR, UNKNOWNS, ReadingSample, load_prior, sample_readings
+from .reading_ga import ga_run, variant_setup
 from .sampled_verdicts import (
     SAMPLED_CLAIMS,
     SAMPLED_COLUMNS,
@@ -69,7 +79,7 @@ from .sampled_verdicts import (
     sampled_table,
 )
 from .seed_convergence import TOLERANCE, Doubling, doubling_rule
-from .verdicts import judge, load_claims
+from .verdicts import judge, judge_measurements, load_claims
 
 __all__ = [
     "CAP",
@@ -82,6 +92,7 @@ __all__ = [
     "VARIANT",
     "GAVerdicts",
     "ReadingVerdicts",
+    "ga_columns",
     "ga_readings",
     "ga_seed_task",
     "ga_table_rows",
@@ -128,6 +139,26 @@ def ga_readings(n: int = GA_READINGS, seed: int = SAMPLED_SEED, prior: str = "")
     ReadingSample
     """
     return sample_readings(load_prior(prior or PRIOR), int(n), int(seed))
+
+
+def ga_columns(claims: Mapping | None = None) -> list[str]:
+    """The outcome columns of the GA claims: ``"<claim>|both"``, then by each measurement.
+
+    Parameters
+    ----------
+    claims : mapping of str to Claim, optional
+        Default :func:`~ndva_study.studies.verdicts.load_claims`; each claim of
+        :data:`GA_CLAIMS` is judged combined (``both``) and by each of its
+        ``measurements`` alone.
+
+    Returns
+    -------
+    list of str
+        ``"T1-a1|both"``, ..., ``"C1|both"``, ``"C1|steady"``, ``"C1|record"``, ...
+    """
+    claims = load_claims() if claims is None else claims
+    return [f"{cid}|{m}" for cid in GA_CLAIMS
+            for m in (Judged.BOTH.value, *(x.value for x in claims[cid].measurements))]
 
 
 def _valid(run: GAResult, scenario: Scenario, seed: int, pop_size: int, n_gen: int) -> bool:
@@ -315,7 +346,7 @@ class ReadingVerdicts:
     polished_r : float
         The polished design's tuning ratio ``r`` (-).
     outcomes : mapping of str to str
-        ``"<claim>|both"`` to the verdict's text, per claim of :data:`GA_CLAIMS`.
+        Per column of :func:`ga_columns` (``"<claim>|<measurement>"``) the verdict's text.
     """
 
     name: str
@@ -351,8 +382,9 @@ def judge_reading(scenario: Scenario, runs: Sequence[GAResult],
     Returns
     -------
     (dict, dict)
-        ``"<claim>|both"`` to the verdict's text per claim of :data:`GA_CLAIMS`, and the
-        polished design (:func:`~ndva_study.studies.across_readings.polish_best`'s record).
+        Per column of :func:`ga_columns` (``"<claim>|<measurement>"``) the verdict's text,
+        and the polished design (:func:`~ndva_study.studies.best_design.polish_best`'s
+        record).
 
     Raises
     ------
@@ -364,9 +396,11 @@ def judge_reading(scenario: Scenario, runs: Sequence[GAResult],
     if VARIANT not in polished:
         raise DataError(f"reading {scenario.name!r}: no equal-mass GA seed of "
                         f"{len(runs)} is ok; expected at least one to judge on")
-    verdicts = {v.id: v for v in judge(ev, {cid: claims[cid] for cid in GA_CLAIMS})}
-    return ({f"{cid}|{Judged.BOTH.value}": str(verdicts[cid].verdict) for cid in GA_CLAIMS},
-            polished[VARIANT])
+    wanted = {cid: claims[cid] for cid in GA_CLAIMS}
+    out = {f"{v.id}|{Judged.BOTH.value}": str(v.verdict) for v in judge(ev, wanted)}
+    for cid, by in judge_measurements(ev, wanted).items():
+        out.update({f"{cid}|{m.value}": str(v.verdict) for m, v in by.items()})
+    return {c: out[c] for c in ga_columns(claims)}, polished[VARIANT]
 
 
 def _one_reading(scenario: Scenario, pop_size: int, n_gen: int, n_start: int, cap: int,
@@ -424,7 +458,8 @@ class GAVerdicts:
         counts = r["n_seeds"].value_counts().sort_index()
         t = self.table
         out = pd.DataFrame({
-            "claim": t.claim, "reproduced %": (100 * t.p_reproduced).round(1),
+            "claim": t.claim, "measurement": t.measurement,
+            "reproduced %": (100 * t.p_reproduced).round(1),
             "95 % interval": [f"{100 * lo:.1f}–{100 * hi:.1f}" for lo, hi in
                               zip(t.p_reproduced_low, t.p_reproduced_high, strict=True)],
             "partly %": (100 * t.p_partly).round(1),
@@ -440,12 +475,16 @@ class GAVerdicts:
         return head + "\n" + out.to_string(index=False)
 
 
-def _read_checkpoint(path: Path, names: Sequence[str]) -> dict[str, dict[str, Any]]:
+def _read_checkpoint(path: Path, names: Sequence[str], columns: Sequence[str]
+                     ) -> dict[str, dict[str, Any]]:
+    """The checkpoint's rows of these readings that hold every outcome column."""
     if not path.is_file():
         return {}
     done = pd.read_csv(path, keep_default_na=False, dtype={"name": str})
+    if not set(columns) <= set(done.columns):
+        return {}
     return {str(row["name"]): row for row in done.to_dict("records")
-            if str(row["name"]) in names}
+            if str(row["name"]) in names and all(row[c] for c in columns)}
 
 
 def ga_verdicts(n: int = GA_READINGS, seed: int = SAMPLED_SEED, *, prior: str = "",
@@ -487,8 +526,9 @@ def ga_verdicts(n: int = GA_READINGS, seed: int = SAMPLED_SEED, *, prior: str = 
     sample = ga_readings(int(n), int(seed), prior)
     claims = load_claims()
     names = [s.name for s in sample.scenarios]
+    cols = ga_columns(claims)
     path = Path(checkpoint) if checkpoint is not None else None
-    done = _read_checkpoint(path, names) if path is not None else {}
+    done = _read_checkpoint(path, names, cols) if path is not None else {}
     rows: dict[str, dict[str, Any]] = {}
     for k, s in enumerate(sample.scenarios):
         t0 = time.perf_counter()
@@ -509,7 +549,6 @@ def ga_verdicts(n: int = GA_READINGS, seed: int = SAMPLED_SEED, *, prior: str = 
                   f"{r['polished_eq12_um']:.3f} um (r = {r['polished_r']:.3f}); "
                   f"{time.perf_counter() - t0:.0f} s", flush=True)
     readings = pd.DataFrame([rows[k] for k in names]).set_index("name")
-    cols = [f"{cid}|{Judged.BOTH.value}" for cid in GA_CLAIMS]
     drawn = sample.draws.set_index("name").loc[names]
     values = drawn[list(UNKNOWNS)]
     table = sampled_table(values, readings[cols], len(sample.draws), n_boot, seed,

@@ -580,8 +580,8 @@ def ga_bullet(table: pd.DataFrame) -> str:
     Returns
     -------
     str
-        One Markdown bullet: per claim P(reproduced) with its interval, and its most
-        frequent other verdict with its share.
+        One Markdown bullet: per claim as the study judges it (``both``), P(reproduced)
+        with its interval, and its most frequent other verdict with its share.
 
     Raises
     ------
@@ -589,6 +589,7 @@ def ga_bullet(table: pd.DataFrame) -> str:
         If the table has no GA rows.
     """
     _, ga = split_table(table)
+    ga = ga[ga.measurement.eq("both")]   # as the study judges each (both measurements)
     if ga.empty:
         raise DataError("verdict_probability.csv has no GA claims' rows; expected them "
                         "after the sampled rows (make ensemble)")
@@ -596,7 +597,7 @@ def ga_bullet(table: pd.DataFrame) -> str:
     parts = []
     for _, row in ga.iterrows():
         top = max(others, key=lambda c: float(row[c]))
-        rest = (f"; mostly {top.removeprefix('p_').replace('_', ' ')}, "
+        rest = (f"; else mostly {top.removeprefix('p_').replace('_', ' ')}, "
                 f"{_percent(float(row[top]))}" if float(row[top]) > 0 else "")
         span = "" if row.p_reproduced_low == row.p_reproduced_high else _range(row)
         inside = "; ".join(x for x in (span, rest.removeprefix("; ")) if x)
