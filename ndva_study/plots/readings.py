@@ -90,7 +90,8 @@ _SHARES = {Outcome.REPRODUCED: "p_reproduced", Outcome.PARTLY: "p_partly",
 
 
 def verdict_probability_plot(table: pd.DataFrame,
-                             names: Mapping[str, str] | None = None) -> Figure:
+                             names: Mapping[str, str] | None = None,
+                             title: str = "Verdicts over the sampled readings") -> Figure:
     """How often each claim holds over sampled readings: one stacked bar per claim and
     measurement, its segments the shares of the five verdicts.
 
@@ -104,6 +105,8 @@ def verdict_probability_plot(table: pd.DataFrame,
         bootstrap interval ``p_reproduced_low``, ``p_reproduced_high``.
     names : mapping of str to str, optional
         By claim id: a short name written after the id.
+    title : str
+        The axes' title.
 
     Returns
     -------
@@ -146,5 +149,5 @@ def verdict_probability_plot(table: pd.DataFrame,
     ax.set_xlim(0.0, 100.0)
     ax.set_xlabel("share of the sampled readings (%)")
     ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False, fontsize=8)
-    ax.set_title("Verdicts over the sampled readings")
+    ax.set_title(title)
     return fig

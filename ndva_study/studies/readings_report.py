@@ -660,7 +660,8 @@ def findings_markdown(results: Mapping[str, ReadingResult],
         The readings' plausibility weights (-); with them, :func:`probability_bullet`
         after the key numbers.
     sampled : pandas.DataFrame, optional
-        The verdicts over sampled readings; with it, :func:`sampled_bullet` after those.
+        The verdicts over sampled readings; with it, :func:`sampled_bullet` after those,
+        and :func:`ga_bullet` when it holds the GA claims' rows.
     limit_g : float, optional
         The plausibility bound (g, ``data/prior.toml``); with it and ``weights``, the
         table leads with the headline reading
@@ -691,6 +692,8 @@ def findings_markdown(results: Mapping[str, ReadingResult],
         bullets.append(probability_bullet(verdict_probability(results, weights)))
     if sampled is not None:
         bullets.append(sampled_bullet(sampled))
+        if len(split_table(sampled)[1]):
+            bullets.append(ga_bullet(sampled))
     if bullets:
         lines += ["\n".join(bullets), ""]
     if head is None:
