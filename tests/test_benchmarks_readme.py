@@ -84,7 +84,9 @@ def test_the_floor_is_rows_when_the_record_has_it(record):
     assert "23.5 ns (15.0 per lane stepped; 62 % of lanes useful, 34 % twins): **2.50×** the " \
         "floor (the target, within 2×, is **missed**)" in text
     assert text.index("The floor") < text.index("Paper-scale GA")
-    assert "The floor" not in B.bench_markdown(record)
+    without = copy.deepcopy(record)
+    without["benchmarks"].pop("floor", None)
+    assert "The floor" not in B.bench_markdown(without)
 
 
 @pytest.mark.parametrize(("change", "words"), [
