@@ -162,3 +162,19 @@ def test_the_committed_sampled_table_covers_2000_readings():
     assert p.sum(axis=1).to_numpy() == pytest.approx(1.0, abs=5e-6)
     assert (t.p_reproduced_low.astype(float) <= t.p_reproduced + 1e-9).all()
     assert (t.p_reproduced <= t.p_reproduced_high.astype(float) + 1e-9).all()
+
+
+def test_the_summary_frame_is_the_table_in_percent():
+    t = pd.DataFrame([{"claim": "C3", "measurement": "both", "p_reproduced": 0.125,
+                       "p_reproduced_low": 0.05, "p_reproduced_high": 0.2, "p_partly": 0.25,
+                       "p_undecided": 0.125, "p_not_reproduced": 0.5, "p_not_checkable": 0.0,
+                       "driver": "zeta1", "driver_spread": 0.3, "driver_low": "a: 0.1",
+                       "driver_high": "b: 0.4"}])
+    f = S.summary_frame(t)
+    row = f.iloc[0]
+    assert (row["reproduced %"], row["partly %"], row["not reproduced %"]) == (12.5, 25.0, 50.0)
+    assert row["95 % interval"] == "5.0–20.0"
+    assert row["driver"] == "zeta1 (30 points: a: 0.1 .. b: 0.4)"
+    assert "not checkable %" not in f.columns
+    assert S.summary_frame(t, not_checkable=True)["not checkable %"].iloc[0] == 0.0
+    assert S.summary_frame(t.assign(driver=""))["driver"].iloc[0] == "none"

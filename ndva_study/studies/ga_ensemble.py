@@ -77,6 +77,7 @@ from .sampled_verdicts import (
     Judged,
     sampled_csv,
     sampled_table,
+    summary_frame,
 )
 from .seed_convergence import TOLERANCE, Doubling, doubling_rule
 from .verdicts import judge, judge_measurements, load_claims
@@ -456,19 +457,7 @@ class GAVerdicts:
         """
         r = self.readings
         counts = r["n_seeds"].value_counts().sort_index()
-        t = self.table
-        out = pd.DataFrame({
-            "claim": t.claim, "measurement": t.measurement,
-            "reproduced %": (100 * t.p_reproduced).round(1),
-            "95 % interval": [f"{100 * lo:.1f}–{100 * hi:.1f}" for lo, hi in
-                              zip(t.p_reproduced_low, t.p_reproduced_high, strict=True)],
-            "partly %": (100 * t.p_partly).round(1),
-            "undecided %": (100 * t.p_undecided).round(1),
-            "not reproduced %": (100 * t.p_not_reproduced).round(1),
-            "not checkable %": (100 * t.p_not_checkable).round(1),
-            "driver": [f"{d} ({100 * s:.0f} points: {lo} .. {hi})" if d else "none"
-                       for d, s, lo, hi in zip(t.driver, t.driver_spread, t.driver_low,
-                                               t.driver_high, strict=True)]})
+        out = summary_frame(self.table, not_checkable=True)
         head = (f"{len(r)} plausible readings of {len(self.sample.draws)} drawn; seeds per "
                 "reading: " + ", ".join(f"{n}: {c}" for n, c in counts.items())
                 + f"; {self.n_capped} reached the cap unconverged")

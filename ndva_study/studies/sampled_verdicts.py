@@ -71,6 +71,7 @@ __all__ = [
     "sampled_evidence",
     "sampled_table",
     "sampled_verdict_probability",
+    "summary_frame",
     "unknown_split",
 ]
 
@@ -370,6 +371,37 @@ def sampled_table(values: pd.DataFrame, outcomes: pd.DataFrame, n_drawn: int,
     return pd.DataFrame(rows)[list(SAMPLED_COLUMNS)]
 
 
+def summary_frame(table: pd.DataFrame, not_checkable: bool = False) -> pd.DataFrame:
+    """The printed form of a probability table: each verdict's share (E5) in %, the
+    interval of the reproduced share (E6) and the driver (E7), per claim and measurement.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        As :func:`sampled_table` gives it (:data:`SAMPLED_COLUMNS`).
+    not_checkable : bool
+        Show the "not checkable" share too (the GA claims have one).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per row of ``table``.
+    """
+    t = table
+    cols = {"claim": t.claim, "measurement": t.measurement,
+            "reproduced %": (100 * t.p_reproduced).round(1),
+            "95 % interval": [f"{100 * lo:.1f}–{100 * hi:.1f}" for lo, hi in
+                              zip(t.p_reproduced_low, t.p_reproduced_high, strict=True)],
+            "partly %": (100 * t.p_partly).round(1),
+            "undecided %": (100 * t.p_undecided).round(1),
+            "not reproduced %": (100 * t.p_not_reproduced).round(1)}
+    if not_checkable:
+        cols["not checkable %"] = (100 * t.p_not_checkable).round(1)
+    cols["driver"] = [f"{d} ({100 * s:.0f} points: {lo} .. {hi})" if d else "none"
+                      for d, s, lo, hi in zip(t.driver, t.driver_spread, t.driver_low,
+                                              t.driver_high, strict=True)]
+    return pd.DataFrame(cols)
+
 @dataclass(frozen=True, eq=False)
 class SampledVerdicts:
     """The verdicts over readings sampled from a prior, and their table.
@@ -398,18 +430,7 @@ class SampledVerdicts:
         str
             A header line on the draws, then the table.
         """
-        t = self.table
-        out = pd.DataFrame({
-            "claim": t.claim, "measurement": t.measurement,
-            "reproduced %": (100 * t.p_reproduced).round(1),
-            "95 % interval": [f"{100 * lo:.1f}–{100 * hi:.1f}" for lo, hi in
-                              zip(t.p_reproduced_low, t.p_reproduced_high, strict=True)],
-            "partly %": (100 * t.p_partly).round(1),
-            "undecided %": (100 * t.p_undecided).round(1),
-            "not reproduced %": (100 * t.p_not_reproduced).round(1),
-            "driver": [f"{d} ({100 * s:.0f} points: {lo} .. {hi})" if d else "none"
-                       for d, s, lo, hi in zip(t.driver, t.driver_spread, t.driver_low,
-                                               t.driver_high, strict=True)]})
+        out = summary_frame(self.table)
         s = self.sample
         head = (f"{len(s.scenarios)} plausible readings of {len(s.draws)} drawn "
                 f"(acceptance {100 * s.acceptance_rate:.1f} %; {s.n_rejected} rejected: bare "
