@@ -357,9 +357,14 @@ def test_the_measurements_table_shows_the_reference_and_where_the_two_differ(thr
             for line in text.splitlines() if line.startswith("| ") and ": " in line}
     assert list(rows) == [c for c in IDS if c in both + one]        # in the file's order
     for cid in both:       # reproduced / partly in the reference and c, partly twice in b
-        assert rows[cid] == ["reproduced", "partly", f"2{nbsp}of{nbsp}3"], cid
+        assert rows[cid] == ["reproduced", "partly"], cid
     for cid in one:        # the record alone
-        assert rows[cid] == ["–", "reproduced", "–"], cid
+        assert rows[cid] == ["–", "reproduced"], cid
+    # How many readings the two differ in: the reference and c, 2 of the 3.
+    last = text.splitlines()[-1]
+    assert last.startswith("The two measurements give different verdicts, of the 3 readings, ")
+    assert all(f"{c} in 2" in last for c in both) and not any(f"{c} in" in last for c in one)
+    assert nbsp not in text.split("\n")[0]
     assert R.measurements_markdown(three) == ""      # results saved before the columns
     # In the findings after everything else, only with those columns.
     assert R.findings_markdown(results).endswith("\n\n" + text)
@@ -385,8 +390,7 @@ def test_the_findings_table_leads_with_the_headline_and_keeps_the_literal_beside
     head = headline_reading(results, weights, limit)
     table = R.findings_markdown(results, weights=weights, limit_g=limit)
     header = next(line for line in table.splitlines() if line.startswith("| claim"))
-    assert header.split(" | ")[2:4] == [f"headline reading ({head.name})",
-                                        "literal reading (reference)"]
+    assert header.split(" | ")[2] == f"headline reading ({head.name})"
     m = A.verdict_matrix(results)
     first = table.split("\n\n")[1]  # the bullets, then the claims' table
     assert first.startswith("| claim | paper | headline")
@@ -394,7 +398,10 @@ def test_the_findings_table_leads_with_the_headline_and_keeps_the_literal_beside
         cid = line[2:].split(":")[0]
         if line.startswith("| ") and cid in m.index:
             cells = [c.strip().replace("\u00a0", " ") for c in line.strip("|").split(" | ")]
-            assert cells[2:4] == [m.loc[cid, head.name], m.loc[cid, "reference"]], cid
-    assert "differ from the headline reading" in table
+            assert cells[2] == m.loc[cid, head.name], cid
+    assert "differ from the headline reading (the literal reading, reference" in table
+    # The literal reading is named where it differs from the headline.
+    for cid in m.index[m["reference"] != m[head.name]]:
+        assert f"reference: {m.loc[cid, 'reference']}" in table.split(f"**{cid}**: ")[1]
     # Without a bound there is no headline: the literal reading's table, as before.
     assert "| reference reading |" in R.findings_markdown(results)

@@ -700,21 +700,23 @@ def findings_markdown(results: Mapping[str, ReadingResult],
         lines += ["| claim | paper | reference reading | readings agreeing |",
                   "|---|---|---|---|"]
     else:
-        lines += [f"| claim | paper | headline reading ({basis}) | literal reading "
-                  f"({LITERAL}) | readings agreeing with the headline |", "|---|---|---|---|---|"]
+        lines += [f"| claim | paper | headline reading ({basis}) | readings agreeing |",
+                  "|---|---|---|---|"]
     differ = []
     for cid, row in rob.iterrows():
         c = claims[cid]
         agreeing = (f"all {n}" if row.robust else
                     f"{int((matrix.loc[cid] == row.verdict).sum())} of {n}")
-        literal = "" if head is None else f"{_unbroken(matrix.loc[cid, LITERAL])} | "
         lines.append(f"| {cid}: {c.statement} | {_unbroken(c.paper)} | "
-                     f"{_unbroken(row.verdict)} | {literal}{_unbroken(agreeing)} |")
+                     f"{_unbroken(row.verdict)} | {_unbroken(agreeing)} |")
         if not row.robust:
             differ.append(f"- **{cid}**: {row.hinges_on.replace('; ', ', ')}")
     if differ:
         lines += ["", f"Where the other readings differ from the "
-                  f"{'reference' if head is None else 'headline reading'}:", "", *differ]
+                  f"{'reference' if head is None else 'headline reading'}"
+                  + ("" if head is None else
+                     f" (the literal reading, {LITERAL}, among them; all its verdicts are in "
+                     "data/results/replication.csv)") + ":", "", *differ]
     alone = measurements_markdown(results, reference=basis)
     if alone:
         lines += ["", alone]
@@ -740,9 +742,9 @@ def measurements_markdown(results: Mapping[str, ReadingResult],
         Markdown: a sentence, then a table with one row per claim that a measurement
         judges alone (``data/claims.toml``'s ``measurements``): its verdict in the
         reference by the steady state and by the paper's record ("–" where that
-        measurement does not judge it), and in how many readings the two differ ("–"
-        for a claim of one measurement); "" when the reference's saved verdicts have no
-        such columns.
+        measurement does not judge it); then a sentence on how many readings the two
+        differ in, per claim that both judge; "" when the reference's saved verdicts have
+        no such columns.
     """
     claims = load_claims()
     alone = {m: _judged_alone(results[reference], m) for m in MEASURED}
@@ -750,20 +752,22 @@ def measurements_markdown(results: Mapping[str, ReadingResult],
         return ""
     lines = ["Each claim about a figure or a percentage is also judged by one measurement "
              "alone: the periodic steady state, and the paper's own FFT of the whole record "
-             "from rest (every reading in data/results/readings.csv). In the reference "
-             "reading, and the readings in which the two disagree:", "",
-             "| claim | by the steady state | by the paper's record | readings where they "
-             "differ |", "|---|---|---|---|"]
+             f"from rest (every reading in data/results/readings.csv). In the {reference} "
+             "reading:", "",
+             "| claim | by the steady state | by the paper's record |", "|---|---|---|"]
+    differ = []
     for cid, c in claims.items():
         if not c.measurements:
             continue
         cells = [_unbroken(str(alone[m].get(cid, ""))) or "–" for m in MEASURED]
-        differ = "–"
         if len(c.measurements) == len(MEASURED):
             pairs = [(_judged_alone(r, Measured.STEADY).get(cid),
                       _judged_alone(r, Measured.RECORD).get(cid)) for r in results.values()]
-            differ = _unbroken(f"{sum(a != b for a, b in pairs)} of {len(results)}")
-        lines.append(f"| {cid}: {c.short} | {' | '.join(cells)} | {differ} |")
+            differ.append(f"{cid} in {sum(a != b for a, b in pairs)}")
+        lines.append(f"| {cid}: {c.short} | {' | '.join(cells)} |")
+    if differ:
+        lines += ["", f"The two measurements give different verdicts, of the {len(results)} "
+                  f"readings, for {_and(differ)}."]
     return "\n".join(lines)
 
 
