@@ -47,19 +47,25 @@ figures: $(STAMP)
 # The paper-consistent reading (a search), every reading's scenario file, the GA runs of
 # every reading (a sweep of 150 tasks, reading x variant x seed), and the whole chain per
 # reading from those runs (a sweep of 15). Both resumable: rerun after an interruption;
-# SWEEP_ARGS passes e.g. --scheduler tcp://host:8786 for a Dask cluster.
+# SWEEP_ARGS passes e.g. --scheduler tcp://host:8786 for a Dask cluster. The search on
+# every core, one numba thread per process (its result does not depend on the count).
 readings: $(STAMP)
-	$(PY) -m ndva_study.studies.consistency
+	NUMBA_NUM_THREADS=1 OMP_WAIT_POLICY=PASSIVE $(PY) -m ndva_study.studies.consistency \
+	  --workers $$(nproc)
 	$(PY) -m ndva_study.readings
 	$(PY) -m ndva_study.pipeline.sweep data/sweeps/readings_ga.toml $(SWEEP_ARGS)
 	$(PY) -m ndva_study.pipeline.sweep data/sweeps/readings.toml $(SWEEP_ARGS)
 
 # Per reading and GA variant, seeds doubled from the readings' five until one doubling
 # improves the best Eq. (12) by less than 0.5 % (at most 40), and the best polished:
-# data/results/seed_convergence.csv (130 GA runs from scratch: 44 min measured on a loaded
-# machine, 45 s from the saved runs; resumable from build/seed_convergence/ after an
-# interruption). One numba thread per GA run.
+# data/results/seed_convergence.csv. The extra GA runs are a sweep of reading x variant x
+# seed 5-39 (data/sweeps/seed_convergence.toml, 1050 tasks; one not asked for by the rule
+# returns at once), into build/seed_convergence/; then the join (the rule on the saved
+# runs, the polishes; 45 s). Both resumable. The sweep's own files go into that folder
+# too, so that `make figures`, which removes it, reruns every task.
 convergence: $(STAMP)
+	$(PY) -m ndva_study.pipeline.sweep data/sweeps/seed_convergence.toml \
+	  --out build/seed_convergence/sweep $(SWEEP_ARGS)
 	NUMBA_NUM_THREADS=1 OMP_WAIT_POLICY=PASSIVE $(PY) -m ndva_study.studies.seed_convergence
 
 # The probability of each claim over the readings, weighted by their plausibility

@@ -180,6 +180,26 @@ def test_the_shipped_ga_sweep_is_every_reading_variant_and_seed_of_the_readings_
         0, chain.default_out_dir())["ga_dir"]
 
 
+def test_the_shipped_convergence_sweep_is_every_reading_variant_and_extra_seed_seeds_slowest():
+    spec = load_sweep(ROOT / "data" / "sweeps" / "seed_convergence.toml")
+    ga = load_sweep(ROOT / "data" / "sweeps" / "readings_ga.toml")
+    assert spec.function == "ndva_study.studies.seed_convergence:convergence_task"
+    assert spec.mode == "grid"
+    # seeds 5-39 after the readings' own 0-4, first key: it varies slowest
+    assert spec.vary == {"seed": tuple(range(5, 40)), "reading": ga.vary["reading"],
+                         "variant": ("equal", "free")}
+    assert spec.n_points == 35 * 15 * 2 == 1050
+    seeds = [p["seed"] for p in spec.points]
+    assert seeds == sorted(seeds) and spec.points[30] == {
+        "seed": 6, "reading": "reference", "variant": "equal"}
+    f = spec.fixed
+    assert (f["pop_size"], f["n_gen"], f["cap"], f["tolerance"]) == (50, 50, 40, 0.005)
+    # The extra runs go where the join (seed_convergence's converge) looks for them.
+    params = spec.parameters(0, spec.default_out_dir())
+    assert params["runs_dir"] == str(ROOT / "build" / "seed_convergence")
+    assert params["results_dir"] == str(ROOT / "data" / "results" / "readings")
+
+
 @pytest.mark.parametrize("name", sorted(SHIPPED))
 def test_shipped_spec_fits_its_notebook(name):
     notebook, key, num, first, last = SHIPPED[name]

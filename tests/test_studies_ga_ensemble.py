@@ -26,7 +26,7 @@ from ndva_study.studies.sampled_verdicts import (
     VERDICT_PROBABILITY,
     sampled_table,
 )
-from ndva_study.studies.seed_convergence import TOLERANCE
+from ndva_study.studies.seed_convergence import TOLERANCE, seed_needed
 from ndva_study.studies.verdicts import PROBABILITY_COLUMNS
 
 # Seeds 0-4 best 4.0; seeds 5-9 best 3.99: 1 - 3.99/4 = 0.25 % < 0.5 %, stop at 10.
@@ -39,13 +39,15 @@ NEVER = [4.0] * 5 + [3.6] * 5 + [3.24] * 10 + [1.0] * 20
 
 
 def asked_for(values, seed, **kw):
+    """The shared rule (seed_convergence's) at the ensemble's first set and cap."""
     asked = []
 
     def fitness(k):
         asked.append(k)
         return values[k]
 
-    return G.seed_needed(fitness, seed, **kw), asked
+    kw = {"n_start": G.N_START, "cap": G.CAP, **kw}
+    return seed_needed(fitness, seed, **kw), asked
 
 
 def test_seed_needed_stops_where_a_doubling_gains_less_than_half_a_percent():

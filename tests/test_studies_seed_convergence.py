@@ -1,8 +1,11 @@
 """Tests of ndva_study.studies.seed_convergence: the seed-doubling rule on synthetic
-fitnesses, a tiny real run that resumes from its saved runs, and the committed table."""
+fitnesses, a tiny real run that resumes from its saved runs, the sweep's per-seed task on
+stand-in GA runs, and the committed table."""
 
 from __future__ import annotations
 
+import dataclasses
+import json
 import math
 
 import numpy as np
@@ -178,6 +181,88 @@ def test_saved_seeds_start_the_rule_and_a_stale_run_is_run_again(ref, tiny, tmp_
     assert calls[:2] == [2, 3]
     assert "stale (its scenario's zeta1 was 0.005): run again" in capsys.readouterr().out
 
+
+@pytest.fixture
+def stand_in(tiny, monkeypatch):
+    """The GA replaced by stand-in runs of chosen Eq. (12) (m) for the reference reading's
+    equal-mass seeds 5 and up; the reading's own five seeds are its result file's."""
+    folder, _ = tiny
+    template = read_ga_result(ga_result("reference", "equal", 0, folder))
+    saved = read_reading_result(READINGS_RESULTS / "reference.json").ga["equal"]
+    best0 = min(g["fitness"] for g in saved)
+    values, ran = {}, []
+
+    def ga_run(scenario, variant, seed, pop_size=50, n_gen=50, bounds=None):
+        ran.append(seed)
+        return dataclasses.replace(
+            template, seed=seed, best_fitness=values[seed], best_feasible=True,
+            settings={**template.settings, "pop_size": pop_size, "n_gen": n_gen})
+
+    monkeypatch.setattr(SC, "ga_run", ga_run)
+    return best0, values, ran
+
+
+def test_the_task_runs_a_seed_the_rule_needs_and_the_missing_seeds_before_it(stand_in,
+                                                                              tmp_path):
+    best0, values, ran = stand_in
+    # Seed 7 is 1 % better than the five saved seeds' best: 1 % >= 0.5 %, so the rule
+    # doubles to 20 seeds and seed 12 is needed. Seeds 5-9 are not saved yet: the task
+    # runs them first (in order), then seed 12.
+    values.update(dict.fromkeys(range(5, 40), 2 * best0))
+    values[7], values[12] = 0.99 * best0, 0.5 * best0
+    out = tmp_path / "point.json"
+    got = SC.convergence_task("reference", "equal", 12, runs_dir=str(tmp_path / "runs"),
+                              results_path=str(out))
+    assert ran == [5, 6, 7, 8, 9, 12]
+    assert got["needed"] and got["ran"] and got["ran_seeds"] == 6
+    assert got["fitness"] == 0.5 * best0
+    assert json.loads(out.read_text()) == got
+    assert read_ga_result(ga_result("reference", "equal", 12, tmp_path / "runs")).seed == 12
+    # Again: every run is found saved, nothing runs.
+    ran.clear()
+    again = SC.convergence_task("reference", "equal", 12, runs_dir=str(tmp_path / "runs"))
+    assert ran == [] and again["needed"] and not again["ran"]
+    assert again["fitness"] == 0.5 * best0
+
+
+def test_the_task_skips_a_seed_the_rule_does_not_need(stand_in, tmp_path):
+    best0, values, ran = stand_in
+    # Seeds 5-9 all worse than the saved best: the doubling gains 0 %, the rule stops at
+    # 10 seeds, and no seed from 10 on runs (the earlier ones, missing, run first).
+    values.update(dict.fromkeys(range(5, 40), 1.5 * best0))
+    runs = str(tmp_path / "runs")
+    got = SC.convergence_task("reference", "equal", 10, runs_dir=runs)
+    assert ran == [5, 6, 7, 8, 9]
+    assert not got["needed"] and got["fitness"] is None and got["ran_seeds"] == 5
+    ran.clear()
+    for seed in (19, 39):
+        got = SC.convergence_task("reference", "equal", seed, runs_dir=runs)
+        assert not got["needed"] and not got["ran"]
+    assert ran == [] and not ga_result("reference", "equal", 10, runs).exists()
+    # a seed of the saved first set is the reading's own: never run here
+    assert SC.convergence_task("reference", "equal", 3, runs_dir=runs)["needed"] is False
+    # the first doubling always runs
+    assert SC.convergence_task("reference", "equal", 8, runs_dir=runs)["needed"] is True
+    assert ran == []
+
+
+def test_the_tasks_of_every_seed_run_the_set_the_join_stops_at(stand_in, ref, tmp_path):
+    best0, values, ran = stand_in
+    # Seeds 5-9: 1 % better than the saved best (double again); seeds 10-19: 0.1 % better
+    # than that (stop at 20). The tasks of seeds 5-39, in the sweep's order, run 5-19.
+    values.update(dict.fromkeys(range(5, 40), 2 * best0))
+    values[6], values[15] = 0.99 * best0, 0.99 * 0.999 * best0
+    runs = tmp_path / "runs"
+    needed = [k for k in range(5, 40)
+              if SC.convergence_task("reference", "equal", k, runs_dir=str(runs))["needed"]]
+    assert needed == list(range(5, 20)) and ran == needed
+    # the join's rule, on the saved seeds and these runs, stops there too
+    saved = read_reading_result(READINGS_RESULTS / "reference.json").ga["equal"]
+    d = SC.doubling_rule(
+        lambda seeds: [SC.SeedRecord.of(saved[k]).fitness if k < 5 else
+                       SC.seed_record("reference", "equal", ref, k, folder=runs)[0].fitness
+                       for k in seeds])
+    assert d.n_seeds == 20 and d.converged and ran == needed
 
 CSV = SEED_CONVERGENCE
 

@@ -23,9 +23,10 @@ interval of P(reproduced) (E6) and the driver (E7) are those of
 The GA runs are a sweep (``data/sweeps/ensemble_ga.toml``): one task per reading × seed
 (:func:`ga_seed_task`), seeds slowest, so that every reading's first stages are done before
 a later stage is asked for. A task of a later stage runs only if the doubling rule asks for
-its seed given the earlier seeds' saved results (:func:`seed_needed`; a missing earlier
-seed is run there); otherwise it returns at once. Each run is written atomically to
-``build/sweeps/ensemble_ga/ga/`` and found again by a rerun. ``python -m
+its seed given the earlier seeds' saved results
+(:func:`~ndva_study.studies.seed_convergence.seed_needed`, shared with the study's own
+readings; a missing earlier seed is run there); otherwise it returns at once. Each run is
+written atomically to ``build/sweeps/ensemble_ga/ga/`` and found again by a rerun. ``python -m
 ndva_study.studies.ga_ensemble`` is the join: per reading the doubling rule on the saved
 runs (a missing one is run locally), the polish and the verdicts, kept per reading in
 :data:`CHECKPOINT` (resumable); then the table, whose rows follow the sampled rows of
@@ -52,7 +53,7 @@ import io
 import math
 import sys
 import time
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from types import MappingProxyType
@@ -79,7 +80,7 @@ from .sampled_verdicts import (
     sampled_table,
     summary_frame,
 )
-from .seed_convergence import TOLERANCE, Doubling, doubling_rule
+from .seed_convergence import TOLERANCE, Doubling, doubling_rule, seed_needed
 from .verdicts import judge, judge_measurements, load_claims
 
 __all__ = [
@@ -102,7 +103,6 @@ __all__ = [
     "main",
     "merged_csv",
     "saved_or_run",
-    "seed_needed",
     "split_table",
 ]
 
@@ -219,46 +219,6 @@ def _fitness(run: GAResult) -> float:
     return f if run.best_feasible and math.isfinite(f) else math.inf
 
 
-class _Asked(Exception):
-    """The doubling rule asked for the seed in question."""
-
-
-def seed_needed(fitness: Callable[[int], float], seed: int, n_start: int = N_START,
-                cap: int = CAP, tolerance: float = TOLERANCE) -> bool:
-    """Whether the seed-doubling rule runs ``seed``, given the seeds before it.
-
-    :func:`~ndva_study.studies.seed_convergence.doubling_rule` itself is followed, with
-    ``fitness`` for the seeds of the stages before ``seed``'s, until it asks for the stage
-    that holds ``seed`` (needed) or stops before it (not needed).
-
-    Parameters
-    ----------
-    fitness : callable
-        Seed -> its Eq. (12) (m, ``inf`` infeasible); asked only for seeds of earlier
-        stages.
-    seed : int
-        The seed in question (≥ 0).
-    n_start, cap : int
-        The first set's seeds and the most seeds.
-    tolerance : float
-        Relative improvement below which the best has converged (-).
-
-    Returns
-    -------
-    bool
-    """
-    def run(seeds: range) -> list[float]:
-        if seed in seeds:
-            raise _Asked
-        return [fitness(k) for k in seeds]
-
-    try:
-        doubling_rule(run, n_start, cap, tolerance)
-    except _Asked:
-        return True
-    return False
-
-
 def ga_seed_task(block: int = 0, offset: int = 0, seed: int = 0, block_size: int = 10,
                  n_readings: int = GA_READINGS, sample_seed: int = SAMPLED_SEED,
                  prior: str = "", pop_size: int = 50, n_gen: int = 50,
@@ -285,7 +245,8 @@ def ga_seed_task(block: int = 0, offset: int = 0, seed: int = 0, block_size: int
     pop_size, n_gen : int
         Population and generations.
     n_start, cap : int
-        The seed rule's first set and cap (:func:`seed_needed`).
+        The seed rule's first set and cap
+        (:func:`~ndva_study.studies.seed_convergence.seed_needed`).
     tolerance : float
         The seed rule's tolerance (-).
     ga_dir : str

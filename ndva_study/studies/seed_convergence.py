@@ -10,15 +10,25 @@ one doubling improves the best Eq. (12) by less than :data:`TOLERANCE` (0.5 %), 
 of the final set is then polished (:func:`ndva_study.studies.polish.polish`), and the
 seeds' median and spread (min / max) are kept beside it as its uncertainty.
 
-``python -m ndva_study.studies.seed_convergence`` writes
+The extra GA runs are a sweep (``data/sweeps/seed_convergence.toml``): one task per
+reading × variant × seed 5-39 (:func:`convergence_task`), seeds slowest, so that every
+reading's earlier stages are done before a later stage is asked for. A task runs its GA
+only if the doubling rule asks for its seed given the earlier seeds' saved results
+(:func:`seed_needed`, the rule's one home, which :mod:`~ndva_study.studies.ga_ensemble`
+shares; a missing earlier seed is run there); otherwise it returns at once. Each run is
+saved in ``build/seed_convergence/`` (file names from :func:`ndva_study.paths.ga_result`,
+:func:`seed_record`), where :func:`converge` finds it again.
+
+``python -m ndva_study.studies.seed_convergence`` is the join: it writes
 ``data/results/seed_convergence.csv`` (:func:`convergence_table`, one row per reading and
-variant) atomically. Each extra GA run is saved in ``build/seed_convergence/`` (file names
-from :func:`ndva_study.paths.ga_result`), so that an interrupted run resumes where it
+variant) atomically, running only the GA runs no finished sweep has saved (all of them
+without the sweep, one after another), so that an interrupted run resumes where it
 stopped. Measured for the 11 readings × 2 variants from an empty ``build/seed_convergence/``
-(130 extra GA runs; 18 December 2026, one numba thread per process, on 2 cores that other
-jobs kept at a load of 4 to 6): 44 min of one process's wall time in all, run as two
-processes of 25 and 19 min (some 12 s per GA run, against 5 to 8 s on an idle core); 45 s
-to rebuild the table from the saved runs (the 22 polishes, 1 to 4 s each).
+as one process before the sweep (130 extra GA runs; 18 December 2026, one numba thread per
+process, on 2 cores that other jobs kept at a load of 4 to 6): 44 min of one process's wall
+time in all, run as two processes of 25 and 19 min (some 12 s per GA run, against 5 to 8 s
+on an idle core); 45 s to rebuild the table from the saved runs (the 22 polishes, 1 to 4 s
+each).
 """
 
 from __future__ import annotations
@@ -37,15 +47,15 @@ import pandas as pd
 from ..design.ga import GAResult, optimiser_scenario, read_ga_result, write_ga_result
 from ..design.genes import GABounds, design_to_genes
 from ..errors import DataError
-from ..io import to_jsonable, write_text_atomic
-from ..paths import BUILD, READINGS_RESULTS, SEED_CONVERGENCE, ga_result
+from ..io import to_jsonable, write_json_atomic, write_text_atomic
+from ..paths import BUILD, READINGS_RESULTS, SEED_CONVERGENCE, SWEEPS, ga_result
 from ..scenario import Scenario
 from .across_readings import VARIANTS, ReadingResult, ga_run, read_reading_result, variant_setup
 from .polish import PolishResult, polish
 
-__all__ = ["CAP", "COLUMNS", "RUNS", "TOLERANCE", "Convergence",
-           "Doubling", "SeedRecord", "converge", "convergence_table", "doubling_rule",
-           "main", "saved_seeds"]
+__all__ = ["CAP", "COLUMNS", "RUNS", "SPEC", "TOLERANCE", "Convergence",
+           "Doubling", "SeedRecord", "converge", "convergence_table", "convergence_task",
+           "doubling_rule", "main", "saved_seeds", "seed_needed", "seed_record"]
 
 #: One doubling of the seeds must improve the best Eq. (12) by less than this (-).
 TOLERANCE = 0.005
@@ -53,6 +63,8 @@ TOLERANCE = 0.005
 CAP = 40
 #: Where the extra GA runs are saved, for a resumed run.
 RUNS = BUILD / "seed_convergence"
+#: The sweep of the extra GA runs.
+SPEC = SWEEPS / "seed_convergence.toml"
 #: The table's columns.
 COLUMNS = ("reading", "variant", "n_seeds", "converged", "gain_pct", "best_seed",
            "best_eq12_um", "polished_eq12_um", "polish_gain_pct", "median_eq12_um",
@@ -196,6 +208,46 @@ def doubling_rule(run: Callable[[range], Sequence[float]], n_start: int = 5, cap
                             fitness=tuple(values))
 
 
+class _Asked(Exception):
+    """The doubling rule asked for the seed in question."""
+
+
+def seed_needed(fitness: Callable[[int], float], seed: int, n_start: int = 5,
+                cap: int = CAP, tolerance: float = TOLERANCE) -> bool:
+    """Whether the seed-doubling rule runs ``seed``, given the seeds before it.
+
+    :func:`doubling_rule` itself is followed, with ``fitness`` for the seeds of the stages
+    before ``seed``'s, until it asks for the stage that holds ``seed`` (needed) or stops
+    before it (not needed). A seed of the first set is needed.
+
+    Parameters
+    ----------
+    fitness : callable
+        Seed -> its Eq. (12) (m, ``inf`` infeasible); asked only for seeds of earlier
+        stages.
+    seed : int
+        The seed in question (≥ 0).
+    n_start, cap : int
+        The first set's seeds and the most seeds.
+    tolerance : float
+        Relative improvement below which the best has converged (-).
+
+    Returns
+    -------
+    bool
+    """
+    def run(seeds: range) -> list[float]:
+        if seed in seeds:
+            raise _Asked
+        return [fitness(k) for k in seeds]
+
+    try:
+        doubling_rule(run, n_start, cap, tolerance)
+    except _Asked:
+        return True
+    return False
+
+
 #: The numbers of a reading's result file (``ReadingResult.scenario``) that must be its
 #: scenario's for its saved seeds to be this reading's.
 _READING_KEYS = ("m1", "k1", "zeta1", "m2", "zeta2", "k2", "F0", "n_blades", "t_end")
@@ -272,6 +324,53 @@ def _saved_run(path: Path, scenario: Scenario, bounds: GABounds, pop_size: int,
     if key is not None:
         return None, f"its scenario's {key} was {st['scenario'][key]!r}"
     return r, ""
+
+
+def seed_record(reading: str, variant: str, scenario: Scenario, seed: int, *,
+                pop_size: int = 50, n_gen: int = 50, folder: str | Path = RUNS,
+                bounds: GABounds | None = None, progress: bool = False
+                ) -> tuple[SeedRecord, bool]:
+    """One seed's GA run of a reading and variant: the saved one, or run now and saved.
+
+    Parameters
+    ----------
+    reading : str
+        The reading's name (for the run's file name, :func:`ndva_study.paths.ga_result`).
+    variant : {"equal", "free"}
+        The GA variant.
+    scenario : Scenario
+        The reading's scenario.
+    seed : int
+        The GA's seed.
+    pop_size, n_gen : int
+        Population and generations.
+    folder : str or pathlib.Path
+        Where the run is saved (atomically) and found again; a saved run of other GA
+        settings or another scenario is stale, and run again.
+    bounds : GABounds, optional
+        The box before the variant pins the mass; default ``data/ga_bounds.toml``.
+    progress : bool
+        Print a line for a stale run and for a run made now.
+
+    Returns
+    -------
+    (SeedRecord, bool)
+        The seed's optimum, and whether its GA ran now.
+    """
+    s, b = variant_setup(scenario, variant, bounds)
+    path = ga_result(reading, variant, int(seed), folder)
+    r, why = _saved_run(path, s, b, pop_size, n_gen)
+    if r is not None:
+        return SeedRecord.of(r), False
+    if progress and path.is_file():
+        print(f"  {path.name} is stale ({why}): run again", flush=True)
+    r = ga_run(scenario, variant, int(seed), pop_size, n_gen, bounds)
+    Path(folder).mkdir(parents=True, exist_ok=True)
+    write_ga_result(r, path)
+    if progress:
+        print(f"  {reading} {variant} seed {seed}: {1e6 * r.best_fitness:.3f} um "
+              f"({r.best_status.label}, {r.wall_time:.1f} s)", flush=True)
+    return SeedRecord.of(r), True
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -376,19 +475,10 @@ def converge(reading: str, variant: str, scenario: Scenario, *,
     records: dict[int, SeedRecord] = {r.seed: r for r in saved}
 
     def one(seed: int) -> SeedRecord:
-        if seed in records:
-            return records[seed]
-        path = ga_result(reading, variant, seed, folder)
-        r, why = _saved_run(path, s, b, pop_size, n_gen)
-        if r is None:
-            if progress and path.is_file():
-                print(f"  {path.name} is stale ({why}): run again", flush=True)
-            r = ga_run(scenario, variant, seed, pop_size, n_gen, bounds)
-            write_ga_result(r, path)
-            if progress:
-                print(f"  {reading} {variant} seed {seed}: {1e6 * r.best_fitness:.3f} um "
-                      f"({r.best_status.label}, {r.wall_time:.1f} s)", flush=True)
-        records[seed] = SeedRecord.of(r)
+        if seed not in records:
+            records[seed] = seed_record(reading, variant, scenario, seed, pop_size=pop_size,
+                                        n_gen=n_gen, folder=folder, bounds=bounds,
+                                        progress=progress)[0]
         return records[seed]
 
     def run(seeds: range) -> list[float]:
@@ -413,6 +503,83 @@ def converge(reading: str, variant: str, scenario: Scenario, *,
                        records=tuple(final), first=n_first, polished=p,
                        first_best_r=float(r_of[0]), best_r=float(r_of[1]),
                        polished_r=p.genes[1])
+
+
+def convergence_task(reading: str = "reference", variant: str = "equal", seed: int = 5,
+                     pop_size: int = 50, n_gen: int = 50, cap: int = CAP,
+                     tolerance: float = TOLERANCE, runs_dir: str = "", results_dir: str = "",
+                     results_path: str = "") -> dict[str, Any]:
+    """One sweep task: one extra seed of one reading and variant, if the rule asks for it.
+
+    The reading's saved seeds (:func:`saved_seeds`, from its result file) are the first
+    set; the doubling rule is followed on them and on the extra runs saved in ``runs_dir``
+    (:func:`seed_needed`; an earlier seed not saved yet is run here and saved, as
+    :func:`converge` would). The seed's GA runs (:func:`seed_record`) only if the rule asks
+    for it; otherwise the task returns at once.
+
+    Parameters
+    ----------
+    reading : str
+        A reading of ``data/readings.toml``.
+    variant : {"equal", "free"}
+        The GA variant.
+    seed : int
+        The GA's seed; one of the saved first set is never run (not needed).
+    pop_size, n_gen : int
+        Population and generations; the saved seeds must have used them.
+    cap : int
+        The most seeds.
+    tolerance : float
+        Relative improvement of one doubling below which the best has converged (-).
+    runs_dir : str
+        Where the extra runs are saved; empty: :data:`RUNS`.
+    results_dir : str
+        The readings' result files; empty: ``data/results/readings/``.
+    results_path : str
+        Where the scalars go, as JSON: ``needed``, ``fitness`` (Eq. (12), m; None when not
+        needed or infeasible), ``ran`` (run here rather than found saved), ``ran_seeds``
+        (the GA runs made here, earlier seeds included), ``wall_time_s`` (s); empty: write
+        none.
+
+    Returns
+    -------
+    dict
+        The scalars.
+
+    Raises
+    ------
+    DataError
+        If the reading's result file does not hold this reading's seeds at these settings
+        (:func:`saved_seeds`).
+    """
+    from ..readings import reading_scenario
+
+    t0 = time.perf_counter()
+    scenario = reading_scenario(reading)
+    result = read_reading_result(Path(results_dir or READINGS_RESULTS) / f"{reading}.json")
+    saved = saved_seeds(result, variant, scenario, pop_size, n_gen)
+    folder = runs_dir or RUNS
+    ran: list[int] = []
+
+    def record(k: int) -> SeedRecord:
+        if k < len(saved):
+            return saved[k]
+        rec, now = seed_record(reading, variant, scenario, k, pop_size=pop_size,
+                               n_gen=n_gen, folder=folder)
+        if now:
+            ran.append(k)
+        return rec
+
+    k = int(seed)
+    needed = k >= len(saved) and seed_needed(lambda j: record(j).fitness, k, len(saved),
+                                             cap, tolerance)
+    f = record(k).fitness if needed else math.nan
+    out = {"needed": bool(needed), "fitness": f if math.isfinite(f) else None,
+           "ran": k in ran, "ran_seeds": len(ran),
+           "wall_time_s": round(time.perf_counter() - t0, 3)}
+    if results_path:
+        write_json_atomic(results_path, out)
+    return out
 
 
 def convergence_table(readings: Iterable[str] | None = None, *, folder: str | Path = RUNS,
