@@ -8,6 +8,8 @@ export SOURCE_DATE_EPOCH := 0
 export PYDEVD_DISABLE_FILE_VALIDATION := 1
 NOTEBOOKS := $(sort $(wildcard notebooks/[0-9][0-9]_*.ipynb)) notebooks/reading_chain.ipynb
 SWEEP ?= rotor_speed
+# Notebooks run at once by make figures (each after those its metadata names).
+JOBS ?= $(shell nproc 2>/dev/null || echo 1)
 
 .PHONY: env figures readings convergence ensemble test unit nbval lint bench sweep lab explore report browser clean
 
@@ -32,17 +34,18 @@ $(STAMP): environment.txt pyproject.toml etc/ipython_kernel_config.py
 # Everything the study computes: the readings (from scratch), their GA seeds doubled until
 # the best converges (from scratch too: the saved runs are the readings' GA's), every
 # reading judged again on its best design after the doubling, the best linear absorber of
-# each, then every notebook in order, then the README's findings table from the results,
-# then the claims' probabilities over the readings.
+# each, the claims' probabilities over the readings (which notebook 07 and the README
+# show), then every notebook (two at a time on two cores, each after the notebooks whose
+# results it reads), then the README's findings table from the results.
 figures: $(STAMP)
 	rm -rf build/sweeps/readings build/sweeps/readings_ga build/seed_convergence
 	$(MAKE) --no-print-directory readings
 	$(MAKE) --no-print-directory convergence
 	$(PY) -m ndva_study.studies.across_readings --rejudge
 	$(PY) -m ndva_study.studies.linear_baseline
-	$(PY) -m ndva_study.pipeline.notebooks $(NOTEBOOKS)
-	$(PY) -m ndva_study.studies.readings_report --update-readme
 	$(MAKE) --no-print-directory ensemble
+	$(PY) -m ndva_study.pipeline.notebooks --jobs $(JOBS) $(NOTEBOOKS)
+	$(PY) -m ndva_study.studies.readings_report --update-readme
 
 # The paper-consistent reading (a search), every reading's scenario file, the GA runs of
 # every reading (a sweep of 150 tasks, reading x variant x seed), and the whole chain per

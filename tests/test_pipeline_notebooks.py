@@ -13,6 +13,8 @@ from ndva_study.pipeline.notebooks import (
     execute_notebook,
     local_kernel_config,
     main,
+    next_ready,
+    notebook_after,
     strip_volatile_metadata,
 )
 
@@ -113,3 +115,62 @@ def test_local_kernel_config_refuses_a_runtime_folder_too_long_for_sockets(monke
     monkeypatch.setenv("JUPYTER_RUNTIME_DIR", "/tmp/" + "r" * 120)
     with pytest.raises(ValueError, match=r"JUPYTER_RUNTIME_DIR: '/tmp/r+' is too long"):
         local_kernel_config()
+
+
+def test_next_ready_waits_for_the_notebooks_of_the_run_only():
+    a, b, c, d = (Path(f"/n/{k}.ipynb") for k in "abcd")
+    after = {a: (), b: (a,), c: (d,)}   # d is not in the run: c does not wait for it
+    assert next_ready([a, b, c], set(), after) == a
+    assert next_ready([b, c], set(), after) == c          # b waits for a (running)
+    assert next_ready([b], {c}, after) is None
+    assert next_ready([b], {a, c}, after) == b
+    assert next_ready([], {a, b, c}, after) is None
+
+
+def test_every_notebook_waits_only_for_notebooks_that_exist():
+    folder = Path(__file__).parents[1] / "notebooks"
+    for nb in folder.glob("*.ipynb"):
+        for dep in notebook_after(nb):
+            assert dep.is_file(), (nb.name, dep)
+            assert dep != nb.resolve()
+    assert notebook_after(folder / "06_beyond.ipynb") == ((folder / "03_ga_optimisation.ipynb")
+                                                          .resolve(),)
+
+
+def test_notebook_after_refuses_what_is_not_a_list_of_notebooks(tmp_path):
+    nb = nbformat.v4.new_notebook()
+    nb.metadata["ndva_study"] = {"after": "03_ga_optimisation.ipynb"}
+    path = tmp_path / "x.ipynb"
+    nbformat.write(nb, path)
+    with pytest.raises(ValueError, match=r"x.ipynb: metadata ndva_study.after = "
+                                         r"'03_ga_optimisation.ipynb'; expected a list"):
+        notebook_after(path)
+
+
+def _copy_square(tmp_path: Path, name: str, after: list[str]) -> Path:
+    nb = nbformat.read(DATA / "sweep_square.ipynb", as_version=4)
+    if after:
+        nb.metadata["ndva_study"] = {"after": after}
+    path = tmp_path / name
+    nbformat.write(nb, path)
+    return path
+
+
+def test_jobs_run_at_once_except_where_a_notebook_waits(tmp_path, capsys):
+    a = _copy_square(tmp_path, "a.ipynb", [])
+    b = _copy_square(tmp_path, "b.ipynb", ["a.ipynb"])
+    c = _copy_square(tmp_path, "c.ipynb", [])
+    assert main([str(a), str(b), str(c), "--jobs", "2"]) == 0
+    lines = [ln for ln in capsys.readouterr().out.splitlines() if ln.startswith("[")]
+    event = [(ln.split()[1], "done" if "done" in ln else "start") for ln in lines]
+    assert event.index((str(b), "start")) > event.index((str(a), "done"))
+    # c does not wait: it starts beside a, before either is done.
+    assert event.index((str(c), "start")) < event.index((str(a), "done"))
+    for nb in (a, b, c):
+        assert any(cell.get("outputs") for cell in nbformat.read(nb, as_version=4).cells)
+
+
+def test_jobs_must_be_positive(capsys):
+    with pytest.raises(SystemExit):
+        main(["x.ipynb", "--jobs", "0"])
+    assert "--jobs: expected a positive whole number, got 0" in capsys.readouterr().err
