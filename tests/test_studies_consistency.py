@@ -193,6 +193,29 @@ def test_f6_is_the_side_ratio_of_each_record(old_reading):
     assert a.passed["F6 record"] == (worst > 2.0)
 
 
+def test_each_record_of_the_window_is_its_own_simulation_bit_for_bit(old_reading):
+    # The one long record's first p periods against p periods simulated on their own,
+    # from rest (paper_measures), and their spectra one by one: the same bits.
+    a = C.assess(old_reading)
+    s = _scenario(old_reading)
+    for p in C.record_window(s):
+        assert a.measures[str(p)] == paper_measures(s, t_end=p / s.system.f_rot)
+
+
+def test_the_steady_constraints_are_compare_designs_columns_bit_for_bit(old_reading):
+    a = C.assess(old_reading)
+    s = _scenario(old_reading)
+    t1 = table1_absorber(s)
+    att = compare_designs(s, {DVA: [s.ndva.m2, s.dva.a1, 0.0, 0.0],
+                              TABLE1_NDVA: [t1.m2, t1.a1, t1.a3, t1.a5]}).attenuation
+    dva, ndva = att[DVA].to_numpy(dtype=float), att[TABLE1_NDVA].to_numpy(dtype=float)
+    b, low = s.system.bpf_index, s.system.harmonics <= s.system.n_blades // 2
+    # C2's DVA half and C3 as the claims state them, on the comparison's own columns.
+    assert a.margins["C2 DVA steady"] == min(dva[b] - 10.0, np.min(10.0 - np.delete(dva, b)))
+    assert a.margins["C3 steady"] == 10.0 - max(np.max(np.abs(dva[low])),
+                                                np.max(np.abs(ndva[low])))
+
+
 def _gap_by_hand(s, bounds, step=0.02):
     t1 = [s.ndva.m2, A1, A3, A5]
     g0 = design_to_genes([t1], s)[0]

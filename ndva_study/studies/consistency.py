@@ -64,15 +64,19 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.optimize import differential_evolution
 
-from ..design.comparison import DVA, TABLE1_NDVA, compare_designs
 from ..design.ga import optimiser_scenario
 from ..design.genes import GENES, GABounds, design_to_genes, genes_to_design, load_bounds
 from ..design.objective import evaluate
+from ..errors import DataError
+from ..io import read_toml
 from ..paper import REPORTED, TABLE1, table1_absorber
+from ..paths import REFERENCE_SCENARIO
 from ..portable import exp10
 from ..readings import CONVENTIONS, Change, Reading, scenario_document
 from ..scenario import Scenario, scenario_from_dict
+from ..simulate import candidate_params
 from ..spectrum import amplitude_spectrum, attenuation_ratio
+from ..steady import steady_state_batch
 from .prior import Prior, bare_peak_g, load_prior
 from .replication import neighbour_indices, paper_records
 from .verdicts import Claim, Condition, load_claims, side_ratios
@@ -155,6 +159,18 @@ def _claims() -> Mapping[str, Claim]:
     return MappingProxyType(load_claims())
 
 
+@functools.lru_cache(maxsize=1)
+def _reference() -> Mapping[str, Any]:
+    # Parsed once per process, not once per evaluated reading (a tenth of an evaluation's
+    # time); scenario_document copies it deeply before changing anything.
+    return MappingProxyType(read_toml(REFERENCE_SCENARIO, DataError, "scenario file"))
+
+
+@functools.lru_cache(maxsize=1)
+def _bounds() -> GABounds:
+    return load_bounds()
+
+
 def blades() -> tuple[int, ...]:
     """The blade counts searched: the prior's (``data/prior.toml`` [unknowns.n_blades])."""
     return tuple(int(v) for v in _prior().unknowns["n_blades"].values)
@@ -193,7 +209,9 @@ def reading_of(x: Sequence[float]) -> Reading:
     periods = int(round(periods))
     f_rot = _BPF / n
     h = np.arange(1, 12)
-    F_bpf, r_other = float(exp10(logF)), float(exp10(logro))  # libm's pow follows the CPU
+    # exp10, not libm's pow, whose last bit follows the CPU; correctly rounded, so one call
+    # for both gives each the bits it would have alone.
+    F_bpf, r_other = (float(v) for v in exp10(np.array([logF, logro])))
     F0 = np.full(h.size, r_other * F_bpf)
     F0[h == n] = F_bpf
     F0[h == 2 * n] = r2 * F_bpf
@@ -223,7 +241,7 @@ def reading_of(x: Sequence[float]) -> Reading:
 
 
 def _scenario(reading: Reading) -> Scenario:
-    return scenario_from_dict(scenario_document(reading), origin=reading.name)
+    return scenario_from_dict(scenario_document(reading, _reference()), origin=reading.name)
 
 
 def record_window(scenario: Scenario) -> tuple[int, ...]:
@@ -334,6 +352,20 @@ def _c3(scenario: Scenario, atts: Sequence[NDArray], limit: float) -> Condition:
                              strict=True)
 
 
+def _steady_attenuations(scenario: Scenario, t1: Any) -> tuple[NDArray, NDArray]:
+    """The steady-state attenuation ratios (%) of the DVA and the Table 1 NDVA ``t1``.
+
+    :func:`ndva_study.design.comparison.compare_designs`'s columns for these two designs,
+    the same calls without its tables (a fifth of an evaluation's time).
+    """
+    X = np.array([[scenario.ndva.m2, scenario.dva.a1, 0.0, 0.0],
+                  [t1.m2, t1.a1, t1.a3, t1.a5]], dtype=float)
+    ev = evaluate(X, scenario, None, "steady", not_converged="keep", not_periodic="keep")
+    A0 = steady_state_batch(scenario, candidate_params(X[:1], scenario.ndva.zeta2),
+                            has_absorber=False).amplitudes[0]
+    return attenuation_ratio(ev.amplitudes[0], A0), attenuation_ratio(ev.amplitudes[1], A0)
+
+
 def _dva_only(scenario: Scenario, att_dva: NDArray, limit: float) -> Condition:
     """C2's DVA half, as the C2 judge states it: above ``limit`` at the BPF, at most it
     at every other harmonic."""
@@ -387,21 +419,22 @@ def assess(x: Sequence[float], weight: float = 1.0) -> Assessment:
     residual, worst = _FAILED, {}
     if rec.ok and rec.x_none.size > window[-1] * spp:
         dev, c3r, c2r, f6r = [], [], [], []
+        records = np.vstack([rec.x_none, rec.x_dva, rec.x_ndva])
         for p in window:
             n = p * spp
-            spectra = [amplitude_spectrum(v[:n], s.dt) for v in
-                       (rec.x_none, rec.x_dva, rec.x_ndva)]
-            freq = spectra[0][0]
+            # The three records' first n samples in one call (each row's spectrum is the
+            # one it has alone).
+            freq, amps = amplitude_spectrum(records[:, :n], s.dt)
             # Whole periods: the k-th harmonic is exactly the (k p)-th bin.
             bins = np.rint(s.system.f / freq[1]).astype(np.int64)
-            A0, A1, A2 = (amp[bins] for _, amp in spectra)
+            A0, A1, A2 = amps[:, bins]
             att_dva, att_t1 = attenuation_ratio(A1, A0), attenuation_ratio(A2, A0)
             m = _three(s, att_dva, att_t1)
             measures[str(p)] = m
             dev.append(_deviation(m))
             c3r.append(_c3(s, (att_dva, att_t1), c3_limit))
             c2r.append(_dva_only(s, att_dva, c2_limit))
-            side = side_ratios(s, freq, spectra[2][1], spectra[1][1])
+            side = side_ratios(s, freq, amps[2], amps[1])
             f6r.append(Condition.at_least(side["side_ratio"], f6_close, strict=True))
         k = int(np.argmax(dev))
         residual, worst = float(dev[k]), measures[str(window[k])]
@@ -410,10 +443,7 @@ def assess(x: Sequence[float], weight: float = 1.0) -> Assessment:
     else:
         for key in ("C3 record", "C2 DVA record", "F6 record"):
             cond[key] = Condition(math.nan, False)
-    comp = compare_designs(s, {DVA: [s.ndva.m2, s.dva.a1, 0.0, 0.0],
-                               TABLE1_NDVA: [t1.m2, t1.a1, t1.a3, t1.a5]})
-    att = comp.attenuation
-    steady = (att[DVA].to_numpy(dtype=float), att[TABLE1_NDVA].to_numpy(dtype=float))
+    steady = _steady_attenuations(s, t1)
     cond["C3 steady"] = _c3(s, steady, c3_limit)
     cond["C2 DVA steady"] = _dva_only(s, steady[0], c2_limit)
 
@@ -487,7 +517,7 @@ def optimality_gap(scenario: Scenario, bounds: GABounds | None = None,
     step : float
         The step as a fraction of each gene's range.
     """
-    bounds = load_bounds() if bounds is None else bounds
+    bounds = _bounds() if bounds is None else bounds
     t1 = [scenario.ndva.m2, TABLE1["a1"], TABLE1["a3"], TABLE1["a5"]]
     g0 = design_to_genes([t1], scenario)[0]
     span = bounds.xu - bounds.xl
@@ -622,18 +652,16 @@ def _near_set(seen: Sequence[Assessment], best_objective: float) -> dict[str, An
                         for a in members[:_LISTED]]}
 
 
-def _run(seed: int, maxiter: int, popsize: int, weight: float, workers: int,
+def _run(seed: int, maxiter: int, popsize: int, weight: float, pool_map: Any,
          constrained: bool) -> tuple[Assessment, list[Assessment]]:
-    """One differential evolution: its best assessment (by what it minimised) and every
-    assessment it made."""
+    """One differential evolution, its populations evaluated by ``pool_map``: its best
+    assessment (by what it minimised) and every assessment it made."""
     integrality = [False, False, False, True, False, True, True]
-    with multiprocessing.get_context("spawn").Pool(int(workers)) if workers > 1 \
-            else contextlib.nullcontext() as pool:
-        ev = _Evaluator(weight, pool.map if pool is not None else map, constrained)
-        differential_evolution(ev, _ranges(), seed=int(seed), maxiter=int(maxiter),
-                               popsize=int(popsize), tol=0.0, polish=False,
-                               integrality=integrality, init="latinhypercube",
-                               updating="deferred", vectorized=True)
+    ev = _Evaluator(weight, pool_map, constrained)
+    differential_evolution(ev, _ranges(), seed=int(seed), maxiter=int(maxiter),
+                           popsize=int(popsize), tol=0.0, polish=False,
+                           integrality=integrality, init="latinhypercube",
+                           updating="deferred", vectorized=True)
     return min(ev.seen, key=ev.key), ev.seen
 
 
@@ -683,25 +711,31 @@ def search(seeds: Sequence[int] = SEEDS, maxiter: int = MAXITER, popsize: int = 
     ConsistencyResult
     """
     runs, seen = [], []
-    for seed in seeds:
-        best, evaluated = _run(seed, maxiter, popsize, weight, workers, constrained=True)
-        seen.extend(evaluated)
-        runs.append({"seed": int(seed), **best.document(), "n_evals": len(evaluated)})
-        if progress:
-            print(f"seed {seed}: residual {best.residual:.2f} points, feasible "
-                  f"{best.feasible}, gap {100 * best.gap:.2f} %, {len(evaluated)} "
-                  f"evaluations ({sum(a.feasible for a in evaluated)} feasible)", flush=True)
     free = None
-    if diagnostic:
-        fbest, evaluated = _run(seeds[0], max(1, maxiter // 2), popsize, weight, workers,
-                                constrained=False)
-        seen.extend(evaluated)
-        free = {"seed": int(seeds[0]), **fbest.document(), "n_evals": len(evaluated),
-                "broken": [k for k, ok in fbest.passed.items() if not ok]}
-        if progress:
-            print(f"without the constraints (seed {seeds[0]}): residual "
-                  f"{fbest.residual:.2f} points, breaking {', '.join(free['broken']) or 'none'}",
-                  flush=True)
+    # One pool for every run: each spawned worker pays its imports and compiled-code
+    # loading (seconds) once per search, not once per seed.
+    with multiprocessing.get_context("spawn").Pool(int(workers)) if workers > 1 \
+            else contextlib.nullcontext() as pool:
+        pool_map = pool.map if pool is not None else map
+        for seed in seeds:
+            best, evaluated = _run(seed, maxiter, popsize, weight, pool_map, constrained=True)
+            seen.extend(evaluated)
+            runs.append({"seed": int(seed), **best.document(), "n_evals": len(evaluated)})
+            if progress:
+                print(f"seed {seed}: residual {best.residual:.2f} points, feasible "
+                      f"{best.feasible}, gap {100 * best.gap:.2f} %, {len(evaluated)} "
+                      f"evaluations ({sum(a.feasible for a in evaluated)} feasible)",
+                      flush=True)
+        if diagnostic:
+            fbest, evaluated = _run(seeds[0], max(1, maxiter // 2), popsize, weight,
+                                    pool_map, constrained=False)
+            seen.extend(evaluated)
+            free = {"seed": int(seeds[0]), **fbest.document(), "n_evals": len(evaluated),
+                    "broken": [k for k, ok in fbest.passed.items() if not ok]}
+            if progress:
+                print(f"without the constraints (seed {seeds[0]}): residual "
+                      f"{fbest.residual:.2f} points, breaking "
+                      f"{', '.join(free['broken']) or 'none'}", flush=True)
     ranges = _ranges()
     best = min(runs, key=lambda r: r["objective"])
     tolerance = float(_claims()["R-dva-bpf"].thresholds["close"])
