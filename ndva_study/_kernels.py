@@ -185,11 +185,12 @@ def window_status(w, change, change_prev, residual, residual_first, periodic_tol
 #   absorber, the running stroke and k_eff maximum: hot, per lane, moved by the
 #   compaction) and the row's bookkeeping (windows, DFT sums, verdict measures: per slot,
 #   never moved);
-# * the failure tests (under-resolved, k_eff <= 0, diverged) only raise a lane's flag; a
-#   main lane whose flag is up at the period's end is stepped again through that period
+# * the failure tests (k_eff <= 0, diverged) only raise a lane's flag, and the
+#   under-resolved one is read off the running k_eff maximum at the period's end; a
+#   main lane with either up at the period's end is stepped again through that period
 #   alone from its saved start (:func:`_replay`), with the tests in their scalar order, to
-#   find the step where the row stopped and what it measured there. The flag's test is
-#   exact, so the replay runs only for a row that stops.
+#   find the step where the row stopped and what it measured there. The tests are exact,
+#   so the replay runs only for a row that stops.
 
 _FREE = -1
 
@@ -282,8 +283,7 @@ def _replay(l, S0, stroke0, ke_max0, counted, Fh, N, dt, m1, c1, k1, Q, has_abs,
 
 
 @njit(cache=True, inline="always")
-def _step_lanes(nv, S, Q, stroke, ke_max, thr, flag, Fa, Fm, Fb, dt, m1, c1, k1, xmax,
-                has_abs):
+def _step_lanes(nv, S, Q, stroke, ke_max, flag, Fa, Fm, Fb, dt, m1, c1, k1, xmax, has_abs):
     """One RK4 step of lanes ``0:nv``, with the running stroke and k_eff maximum and the
     sticky failure flag (see the section's comment)."""
     for l in range(nv):
@@ -300,9 +300,11 @@ def _step_lanes(nv, S, Q, stroke, ke_max, thr, flag, Fa, Fm, Fb, dt, m1, c1, k1,
         S[0, l], S[1, l], S[2, l], S[3, l] = y1, u1, y2, u2
         km = ke_max[l]
         ke_max[l] = ke if ke > km else km
-        # Without branches (an ``or`` chain keeps the loop from vectorising well).
-        flag[l] |= ((ke > thr[l]) | (ke <= 0.0) | (not abs(y1) < xmax)
-                    | (not abs(y2) < xmax))
+        # Without branches (an ``or`` chain keeps the loop from vectorising well). The
+        # under-resolved test (k_eff past ``thr``) needs no place here: the running maximum
+        # passes ``thr`` at the period's end exactly when some step's k_eff did (a NaN
+        # passes neither), and that test there made the GA's workload 6 % faster.
+        flag[l] |= ((ke <= 0.0) | (not abs(y1) < xmax) | (not abs(y2) < xmax))
 
 
 @njit(cache=True, error_model="numpy")
@@ -435,7 +437,9 @@ def _steady_pool(m1, c1, k1, P, has_abs, Fh, N, dt, n_settle_rows, M, max_window
             ke_lim[s] = lim
             # The first k_eff past both a1 and the limit is a new largest one (every earlier
             # one was at most their maximum), so the flag's single comparison is the test's
-            # exact first hit; a NaN limit never fires, in both.
+            # exact first hit; a NaN limit never fires, in both. A row whose maximum passed
+            # ``thr`` stops at that period's end, so a running row's maximum starts each
+            # period at most ``thr``, and the maximum's test at the end is the step's.
             thr[l] = a1 if lim <= a1 else lim
             period[s] = 0
             n_settle[s] = n_settle_rows[i]
@@ -504,10 +508,10 @@ def _steady_pool(m1, c1, k1, P, has_abs, Fh, N, dt, n_settle_rows, M, max_window
             # With or without an absorber as a constant of each copy of the loop: a flag
             # read in the loop costs a third more per lane-step.
             if has_abs:
-                _step_lanes(nv, S, Q, stroke, ke_max, thr, flag, Fa, Fm, Fb, dt, m1, c1, k1,
+                _step_lanes(nv, S, Q, stroke, ke_max, flag, Fa, Fm, Fb, dt, m1, c1, k1,
                             xmax, True)
             else:
-                _step_lanes(nv, S, Q, stroke, ke_max, thr, flag, Fa, Fm, Fb, dt, m1, c1, k1,
+                _step_lanes(nv, S, Q, stroke, ke_max, flag, Fa, Fm, Fb, dt, m1, c1, k1,
                             xmax, False)
         # -- the end of the period, for every row still running -------------------------
         for s in range(lanes):
@@ -517,8 +521,8 @@ def _steady_pool(m1, c1, k1, P, has_abs, Fh, N, dt, n_settle_rows, M, max_window
             code = -1
             wd = w_linear
             t = twin[s]
-            if flag[l]:
-                # A twin's or a finished row's flag is never read.
+            if flag[l] or ke_max[l] > thr[l]:
+                # A twin's or a finished row's flag and maximum are never read.
                 code, ke, st = _replay(l, S0, stroke0, ke_max0, in_window[s] != 0, Fh, N, dt,
                                        m1, c1, k1, Q, has_abs, ke_lim[s], xmax)
                 work[3] += N

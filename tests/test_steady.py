@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+from numba import njit
 from scipy.integrate import solve_ivp
 
 from ndva_study import (
@@ -522,3 +523,55 @@ def test_the_settling_decay_rate_is_the_slowest_eigenvalue(reference):
     assert rate[0] == pytest.approx(expected, rel=1e-9)
     alone = steady_module.settling_decay_rate(s, _row(ab), False)
     assert alone[0] == pytest.approx(s.system.c1 / (2.0 * s.system.m1), rel=1e-15)
+
+
+@njit(cache=True)
+def _first_failure(m1, c1, k1, row, Fh, N, dt, n_periods, ke_lim, xmax):
+    """A plain scalar run from rest: the first step (index, code, k_eff) failing the tests
+    in their scalar order, (-1, 0, 0) if none does in ``n_periods`` periods."""
+    m2, zeta2, a1, a3, a5 = row[0], row[1], row[2], row[3], row[4]
+    cz = 2.0 * zeta2 * math.sqrt(m2)
+    x1 = v1 = x2 = v2 = 0.0
+    km = a1
+    for p in range(n_periods * N):
+        j = 2 * (p % N)
+        x1, v1, x2, v2, ke = K.rk4_step(x1, v1, x2, v2, Fh[j], Fh[j + 1], Fh[(j + 2) % (2 * N)],
+                                        dt, m1, c1, k1, m2, cz, a1, a3, a5, True)
+        if ke > km and ke > ke_lim:
+            return p, UNDER_RESOLVED, ke
+        if ke <= 0.0:
+            return p, NEGATIVE_STIFFNESS, ke
+        if not (abs(x1) < xmax and abs(x2) < xmax):
+            return p, DIVERGED, ke
+        km = max(km, ke)
+    return -1, 0, 0.0
+
+
+def test_a_row_stops_at_the_step_where_a_plain_scalar_run_first_fails(reference):
+    # The lanes only flag k_eff <= 0 and divergence as they step, and read under-resolution
+    # off the running k_eff maximum at the period's end: a row must still stop with the
+    # verdict of the first failing step of a plain run from rest, and report omega*dt
+    # (Eq. 10-11's fastest linearised mode) at that step's k_eff.
+    from ndva_study.simulate import divergence_limit, force_table
+
+    P = random_candidates(reference, 3 * K.LANES, 11)
+    settle = settle_periods(reference, P)
+    N = reference.settings.steps_per_period
+    _, status, _, _, wdt, *_ = _steady_kernel(reference, P, settle, True, N, False, 1)
+    sy = reference.system
+    dt = 1.0 / (sy.f_rot * N)
+    Fh = force_table(reference, N)
+    xmax = divergence_limit(reference)
+    st = reference.settings
+    n_periods = int(settle.max()) + st.max_windows * st.window_periods
+    stopped = 0
+    for i in np.flatnonzero(status == UNDER_RESOLVED)[:6]:
+        m2 = P[i, 0]
+        lim = ((K.OMEGA_DT_LIMIT / dt) ** 2 - sy.k1 / sy.m1) / (1.0 / sy.m1 + 1.0 / m2)
+        p, code, ke = _first_failure(sy.m1, sy.c1, sy.k1, P[i], Fh, N, dt, n_periods, lim, xmax)
+        if p < 0:
+            continue          # under-resolved at its verdict, not stopped mid-run
+        stopped += 1
+        assert status[i] == code, f"row {i}"
+        assert wdt[i] == math.sqrt(ke * (1.0 / sy.m1 + 1.0 / m2) + sy.k1 / sy.m1) * dt
+    assert stopped >= 3
