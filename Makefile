@@ -64,8 +64,11 @@ readings: $(STAMP)
 # data/results/seed_convergence.csv. The extra GA runs are a sweep of reading x variant x
 # seed 5-39 (data/sweeps/seed_convergence.toml, 1050 tasks; one not asked for by the rule
 # returns at once), into build/seed_convergence/; then the join (the rule on the saved
-# runs, the polishes; 45 s). Both resumable. The sweep's own files go into that folder
-# too, so that `make figures`, which removes it, reruns every task.
+# runs, the polishes). Both resumable. The sweep's own files go into that folder too, so
+# that `make figures`, which removes it, reruns every task. Measured from scratch for the
+# 15 readings (25 December 2026, on 1 process, 2 cores that other jobs kept at a load of
+# 3 to 10): 190 tasks the rule asked for (GA runs of median 6.4 s), 860 that returned at
+# once (median 0.1 s), 29 min; the join 283 s, running nothing, the table byte-identical.
 convergence: $(STAMP)
 	$(PY) -m ndva_study.pipeline.sweep data/sweeps/seed_convergence.toml \
 	  --out build/seed_convergence/sweep $(SWEEP_ARGS)

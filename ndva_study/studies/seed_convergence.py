@@ -28,7 +28,10 @@ as one process before the sweep (130 extra GA runs; 18 December 2026, one numba 
 process, on 2 cores that other jobs kept at a load of 4 to 6): 44 min of one process's wall
 time in all, run as two processes of 25 and 19 min (some 12 s per GA run, against 5 to 8 s
 on an idle core); 45 s to rebuild the table from the saved runs (the 22 polishes, 1 to 4 s
-each).
+each). As the sweep, for the 15 readings (25 December 2026, one process, a load of 3 to 10
+on the 2 cores): 1050 tasks in 29 min, 190 of them GA runs the rule asked for (median
+6.4 s), the other 860 returning at once (median 0.1 s); then the join gave the committed
+table byte for byte, running nothing.
 """
 
 from __future__ import annotations
