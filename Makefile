@@ -77,7 +77,8 @@ convergence: $(STAMP)
 # The probability of each claim over the readings, weighted by their plausibility
 # (data/readings.toml), from the saved results: data/results/claim_probability.csv; and
 # of the claims that need no GA over 2000 plausible readings sampled from data/prior.toml
-# (some 6 minutes on 2 cores, resumable from build/ensemble/ after an interruption):
+# (some 6 minutes on one process; judged on every core, one numba thread each; resumable
+# from build/ensemble/ after an interruption):
 # data/results/verdict_probability.csv. Then the GA claims over the first 100 of those
 # readings, their rows after those: the equal-mass GA runs as a sweep of reading x seed
 # (data/sweeps/ensemble_ga.toml; SWEEP_ARGS passes e.g. --scheduler tcp://host:8786 for a
@@ -91,7 +92,8 @@ convergence: $(STAMP)
 # the join 1 min (2 min with numba's first compile).
 ensemble: $(STAMP)
 	$(PY) -m ndva_study.studies.ensemble
-	$(PY) -m ndva_study.studies.ensemble --sampled
+	NUMBA_NUM_THREADS=1 OMP_WAIT_POLICY=PASSIVE $(PY) -m ndva_study.studies.ensemble --sampled \
+	  --workers $$(nproc)
 	$(PY) -m ndva_study.pipeline.sweep data/sweeps/ensemble_ga.toml $(SWEEP_ARGS)
 	NUMBA_NUM_THREADS=1 OMP_WAIT_POLICY=PASSIVE $(PY) -m ndva_study.studies.ga_ensemble
 

@@ -151,6 +151,19 @@ def test_a_sampled_run_resumes_from_its_checkpoint(tmp_path, monkeypatch):
                                       progress=False)
 
 
+def test_readings_judged_in_worker_processes_give_the_same_outcomes(tmp_path):
+    from ndva_study.studies.prior import load_prior
+    prior = load_prior()
+    one = S.sampled_verdict_probability(prior, 3, seed=4, n_boot=50, progress=False)
+    two = S.sampled_verdict_probability(prior, 3, seed=4, n_boot=50, progress=False,
+                                        workers=2, checkpoint=tmp_path / "ck.csv")
+    pd.testing.assert_frame_equal(two.outcomes, one.outcomes)
+    pd.testing.assert_frame_equal(two.table, one.table)
+    assert len(pd.read_csv(tmp_path / "ck.csv")) == 3
+    with pytest.raises(ValueError, match="workers: expected a positive whole number, got 0"):
+        S.sampled_verdict_probability(prior, 3, seed=4, progress=False, workers=0)
+
+
 def test_the_committed_sampled_table_covers_2000_readings():
     t = pd.read_csv(S.VERDICT_PROBABILITY, keep_default_na=False)
     assert list(t.columns) == list(S.SAMPLED_COLUMNS)

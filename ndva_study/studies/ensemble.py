@@ -372,11 +372,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--checkpoint", default=str(SAMPLED_CHECKPOINT),
                    help="where finished readings are kept to resume (--sampled)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--workers", type=int, default=1,
+                   help="processes judging the sampled readings (--sampled; give each one "
+                        "numba thread with NUMBA_NUM_THREADS=1)")
     a = p.parse_args(argv)
     if a.sampled:
         result = sampled_verdict_probability(load_prior(a.prior), a.n, a.seed,
                                              checkpoint=a.checkpoint,
-                                             progress=not a.no_progress)
+                                             progress=not a.no_progress, workers=a.workers)
         text = sampled_csv(result.table)
         summary = result.summary()
         out = Path(a.out) if a.out else VERDICT_PROBABILITY

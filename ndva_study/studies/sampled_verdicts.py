@@ -23,9 +23,11 @@ ndva_study.studies.ensemble --sampled`` (``make ensemble``) writes
 
 from __future__ import annotations
 
+import concurrent.futures as cf
 import hashlib
 import json
 import math
+import multiprocessing
 import sys
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -455,7 +457,8 @@ def _resume(path: Path, key: str) -> dict[str, dict[str, str]]:
 
 def sampled_verdict_probability(prior: Prior, n: int = 2000, seed: int = SAMPLED_SEED, *,
                                 n_boot: int = 2000, checkpoint: str | Path | None = None,
-                                every: int = 25, progress: bool = True) -> SampledVerdicts:
+                                every: int = 25, progress: bool = True,
+                                workers: int = 1) -> SampledVerdicts:
     """The claims that need no GA, judged in ``n`` plausible readings drawn from ``prior``.
 
     Parameters
@@ -476,12 +479,24 @@ def sampled_verdict_probability(prior: Prior, n: int = 2000, seed: int = SAMPLED
         Readings between checkpoints.
     progress : bool
         Show a tqdm bar on stderr.
+    workers : int
+        Processes that judge the readings (in order, a few at a time each; give each one
+        numba thread with ``NUMBA_NUM_THREADS=1``). Each reading is judged alone, so the
+        outcomes do not depend on it.
 
     Returns
     -------
     SampledVerdicts
+
+    Raises
+    ------
+    ValueError
+        If ``workers`` is not a positive whole number.
     """
     from tqdm import tqdm
+
+    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+        raise ValueError(f"workers: expected a positive whole number, got {workers!r}")
 
     sample = sample_readings(prior, n, seed)
     claims = load_claims()
@@ -499,13 +514,23 @@ def sampled_verdict_probability(prior: Prior, n: int = 2000, seed: int = SAMPLED
             write_text_atomic(path, frame.to_csv(lineterminator="\n"))
 
     todo = [s for s in sample.scenarios if s.name not in done]
-    for k, s in enumerate(tqdm(todo, desc="sampled readings", unit="reading",
-                               disable=not progress, file=sys.stderr, mininterval=5),
-                           start=1):
-        done[s.name] = judge_sampled(s, claims)
-        if k % every == 0:
-            save()
-    save()
+    pool = (cf.ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"))
+            if workers > 1 and len(todo) > 1 else None)
+    try:
+        # The workers load the claims themselves (a mapping proxy does not pickle).
+        judged = (pool.map(judge_sampled, todo, chunksize=4) if pool is not None
+                  else (judge_sampled(s, claims) for s in todo))
+        for k, (s, out) in enumerate(tqdm(zip(todo, judged, strict=True), total=len(todo),
+                                          desc="sampled readings", unit="reading",
+                                          disable=not progress, file=sys.stderr,
+                                          mininterval=5), start=1):
+            done[s.name] = out
+            if k % every == 0:
+                save()
+    finally:
+        if pool is not None:
+            pool.shutdown(cancel_futures=True)
+        save()
     names = [s.name for s in sample.scenarios]
     outcomes = pd.DataFrame.from_dict({k: done[k] for k in names}, orient="index")
     drawn = sample.draws.set_index("name").loc[names]
