@@ -99,10 +99,8 @@ def amplitude_spectrum(x: ArrayLike, dt: float, window: str = "boxcar") -> tuple
 
     Parameters
     ----------
-    x : array_like, shape (n,) or (m, n)
-        The record, uniformly sampled, or m records of one length as rows: each row's
-        spectrum is bit for bit the one it would have alone, at one window and one call
-        for them all.
+    x : array_like, shape (n,)
+        The record, uniformly sampled.
     dt : float
         Sampling interval (s).
     window : str
@@ -112,7 +110,7 @@ def amplitude_spectrum(x: ArrayLike, dt: float, window: str = "boxcar") -> tuple
     -------
     freq : numpy.ndarray, shape (n // 2 + 1,)
         Bin frequencies (Hz).
-    amp : numpy.ndarray, shape (n // 2 + 1,) or (m, n // 2 + 1)
+    amp : numpy.ndarray, shape (n // 2 + 1,)
         Amplitude at each bin, in the units of ``x``.
     """
     # Imported here: scipy.signal (with scipy.stats) costs a second at import, in every
@@ -120,19 +118,14 @@ def amplitude_spectrum(x: ArrayLike, dt: float, window: str = "boxcar") -> tuple
     from scipy.signal import get_window
 
     x = np.asarray(x, dtype=float)
-    if x.ndim not in (1, 2):
-        raise ValueError(f"x: expected one record or rows of records, got shape {x.shape}")
-    n = x.shape[-1]
-    w = get_window(window, n, fftbins=True)
-    # pocketfft transforms the rows of a 2-D input one by one with the 1-D plan: the same
-    # bits as one call per row (tests/test_spectrum.py checks it).
-    X = np.fft.rfft(x * w, axis=-1)
+    w = get_window(window, x.size, fftbins=True)
+    X = np.fft.rfft(x * w)
     amp = 2.0 * np.abs(X) / np.sum(w)
     # DC and (for an even length) Nyquist have no negative-frequency twin to fold in.
-    amp[..., 0] /= 2.0
-    if n % 2 == 0:
-        amp[..., -1] /= 2.0
-    return np.fft.rfftfreq(n, dt), amp
+    amp[0] /= 2.0
+    if x.size % 2 == 0:
+        amp[-1] /= 2.0
+    return np.fft.rfftfreq(x.size, dt), amp
 
 
 def record_amplitudes(scenario: Scenario, absorber: str | Absorber | None, *,

@@ -95,32 +95,6 @@ def test_amplitude_spectrum_hann_tames_leakage_off_a_bin():
         amplitude_spectrum(x, dt, "boxcar")[1][far])
 
 
-@pytest.mark.parametrize("n", [512 * 37, 512 * 37 + 1, 1000])
-@pytest.mark.parametrize("window", ["boxcar", "hann"])
-def test_amplitude_spectrum_of_rows_is_each_rows_own_bit_for_bit(n, window):
-    from scipy.signal import get_window
-
-    rng = np.random.default_rng(n)
-    X = rng.standard_normal((3, n)) * np.array([[1e-3], [2e-5], [7e-6]])
-    freq, amps = amplitude_spectrum(X, 1e-3, window)
-    assert amps.shape == (3, n // 2 + 1)
-    w = get_window(window, n, fftbins=True)
-    for x, amp in zip(X, amps, strict=True):
-        # Each row by hand: numpy's FFT of the one record, folded, DC and Nyquist once.
-        ref = 2.0 * np.abs(np.fft.rfft(x * w)) / np.sum(w)
-        ref[0] /= 2.0
-        if n % 2 == 0:
-            ref[-1] /= 2.0
-        assert np.array_equal(amp, ref)
-        assert np.array_equal(amp, amplitude_spectrum(x, 1e-3, window)[1])
-    assert np.array_equal(freq, np.fft.rfftfreq(n, 1e-3))
-
-
-def test_amplitude_spectrum_refuses_a_cube():
-    with pytest.raises(ValueError, match="x: expected one record or rows"):
-        amplitude_spectrum(np.zeros((2, 2, 8)), 1e-3)
-
-
 # -- the two measurements -------------------------------------------------------------
 
 

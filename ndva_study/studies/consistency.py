@@ -419,22 +419,23 @@ def assess(x: Sequence[float], weight: float = 1.0) -> Assessment:
     residual, worst = _FAILED, {}
     if rec.ok and rec.x_none.size > window[-1] * spp:
         dev, c3r, c2r, f6r = [], [], [], []
-        records = np.vstack([rec.x_none, rec.x_dva, rec.x_ndva])
         for p in window:
             n = p * spp
-            # The three records' first n samples in one call (each row's spectrum is the
-            # one it has alone).
-            freq, amps = amplitude_spectrum(records[:, :n], s.dt)
+            # One call per record: a 2-D transform of the three (a strided slice) takes
+            # longer than the three contiguous ones.
+            spectra = [amplitude_spectrum(v[:n], s.dt) for v in
+                       (rec.x_none, rec.x_dva, rec.x_ndva)]
+            freq = spectra[0][0]
             # Whole periods: the k-th harmonic is exactly the (k p)-th bin.
             bins = np.rint(s.system.f / freq[1]).astype(np.int64)
-            A0, A1, A2 = amps[:, bins]
+            A0, A1, A2 = (amp[bins] for _, amp in spectra)
             att_dva, att_t1 = attenuation_ratio(A1, A0), attenuation_ratio(A2, A0)
             m = _three(s, att_dva, att_t1)
             measures[str(p)] = m
             dev.append(_deviation(m))
             c3r.append(_c3(s, (att_dva, att_t1), c3_limit))
             c2r.append(_dva_only(s, att_dva, c2_limit))
-            side = side_ratios(s, freq, amps[2], amps[1])
+            side = side_ratios(s, freq, spectra[2][1], spectra[1][1])
             f6r.append(Condition.at_least(side["side_ratio"], f6_close, strict=True))
         k = int(np.argmax(dev))
         residual, worst = float(dev[k]), measures[str(window[k])]
