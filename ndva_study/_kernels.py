@@ -179,10 +179,8 @@ def window_status(w, change, change_prev, residual, residual_first, periodic_tol
 # What the inner loop does besides the step is kept to running maxima and one sticky flag
 # per lane; everything else waits for the period's end:
 # * a run that finishes frees its lane at the period boundary, where the busy lanes are
-#   moved together (compacted), main runs first and twins after them, and the next rows
-#   take the free lanes, so the only idle lanes stepped are those that pad the last vector
-#   (:data:`_VECTOR`), and the twins past the main runs' last vector are stepped without
-#   the running maxima and the flag (nobody reads a twin's);
+#   moved together (compacted) and the next rows take the free lanes at the end, so the
+#   only idle lanes stepped are those that pad the last vector (:data:`_VECTOR`);
 # * a lane's state lives in two places: what the step reads and writes (the state, the
 #   absorber, the running stroke and k_eff maximum: hot, per lane, moved by the
 #   compaction) and the row's bookkeeping (windows, DFT sums, verdict measures: per slot,
@@ -309,17 +307,6 @@ def _step_lanes(nv, S, Q, stroke, ke_max, flag, Fa, Fm, Fb, dt, m1, c1, k1, xmax
         flag[l] |= ((ke <= 0.0) | (not abs(y1) < xmax) | (not abs(y2) < xmax))
 
 
-@njit(cache=True, inline="always")
-def _step_bare(lo, nv, S, Q, Fa, Fm, Fb, dt, m1, c1, k1, has_abs):
-    """One RK4 step of lanes ``lo:nv``, the state alone: the twins, whose stroke, k_eff
-    maximum and flag nobody reads."""
-    for l in range(lo, nv):
-        y1, u1, y2, u2, _ = rk4_step(S[0, l], S[1, l], S[2, l], S[3, l], Fa, Fm, Fb, dt, m1,
-                                     c1, k1, Q[0, l], Q[1, l], Q[2, l], Q[3, l], Q[4, l],
-                                     has_abs)
-        S[0, l], S[1, l], S[2, l], S[3, l] = y1, u1, y2, u2
-
-
 @njit(cache=True, error_model="numpy")
 def _steady_pool(m1, c1, k1, P, has_abs, Fh, N, dt, n_settle_rows, M, max_windows, rtol, atol,
                  periodic_tol, delta, growth_limit, stop_sensitive, harm, cos_t, sin_t, xmax,
@@ -352,8 +339,7 @@ def _steady_pool(m1, c1, k1, P, has_abs, Fh, N, dt, n_settle_rows, M, max_window
     nh = harm.shape[0]
     # Hot, per lane (moved by the compaction): state, absorber, running stroke and k_eff
     # maximum, the flag's k_eff threshold, the flag, the slot the lane serves; room for
-    # the padding to a whole vector. The compaction writes the next period's lanes into
-    # the second copy (the *2 arrays) and swaps the two.
+    # the padding to a whole vector.
     cap = (lanes + _VECTOR - 1) // _VECTOR * _VECTOR
     S = np.zeros((4, cap))                   # x1, x1', x2, x2' of every lane
     S0 = np.zeros((4, cap))                  # ... at the period's start, for _replay
@@ -365,16 +351,6 @@ def _steady_pool(m1, c1, k1, P, has_abs, Fh, N, dt, n_settle_rows, M, max_window
     thr = np.full(cap, math.inf)
     flag = np.zeros(cap, dtype=np.int64)
     slot_of = np.full(cap, _FREE, dtype=np.int64)
-    S2 = np.zeros((4, cap))
-    Q2 = np.zeros((5, cap))
-    stroke2 = np.zeros(cap)
-    ke_max2 = np.zeros(cap)
-    thr2 = np.full(cap, math.inf)
-    slot_of2 = np.full(cap, _FREE, dtype=np.int64)
-    new_s = np.zeros(lanes, dtype=np.int64)  # this boundary's new rows: slot, paired
-    new_p = np.zeros(lanes, dtype=np.int64)
-    is_main = np.zeros(cap, dtype=np.bool_)  # at the boundary: the lane is a main run
-    nv = 0
     # Per slot (a row in flight; never moved).
     main = np.full(lanes, _FREE, dtype=np.int64)     # the slot's main lane, _FREE if unused
     twin = np.full(lanes, _FREE, dtype=np.int64)     # its twin's lane, _FREE if none
@@ -410,85 +386,41 @@ def _steady_pool(m1, c1, k1, P, has_abs, Fh, N, dt, n_settle_rows, M, max_window
     w_linear = math.sqrt(k1 / m1) * dt
     nxt = lo
     while True:
-        # -- a period boundary: the busy lanes move together, main lanes first and twins
-        # after them, so that the twins past the main lanes' last vector (most of a third
-        # of the lane-steps on the GA's workload) are stepped without the bookkeeping
-        # nobody reads of them (a sixth of a lane-step); the next rows take the free lanes.
-        nm = 0
-        nt = 0
-        for l in range(nv):
+        # -- a period boundary: the busy lanes move together, the next rows take the rest
+        nl = 0
+        for l in range(lanes):
             s = slot_of[l]
-            is_main[l] = s != _FREE and main[s] == l
-            if s != _FREE:
-                if is_main[l]:
-                    nm += 1
+            if s == _FREE:
+                continue
+            if l != nl:
+                for c in range(4):
+                    S[c, nl] = S[c, l]
+                for c in range(5):
+                    Q[c, nl] = Q[c, l]
+                stroke[nl], ke_max[nl], thr[nl] = stroke[l], ke_max[l], thr[l]
+                slot_of[nl] = s
+                slot_of[l] = _FREE
+                if main[s] == l:
+                    main[s] = nl
                 else:
-                    nt += 1
-        n_new = 0
+                    twin[s] = nl
+            nl += 1
         s = 0
         while nxt < hi:
             i = nxt
+            m2, zeta2, a1, a3, a5 = P[i, 0], P[i, 1], P[i, 2], P[i, 3], P[i, 4]
             # A linear system's separation obeys the unforced linear equations and can only
             # decay, so only a nonlinear absorber needs a twin.
-            paired = has_abs and (P[i, 3] != 0.0 or P[i, 4] != 0.0)
-            if nm + nt + (2 if paired else 1) > lanes:
+            paired = has_abs and (a3 != 0.0 or a5 != 0.0)
+            if nl + (2 if paired else 1) > lanes:
                 break
             while main[s] != _FREE:
                 s += 1
             nxt += 1
-            main[s] = lanes                  # taken; its lane is set below
-            new_s[n_new] = s
-            new_p[n_new] = paired
-            n_new += 1
-            nm += 1
-            if paired:
-                nt += 1
-        if nm == 0:
-            return
-        nv_old = nv
-        # The twins first fill the main lanes' last vector (their stroke, maximum and flag
-        # are kept there, and never read), so only the last vector of all is padded.
-        nvm = (nm + _VECTOR - 1) // _VECTOR * _VECTOR
-        nv = (nm + nt + _VECTOR - 1) // _VECTOR * _VECTOR
-        km = 0
-        kt = nm
-        slot_of2[:] = _FREE
-        for l in range(nv_old):
-            s = slot_of[l]
-            if s == _FREE:
-                continue
-            if is_main[l]:
-                d = km
-                km += 1
-                main[s] = d
-            else:
-                d = kt
-                kt += 1
-                twin[s] = d
-            for c in range(4):
-                S2[c, d] = S[c, l]
-            for c in range(5):
-                Q2[c, d] = Q[c, l]
-            stroke2[d], ke_max2[d], thr2[d] = stroke[l], ke_max[l], thr[l]
-            slot_of2[d] = s
-        S, S2 = S2, S
-        Q, Q2 = Q2, Q
-        stroke, stroke2 = stroke2, stroke
-        ke_max, ke_max2 = ke_max2, ke_max
-        thr, thr2 = thr2, thr
-        slot_of, slot_of2 = slot_of2, slot_of
-        for n in range(n_new):
-            s = new_s[n]
-            i = nxt - n_new + n
-            row[s] = i
-            m2, zeta2, a1, a3, a5 = P[i, 0], P[i, 1], P[i, 2], P[i, 3], P[i, 4]
             cz = 2.0 * zeta2 * math.sqrt(m2) if has_abs else 0.0
-            l = km
-            km += 1
-            t = _FREE
-            if new_p[n]:
-                t = kt
-                kt += 1
+            l = nl
+            t = nl + 1 if paired else _FREE
+            nl += 2 if paired else 1
             for lane in (l, t):
                 if lane >= 0:
                     Q[0, lane], Q[1, lane], Q[2, lane], Q[3, lane], Q[4, lane] = m2, cz, a1, a3, a5
@@ -497,7 +429,7 @@ def _steady_pool(m1, c1, k1, P, has_abs, Fh, N, dt, n_settle_rows, M, max_window
                     ke_max[lane] = a1
                     thr[lane] = math.inf
                     slot_of[lane] = s
-            main[s], twin[s] = l, t
+            main[s], twin[s], row[s] = l, t, i
             # Past this tangent stiffness the fastest linearised mode is under-resolved by
             # dt: stop at once, the caller reruns the row with a finer step.
             lim = (((OMEGA_DT_LIMIT / dt) ** 2 - k1 / m1) / (1.0 / m1 + 1.0 / m2)
@@ -522,30 +454,34 @@ def _steady_pool(m1, c1, k1, P, has_abs, Fh, N, dt, n_settle_rows, M, max_window
                 stroke[l] = 0.0
             if t >= 0:
                 S[2, t] = delta
-        # Idle lanes up to whole vectors, in a state that stays bounded (the primary
+        if nl == 0:
+            return
+        # Idle lanes up to a whole vector, in a state that stays bounded (the primary
         # alone, driven), whose flags nobody reads.
-        for l in range(nv):
-            if slot_of[l] == _FREE:
-                S[0, l] = S[1, l] = S[2, l] = S[3, l] = 0.0
-                Q[0, l] = 1.0
-                Q[1, l] = Q[2, l] = Q[3, l] = Q[4, l] = 0.0
-                stroke[l] = ke_max[l] = 0.0
-                thr[l] = math.inf
-        for l in range(nm):
+        nv = (nl + _VECTOR - 1) // _VECTOR * _VECTOR
+        for l in range(nl, nv):
+            S[0, l] = S[1, l] = S[2, l] = S[3, l] = 0.0
+            Q[0, l] = 1.0
+            Q[1, l] = Q[2, l] = Q[3, l] = Q[4, l] = 0.0
+            stroke[l] = ke_max[l] = 0.0
+            thr[l] = math.inf
+        n_dft = 0
+        n_main = 0
+        for l in range(nl):
             S0[0, l], S0[1, l], S0[2, l], S0[3, l] = S[0, l], S[1, l], S[2, l], S[3, l]
             stroke0[l] = stroke[l]
             ke_max0[l] = ke_max[l]
             flag[l] = 0
-        n_dft = 0
-        for l in range(nm):
             s = slot_of[l]
-            if dft[s]:
-                dl[n_dft] = l
-                ds[n_dft] = s
-                n_dft += 1
-        work[0] += nm * N
-        work[1] += nt * N
-        work[2] += (nv - nm - nt) * N
+            if main[s] == l:
+                n_main += 1
+                if dft[s]:
+                    dl[n_dft] = l
+                    ds[n_dft] = s
+                    n_dft += 1
+        work[0] += n_main * N
+        work[1] += (nl - n_main) * N
+        work[2] += (nv - nl) * N
         work[4] += 1
         # -- one rotor period, every lane in step ---------------------------------------
         idx[:] = 0
@@ -572,13 +508,10 @@ def _steady_pool(m1, c1, k1, P, has_abs, Fh, N, dt, n_settle_rows, M, max_window
             # With or without an absorber as a constant of each copy of the loop: a flag
             # read in the loop costs a third more per lane-step.
             if has_abs:
-                _step_lanes(nvm, S, Q, stroke, ke_max, flag, Fa, Fm, Fb, dt, m1, c1, k1,
+                _step_lanes(nv, S, Q, stroke, ke_max, flag, Fa, Fm, Fb, dt, m1, c1, k1,
                             xmax, True)
-                if nv > nvm:
-                    _step_bare(nvm, nv, S, Q, Fa, Fm, Fb, dt, m1, c1, k1, True)
             else:
-                # Without an absorber no row has a twin.
-                _step_lanes(nvm, S, Q, stroke, ke_max, flag, Fa, Fm, Fb, dt, m1, c1, k1,
+                _step_lanes(nv, S, Q, stroke, ke_max, flag, Fa, Fm, Fb, dt, m1, c1, k1,
                             xmax, False)
         # -- the end of the period, for every row still running -------------------------
         for s in range(lanes):
