@@ -65,10 +65,10 @@ readings: $(STAMP)
 # seed 5-39 (data/sweeps/seed_convergence.toml, 1050 tasks; one not asked for by the rule
 # returns at once), into build/seed_convergence/; then the join (the rule on the saved
 # runs, the polishes). Both resumable. The sweep's own files go into that folder too, so
-# that `make figures`, which removes it, reruns every task. Measured from scratch for the
-# 15 readings (25 December 2026, on 1 process, 2 cores that other jobs kept at a load of
-# 3 to 10): 190 tasks the rule asked for (GA runs of median 6.4 s), 860 that returned at
-# once (median 0.1 s), 29 min; the join 283 s, running nothing, the table byte-identical.
+# that `make figures`, which removes it, reruns every task. Measured from scratch in
+# `make figures` on a fresh clone (25 December 2026, 2 quiet cores): the 1050 tasks in
+# 398 s on 2 processes, 191 of them running a GA; the join 30 s, running nothing, the
+# table byte-identical to the committed one.
 convergence: $(STAMP)
 	$(PY) -m ndva_study.pipeline.sweep data/sweeps/seed_convergence.toml \
 	  --out build/seed_convergence/sweep $(SWEEP_ARGS)
@@ -77,19 +77,19 @@ convergence: $(STAMP)
 # The probability of each claim over the readings, weighted by their plausibility
 # (data/readings.toml), from the saved results: data/results/claim_probability.csv; and
 # of the claims that need no GA over 2000 plausible readings sampled from data/prior.toml
-# (some 6 minutes on one process; judged on every core, one numba thread each; resumable
-# from build/ensemble/ after an interruption):
+# (judged on every core, one numba thread each; resumable from build/ensemble/ after an
+# interruption):
 # data/results/verdict_probability.csv. Then the GA claims over the first 100 of those
 # readings, their rows after those: the equal-mass GA runs as a sweep of reading x seed
 # (data/sweeps/ensemble_ga.toml; SWEEP_ARGS passes e.g. --scheduler tcp://host:8786 for a
 # Dask cluster; resumable from build/sweeps/ensemble_ga/), seeds doubled from 5 until the
 # best Eq. (12) gains < 0.5 % (at most 20), then the join (the rule, the polish, the
-# verdicts; resumable from build/ensemble/ga_verdicts.csv). Measured from scratch on 2
-# cores that other jobs kept at a load of 2 to 6 (25 December 2026): the sweep on a
-# loopback Dask cluster (one scheduler, 2 workers of one thread) 83 min for the 1030 GA
-# runs (97 readings converged at 10 seeds, 3 at 20); locally (2 processes) 169 s for the
-# first 10 readings' 100 runs, so some 29 min for all at that lighter load (extrapolated);
-# the join 1 min (2 min with numba's first compile).
+# verdicts; resumable from build/ensemble/ga_verdicts.csv). Measured from scratch in
+# `make figures` on a fresh clone (25 December 2026, 2 quiet cores): the 2000 sampled
+# readings 56 s on 2 processes; the sweep 1599 s on 2 processes for the 1030 GA runs (97
+# readings converged at 10 seeds, 3 at 20); the join 115 s. (On a loopback Dask cluster
+# of 2 one-thread workers, with other jobs keeping the machine at a load of 2 to 6, the
+# sweep took 83 min.)
 ensemble: $(STAMP)
 	$(PY) -m ndva_study.studies.ensemble
 	NUMBA_NUM_THREADS=1 OMP_WAIT_POLICY=PASSIVE $(PY) -m ndva_study.studies.ensemble --sampled \

@@ -41,8 +41,9 @@ band (``close`` of [R-dva-bpf], 2 points) and whose optimality gap is at most
 :data:`GAP_TOLERANCE`. The best reading found becomes the ``paper_consistent`` reading of
 ``data/readings.toml`` either way, flagged when it does not match.
 
-The default run takes about 12 minutes on one core (``make readings``): short enough not
-to need resuming, so it has none; a run stopped part-way leaves the previous result file
+The default run took 233 s on 2 processes of 2 quiet cores (``make readings`` runs it on
+every core; ``make figures`` on a fresh clone, 25 December 2026): short enough not to need
+resuming, so it has none; a run stopped part-way leaves the previous result file
 untouched (it is written atomically at the end).
 """
 

@@ -39,10 +39,10 @@ bounds them at 2000; a reading that reaches the cap unconverged is counted and r
 (:attr:`GAVerdicts.n_capped`). In the committed run none did: 97 of the 100 readings
 stopped at 10 seeds, 3 at 20.
 
-Measured from scratch (25 December 2026, 2 cores that other jobs kept at a load of 2 to
-6): the 1030 GA runs in 83 min on a loopback Dask cluster of 2 one-thread workers; the
-first 10 readings' 100 runs in 169 s as local processes (2), some 29 min for all by
-extrapolation at that lighter load; the join in 1 min.
+Measured from scratch in ``make figures`` on a fresh clone (25 December 2026, 2 quiet
+cores): the 1030 GA runs in 1599 s as local processes (2), the join in 115 s. On a
+loopback Dask cluster of 2 one-thread workers, with other jobs keeping the machine at a
+load of 2 to 6, the runs took 83 min.
 """
 
 from __future__ import annotations
